@@ -1,0 +1,70 @@
+//! Command-line interface (clap derive). Raw arguments become validated options here.
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+
+/// gbm2d: grain-based DEM study of grain-preferred orientation in crystalline rock.
+#[derive(Debug, Parser)]
+#[command(version, about)]
+pub struct Cli {
+    /// Cache directory (default: pipeline/.cache).
+    #[arg(long, global = true, env = "GBM2D_CACHE")]
+    pub cache_dir: Option<PathBuf>,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long, global = true)]
+    pub jobs: Option<usize>,
+    /// No progress bars.
+    #[arg(long, global = true)]
+    pub quiet: bool,
+    /// The command.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run a study (default: the embedded quick study) and export figures/ and paper/.
+    Run {
+        /// Study file.
+        study: Option<PathBuf>,
+        /// Recompute this stage's instances even when cached (repeatable).
+        #[arg(long)]
+        force: Vec<String>,
+        /// Folder holding figures/ and paper/ (default: current directory).
+        #[arg(long, default_value = ".")]
+        out_dir: PathBuf,
+    },
+    /// Hit or miss, with the reason, for every stage instance.
+    Status {
+        /// Study file.
+        study: Option<PathBuf>,
+        /// Machine-readable output.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Remove temporary files and stale locks; with --keep, every entry the given studies do not use.
+    Gc {
+        /// Studies whose entries to keep (the rest is removed).
+        #[arg(long)]
+        keep: Vec<PathBuf>,
+        /// Keep the embedded quick study's entries too.
+        #[arg(long)]
+        keep_quick: bool,
+    },
+    /// Benchmark the engine on a bonded GBM specimen in uniaxial compression.
+    Bench {
+        /// Approximate number of balls.
+        #[arg(long, default_value_t = 10_000)]
+        balls: usize,
+        /// Timed steps.
+        #[arg(long, default_value_t = 2_000)]
+        steps: u64,
+        /// Untimed warm-up steps.
+        #[arg(long, default_value_t = 500)]
+        warmup: u64,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+}

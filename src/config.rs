@@ -1,0 +1,665 @@
+//! Study files: TOML with unit suffixes in the key names → a validated [`Study`] in SI units.
+//!
+//! Parsing rejects unknown keys and names the dotted path of any field that fails to parse; validation
+//! then checks every field and cross-field rule and names the field, its value and the rule in one line.
+
+use crate::error::{Error, Result};
+use crate::units::{deg, gpa, mm, mpa};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The quick study, embedded in the binary (`gbm2d run` with no argument).
+pub const QUICK_STUDY: &str = include_str!("../pipeline/quick.toml");
+
+/// Name shown for the embedded study in messages.
+pub const EMBEDDED_NAME: &str = "<embedded quick.toml>";
+
+// ------------------------------------------------------------------------------------------------
+// Raw file schema (units as written).
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawStudy {
+    name: String,
+    seed: u64,
+    replicas: u32,
+    specimen: RawSpecimen,
+    particles: RawParticles,
+    tessellation: RawTessellation,
+    minerals: Vec<RawMineral>,
+    grain_boundary: RawGrainBoundary,
+    default_contact: RawDefaultContact,
+    sweep: RawSweep,
+    loading: RawLoading,
+    calibration: RawCalibration,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawSpecimen {
+    ucs_width_mm: f64,
+    ucs_height_mm: f64,
+    brazilian_diameter_mm: f64,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawParticles {
+    radius_min_mm: f64,
+    radius_ratio: f64,
+    porosity: f64,
+    density_kg_m3: f64,
+    installation_gap_ratio: f64,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawTessellation {
+    domain_margin_mm: f64,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawMineral {
+    name: String,
+    short: String,
+    area_fraction: f64,
+    seed_diameter_min_mm: f64,
+    seed_diameter_max_mm: f64,
+    fj_emod_gpa: f64,
+    fj_kratio: f64,
+    fj_friction: f64,
+    fj_elements: u32,
+    fj_cohesion_mpa: f64,
+    fj_friction_angle_deg: f64,
+    fj_tensile_mpa: f64,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawGrainBoundary {
+    alpha_emod: f64,
+    alpha_kratio: f64,
+    alpha_cohesion: f64,
+    alpha_tensile: f64,
+    alpha_friction_angle: f64,
+    sj_friction: f64,
+    sj_dilation_angle_deg: f64,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawDefaultContact {
+    kratio: f64,
+    friction: f64,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawSweep {
+    aspect_ratios: Vec<f64>,
+    orientations_deg: Vec<f64>,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawLoading {
+    platen_velocity_m_s: f64,
+    ramp_steps: u64,
+    local_damping: f64,
+    timestep_safety: f64,
+    stop_fraction: f64,
+    max_axial_strain: f64,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawCalibration {
+    young_modulus_gpa: f64,
+    young_modulus_tolerance_gpa: f64,
+    poisson_ratio: f64,
+    poisson_ratio_tolerance: f64,
+    ucs_mpa: f64,
+    ucs_tolerance_mpa: f64,
+    tensile_strength_mpa: f64,
+    tensile_strength_tolerance_mpa: f64,
+    max_iterations: u32,
+}
+
+// ------------------------------------------------------------------------------------------------
+// Validated study (SI).
+
+/// A validated study, all values SI.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Study {
+    /// Study name: names `figures/<name>/` and `paper/<name>/`.
+    pub name: String,
+    /// Master seed of every random stream.
+    pub seed: u64,
+    /// Independent replicas (different packings and tessellations).
+    pub replicas: u32,
+    /// Specimen geometry.
+    pub specimen: Specimen,
+    /// Particle size law and packing.
+    pub particles: Particles,
+    /// Margin around the rotated specimen box that the mineral seeds cover [m].
+    pub domain_margin: f64,
+    /// Minerals, in file order (index = mineral id).
+    pub minerals: Vec<Mineral>,
+    /// Grain-boundary (smooth-joint) attenuation rule.
+    pub grain_boundary: GrainBoundary,
+    /// Linear model for contacts created during a test.
+    pub default_contact: DefaultContact,
+    /// The sweep of the orientation study.
+    pub sweep: Sweep,
+    /// Loading protocol.
+    pub loading: Loading,
+    /// Calibration targets (Table 2).
+    pub calibration: Calibration,
+}
+
+/// Specimen dimensions.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+pub struct Specimen {
+    /// UCS specimen width [m].
+    pub ucs_width: f64,
+    /// UCS specimen height [m].
+    pub ucs_height: f64,
+    /// Brazilian disc diameter [m].
+    pub brazilian_diameter: f64,
+}
+
+/// Particle size law and packing target.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+pub struct Particles {
+    /// Minimum ball radius [m].
+    pub radius_min: f64,
+    /// R_max / R_min [-].
+    pub radius_ratio: f64,
+    /// Target 2D porosity of the packing [-].
+    pub porosity: f64,
+    /// Ball density [kg/m³].
+    pub density: f64,
+    /// Installation gap g_i as a fraction of min(R1, R2) [-].
+    pub installation_gap_ratio: f64,
+}
+
+impl Particles {
+    /// Maximum ball radius [m].
+    pub fn radius_max(&self) -> f64 {
+        self.radius_min * self.radius_ratio
+    }
+}
+
+/// One mineral: grain geometry and flat-joint micro-parameters.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Mineral {
+    /// Full name.
+    pub name: String,
+    /// Short label (AF, Pl, Q, Bt).
+    pub short: String,
+    /// Target area fraction [-].
+    pub area_fraction: f64,
+    /// Smallest seed diameter [m].
+    pub seed_diameter_min: f64,
+    /// Largest seed diameter [m].
+    pub seed_diameter_max: f64,
+    /// Flat-joint effective modulus E* [Pa].
+    pub fj_emod: f64,
+    /// Flat-joint normal-to-shear stiffness ratio κ* [-].
+    pub fj_kratio: f64,
+    /// Flat-joint friction coefficient μ [-].
+    pub fj_friction: f64,
+    /// Elements per flat-joint interface N [-].
+    pub fj_elements: u32,
+    /// Flat-joint cohesion c [Pa].
+    pub fj_cohesion: f64,
+    /// Flat-joint friction angle φ [rad].
+    pub fj_friction_angle: f64,
+    /// Flat-joint tensile strength σ_c [Pa] (starting value; calibrated).
+    pub fj_tensile: f64,
+}
+
+/// Smooth-joint values are α × the mean of the two minerals' values.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+pub struct GrainBoundary {
+    /// α_E [-].
+    pub alpha_emod: f64,
+    /// α_k (multiplies the stiffness ratio) [-].
+    pub alpha_kratio: f64,
+    /// α_coh [-].
+    pub alpha_cohesion: f64,
+    /// α_ten [-].
+    pub alpha_tensile: f64,
+    /// α_fa [-].
+    pub alpha_friction_angle: f64,
+    /// Smooth-joint friction coefficient [-].
+    pub sj_friction: f64,
+    /// Smooth-joint dilation angle ψ [rad].
+    pub sj_dilation_angle: f64,
+}
+
+/// Linear model of contacts created during a test.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+pub struct DefaultContact {
+    /// Normal-to-shear stiffness ratio [-].
+    pub kratio: f64,
+    /// Friction coefficient [-].
+    pub friction: f64,
+}
+
+/// The orientation study's sweep.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Sweep {
+    /// Grain aspect ratios R [-].
+    pub aspect_ratios: Vec<f64>,
+    /// Grain orientations θ from the loading axis [rad].
+    pub orientations: Vec<f64>,
+    /// The same orientations as written in the study file [deg] (labels and cache keys).
+    pub orientations_deg: Vec<f64>,
+}
+
+/// Loading protocol.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+pub struct Loading {
+    /// Speed of each platen [m/s].
+    pub platen_velocity: f64,
+    /// Steps over which the platen velocity ramps up [-].
+    pub ramp_steps: u64,
+    /// Local damping coefficient α [-].
+    pub local_damping: f64,
+    /// Timestep safety factor f_s [-].
+    pub timestep_safety: f64,
+    /// Stop when the stress falls below this fraction of the peak [-].
+    pub stop_fraction: f64,
+    /// Hard axial-strain limit [-].
+    pub max_axial_strain: f64,
+}
+
+/// Calibration targets: Table 2 (experiment) with its ±.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+pub struct Calibration {
+    /// Young's modulus [Pa].
+    pub young_modulus: f64,
+    /// Its tolerance [Pa].
+    pub young_modulus_tolerance: f64,
+    /// Poisson's ratio [-].
+    pub poisson_ratio: f64,
+    /// Its tolerance [-].
+    pub poisson_ratio_tolerance: f64,
+    /// UCS [Pa].
+    pub ucs: f64,
+    /// Its tolerance [Pa].
+    pub ucs_tolerance: f64,
+    /// Brazilian tensile strength [Pa].
+    pub tensile_strength: f64,
+    /// Its tolerance [Pa].
+    pub tensile_strength_tolerance: f64,
+    /// Iteration limit [-].
+    pub max_iterations: u32,
+}
+
+impl Study {
+    /// The embedded quick study.
+    pub fn quick() -> Study {
+        Study::parse(QUICK_STUDY, EMBEDDED_NAME).expect("the embedded quick study is valid")
+    }
+
+    /// Read and validate a study file.
+    pub fn load(path: &Path) -> Result<Study> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::Usage {
+            what: format!("cannot read study file {}: {e}", path.display()),
+        })?;
+        Study::parse(&text, &path.display().to_string())
+    }
+
+    /// Parse and validate study text; `source_name` is used in messages.
+    pub fn parse(text: &str, source_name: &str) -> Result<Study> {
+        let de = toml::Deserializer::parse(text).map_err(|e| {
+            Error::config(source_name, "(file)", None, one_line(e.message()))
+        })?;
+        let raw: RawStudy = serde_path_to_error::deserialize(de).map_err(|e| {
+            let path = e.path().to_string();
+            Error::config(source_name, path, None, one_line(e.inner().message()))
+        })?;
+        validate(raw, source_name)
+    }
+
+    /// Indices of (mineral a, mineral b) for grain-boundary group `g` (a ≤ b), in the order
+    /// AA, AB, AC, AD, BB, ... — n(n+1)/2 groups.
+    pub fn boundary_pairs(&self) -> Vec<(usize, usize)> {
+        let n = self.minerals.len();
+        let mut v = Vec::with_capacity(n * (n + 1) / 2);
+        for a in 0..n {
+            for b in a..n {
+                v.push((a, b));
+            }
+        }
+        v
+    }
+}
+
+fn one_line(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+struct Checker<'a> {
+    source: &'a str,
+}
+
+impl Checker<'_> {
+    fn fail(&self, field: &str, value: impl ToString, rule: &str) -> Error {
+        Error::config(self.source, field, Some(value.to_string()), rule)
+    }
+    fn positive(&self, field: &str, v: f64) -> Result<f64> {
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(self.fail(field, v, "must be a finite number > 0"))
+        }
+    }
+    fn non_negative(&self, field: &str, v: f64) -> Result<f64> {
+        if v.is_finite() && v >= 0.0 {
+            Ok(v)
+        } else {
+            Err(self.fail(field, v, "must be a finite number >= 0"))
+        }
+    }
+    fn open_unit(&self, field: &str, v: f64) -> Result<f64> {
+        if v.is_finite() && v > 0.0 && v < 1.0 {
+            Ok(v)
+        } else {
+            Err(self.fail(field, v, "must be in (0, 1)"))
+        }
+    }
+    fn unit_right(&self, field: &str, v: f64) -> Result<f64> {
+        if v.is_finite() && v > 0.0 && v <= 1.0 {
+            Ok(v)
+        } else {
+            Err(self.fail(field, v, "must be in (0, 1]"))
+        }
+    }
+    fn angle_deg(&self, field: &str, v: f64, hi: f64) -> Result<f64> {
+        if v.is_finite() && (0.0..hi).contains(&v) {
+            Ok(deg(v))
+        } else {
+            Err(self.fail(field, v, &format!("must be an angle in [0, {hi}) degrees")))
+        }
+    }
+}
+
+fn validate(r: RawStudy, source: &str) -> Result<Study> {
+    let c = Checker { source };
+    if r.name.is_empty()
+        || !r
+            .name
+            .chars()
+            .all(|ch| ch.is_ascii_alphanumeric() || ch == '-' || ch == '_')
+    {
+        return Err(c.fail(
+            "name",
+            format!("{:?}", r.name),
+            "must be non-empty and use only letters, digits, '-' and '_' (it names output folders)",
+        ));
+    }
+    if r.replicas == 0 || r.replicas > 1000 {
+        return Err(c.fail("replicas", r.replicas, "must be in 1..=1000"));
+    }
+    let specimen = Specimen {
+        ucs_width: mm(c.positive("specimen.ucs_width_mm", r.specimen.ucs_width_mm)?),
+        ucs_height: mm(c.positive("specimen.ucs_height_mm", r.specimen.ucs_height_mm)?),
+        brazilian_diameter: mm(c.positive(
+            "specimen.brazilian_diameter_mm",
+            r.specimen.brazilian_diameter_mm,
+        )?),
+    };
+    let p = &r.particles;
+    let radius_min = mm(c.positive("particles.radius_min_mm", p.radius_min_mm)?);
+    if !(p.radius_ratio.is_finite() && p.radius_ratio >= 1.0) {
+        return Err(c.fail(
+            "particles.radius_ratio",
+            p.radius_ratio,
+            "must be >= 1 (R_max / R_min)",
+        ));
+    }
+    let particles = Particles {
+        radius_min,
+        radius_ratio: p.radius_ratio,
+        porosity: c.open_unit("particles.porosity", p.porosity)?,
+        density: c.positive("particles.density_kg_m3", p.density_kg_m3)?,
+        installation_gap_ratio: c.non_negative(
+            "particles.installation_gap_ratio",
+            p.installation_gap_ratio,
+        )?,
+    };
+    let smallest_side = specimen
+        .ucs_width
+        .min(specimen.ucs_height)
+        .min(specimen.brazilian_diameter);
+    if particles.radius_max() * 10.0 > smallest_side {
+        return Err(c.fail(
+            "particles.radius_min_mm",
+            p.radius_min_mm,
+            "too coarse: the largest ball must be at most 1/10 of the smallest specimen dimension",
+        ));
+    }
+    let domain_margin = mm(c.non_negative(
+        "tessellation.domain_margin_mm",
+        r.tessellation.domain_margin_mm,
+    )?);
+
+    if r.minerals.is_empty() || r.minerals.len() > 16 {
+        return Err(c.fail("minerals", r.minerals.len(), "need 1 to 16 minerals"));
+    }
+    let mut minerals = Vec::with_capacity(r.minerals.len());
+    let mut fraction_sum = 0.0;
+    for (i, m) in r.minerals.iter().enumerate() {
+        let f = |name: &str| format!("minerals[{i}].{name}");
+        if m.short.is_empty() || m.name.is_empty() {
+            return Err(c.fail(&f("short"), &m.short, "name and short must be non-empty"));
+        }
+        if minerals.iter().any(|o: &Mineral| o.short == m.short) {
+            return Err(c.fail(&f("short"), &m.short, "must be unique"));
+        }
+        let area_fraction = c.unit_right(&f("area_fraction"), m.area_fraction)?;
+        fraction_sum += area_fraction;
+        let dmin = c.positive(&f("seed_diameter_min_mm"), m.seed_diameter_min_mm)?;
+        let dmax = c.positive(&f("seed_diameter_max_mm"), m.seed_diameter_max_mm)?;
+        if dmax < dmin {
+            return Err(c.fail(
+                &f("seed_diameter_max_mm"),
+                dmax,
+                &format!("must be >= seed_diameter_min_mm ({dmin})"),
+            ));
+        }
+        if !(1..=crate::contact::flat_joint::MAX_ELEMENTS as u32).contains(&m.fj_elements) {
+            return Err(c.fail(&f("fj_elements"), m.fj_elements, "must be in 1..=4"));
+        }
+        minerals.push(Mineral {
+            name: m.name.clone(),
+            short: m.short.clone(),
+            area_fraction,
+            seed_diameter_min: mm(dmin),
+            seed_diameter_max: mm(dmax),
+            fj_emod: gpa(c.positive(&f("fj_emod_gpa"), m.fj_emod_gpa)?),
+            fj_kratio: c.positive(&f("fj_kratio"), m.fj_kratio)?,
+            fj_friction: c.non_negative(&f("fj_friction"), m.fj_friction)?,
+            fj_elements: m.fj_elements,
+            fj_cohesion: mpa(c.non_negative(&f("fj_cohesion_mpa"), m.fj_cohesion_mpa)?),
+            fj_friction_angle: c.angle_deg(&f("fj_friction_angle_deg"), m.fj_friction_angle_deg, 90.0)?,
+            fj_tensile: mpa(c.non_negative(&f("fj_tensile_mpa"), m.fj_tensile_mpa)?),
+        });
+    }
+    if (fraction_sum - 1.0).abs() > 1e-6 {
+        return Err(c.fail(
+            "minerals[*].area_fraction",
+            format!("sum {fraction_sum}"),
+            "area fractions must sum to 1 within 1e-6",
+        ));
+    }
+    let g = &r.grain_boundary;
+    let grain_boundary = GrainBoundary {
+        alpha_emod: c.positive("grain_boundary.alpha_emod", g.alpha_emod)?,
+        alpha_kratio: c.positive("grain_boundary.alpha_kratio", g.alpha_kratio)?,
+        alpha_cohesion: c.non_negative("grain_boundary.alpha_cohesion", g.alpha_cohesion)?,
+        alpha_tensile: c.non_negative("grain_boundary.alpha_tensile", g.alpha_tensile)?,
+        alpha_friction_angle: c.non_negative(
+            "grain_boundary.alpha_friction_angle",
+            g.alpha_friction_angle,
+        )?,
+        sj_friction: c.non_negative("grain_boundary.sj_friction", g.sj_friction)?,
+        sj_dilation_angle: c.angle_deg(
+            "grain_boundary.sj_dilation_angle_deg",
+            g.sj_dilation_angle_deg,
+            90.0,
+        )?,
+    };
+    for (i, m) in minerals.iter().enumerate() {
+        for n in &minerals[i..] {
+            let fa = 0.5 * (m.fj_friction_angle + n.fj_friction_angle) * g.alpha_friction_angle;
+            if fa >= std::f64::consts::FRAC_PI_2 {
+                return Err(c.fail(
+                    "grain_boundary.alpha_friction_angle",
+                    g.alpha_friction_angle,
+                    &format!("gives a {}-{} boundary friction angle >= 90°", m.short, n.short),
+                ));
+            }
+        }
+    }
+    let default_contact = DefaultContact {
+        kratio: c.positive("default_contact.kratio", r.default_contact.kratio)?,
+        friction: c.non_negative("default_contact.friction", r.default_contact.friction)?,
+    };
+    let s = &r.sweep;
+    if s.aspect_ratios.is_empty() {
+        return Err(c.fail("sweep.aspect_ratios", "[]", "needs at least one aspect ratio"));
+    }
+    if s.orientations_deg.is_empty() {
+        return Err(c.fail("sweep.orientations_deg", "[]", "needs at least one orientation"));
+    }
+    for (i, &a) in s.aspect_ratios.iter().enumerate() {
+        if !(a.is_finite() && (1.0..=10.0).contains(&a)) {
+            return Err(c.fail(&format!("sweep.aspect_ratios[{i}]"), a, "must be in [1, 10]"));
+        }
+    }
+    let mut orientations = Vec::new();
+    for (i, &o) in s.orientations_deg.iter().enumerate() {
+        orientations.push(c.angle_deg(&format!("sweep.orientations_deg[{i}]"), o, 180.0)?);
+    }
+    for (name, list) in [
+        ("sweep.aspect_ratios", &s.aspect_ratios),
+        ("sweep.orientations_deg", &s.orientations_deg),
+    ] {
+        for (i, v) in list.iter().enumerate() {
+            if list[..i].contains(v) {
+                return Err(c.fail(&format!("{name}[{i}]"), v, "duplicate value"));
+            }
+        }
+    }
+    let l = &r.loading;
+    let loading = Loading {
+        platen_velocity: c.positive("loading.platen_velocity_m_s", l.platen_velocity_m_s)?,
+        ramp_steps: l.ramp_steps,
+        local_damping: {
+            let v = l.local_damping;
+            if !(v.is_finite() && (0.0..1.0).contains(&v)) {
+                return Err(c.fail("loading.local_damping", v, "must be in [0, 1)"));
+            }
+            v
+        },
+        timestep_safety: c.unit_right("loading.timestep_safety", l.timestep_safety)?,
+        stop_fraction: c.open_unit("loading.stop_fraction", l.stop_fraction)?,
+        max_axial_strain: c.open_unit("loading.max_axial_strain", l.max_axial_strain)?,
+    };
+    if loading.platen_velocity > 1.0 {
+        return Err(c.fail(
+            "loading.platen_velocity_m_s",
+            l.platen_velocity_m_s,
+            "must be <= 1 m/s (quasi-static loading)",
+        ));
+    }
+    let k = &r.calibration;
+    let calibration = Calibration {
+        young_modulus: gpa(c.positive("calibration.young_modulus_gpa", k.young_modulus_gpa)?),
+        young_modulus_tolerance: gpa(c.positive(
+            "calibration.young_modulus_tolerance_gpa",
+            k.young_modulus_tolerance_gpa,
+        )?),
+        poisson_ratio: c.open_unit("calibration.poisson_ratio", k.poisson_ratio)?,
+        poisson_ratio_tolerance: c.positive(
+            "calibration.poisson_ratio_tolerance",
+            k.poisson_ratio_tolerance,
+        )?,
+        ucs: mpa(c.positive("calibration.ucs_mpa", k.ucs_mpa)?),
+        ucs_tolerance: mpa(c.positive("calibration.ucs_tolerance_mpa", k.ucs_tolerance_mpa)?),
+        tensile_strength: mpa(c.positive(
+            "calibration.tensile_strength_mpa",
+            k.tensile_strength_mpa,
+        )?),
+        tensile_strength_tolerance: mpa(c.positive(
+            "calibration.tensile_strength_tolerance_mpa",
+            k.tensile_strength_tolerance_mpa,
+        )?),
+        max_iterations: {
+            if !(1..=100).contains(&k.max_iterations) {
+                return Err(c.fail("calibration.max_iterations", k.max_iterations, "must be in 1..=100"));
+            }
+            k.max_iterations
+        },
+    };
+    Ok(Study {
+        name: r.name,
+        seed: r.seed,
+        replicas: r.replicas,
+        specimen,
+        particles,
+        domain_margin,
+        minerals,
+        grain_boundary,
+        default_contact,
+        sweep: Sweep {
+            aspect_ratios: s.aspect_ratios.clone(),
+            orientations,
+            orientations_deg: s.orientations_deg.clone(),
+        },
+        loading,
+        calibration,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shipped_studies_validate() {
+        let q = Study::quick();
+        assert_eq!(q.minerals.len(), 4);
+        assert_eq!(q.boundary_pairs().len(), 10);
+        let paper = Study::parse(include_str!("../pipeline/paper.toml"), "paper.toml").unwrap();
+        assert_eq!(paper.sweep.aspect_ratios.len(), 4);
+        assert!((paper.particles.radius_min - 0.15e-3).abs() < 1e-18);
+    }
+
+    fn bad(edit: impl Fn(&str) -> String) -> String {
+        Study::parse(&edit(QUICK_STUDY), "x.toml").unwrap_err().to_string()
+    }
+
+    #[test]
+    fn each_rule_names_its_field() {
+        let e = bad(|s| s.replace("area_fraction = 0.48", "area_fraction = -0.1"));
+        assert!(e.contains("minerals[0].area_fraction = -0.1"), "{e}");
+        let e = bad(|s| s.replace("area_fraction = 0.48", "area_fraction = 0.5"));
+        assert!(e.contains("sum to 1"), "{e}");
+        let e = bad(|s| s.replace("seed_diameter_max_mm = 4.0", "seed_diameter_max_mm = 1.0"));
+        assert!(e.contains("minerals[0].seed_diameter_max_mm"), "{e}");
+        let e = bad(|s| s.replace("[0.0, 15.0,", "[180.0, 15.0,"));
+        assert!(e.contains("sweep.orientations_deg[0] = 180"), "{e}");
+        let e = bad(|s| s.replace("aspect_ratios = [2.0]", "aspect_ratios = [0.5]"));
+        assert!(e.contains("sweep.aspect_ratios[0] = 0.5"), "{e}");
+        let e = bad(|s| s.replace("porosity = 0.14", "porosity = 0.14\ncolour = 3"));
+        assert!(e.contains("particles.colour") || e.contains("colour"), "{e}");
+        let e = bad(|s| s.replace("porosity = 0.14", "porosity = \"high\""));
+        assert!(e.contains("particles.porosity"), "{e}");
+    }
+}

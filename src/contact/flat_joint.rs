@@ -1,0 +1,265 @@
+//! # Flat-joint model (FJM): every intra-granular contact
+//!
+//! **Summary.** A straight interface of length 2R centred at the contact point, normal to n̂, split
+//! into N elements; each element is bonded (carries tension, compression and shear up to its
+//! strength) or unbonded (compression over its closed part and Coulomb friction). Broken elements
+//! keep resisting rotation through compression, which fixes the parallel bond's too-low
+//! compressive-to-tensile strength ratio.
+//!
+//! **Equations.** R = λ min(R1, R2) (λ = 1); element length ℓ = 2R/N, area A_e = ℓt, centroid offset
+//! s_e = −R + (e − ½)ℓ along t̂. Per step g_s += Δδ_n, θ_b += Δθ_b. The gap along the interface is
+//! g(s) = g_s − θ_b s (ẑ×t̂ = −n̂). With J0 = ∫g ds and J1 = ∫g s ds over an interval:
+//! * bonded element: F_n,e = k_n t J0(a_e, b_e) = k_n A_e (g_s − θ_b s_e), M_e = k_n t J1(a_e, b_e);
+//! * unbonded element: the same integrals over the part where g(s) < 0 only (compression only);
+//! * shear trial F_s,e* = F_s,e − k_s A_e Δδ_s.
+//!
+//! Sums F_n = ΣF_n,e, F_s = ΣF_s,e, M_c = ΣM_e; F_c = −F_n n̂ + F_s t̂ on piece 2. A pure bend of a
+//! bonded joint gives M_c = −k_n I θ_b with I = (2/3)R³t.
+//!
+//! **Parameters.** k_n = E*/(R1 + R2) and k_s = k_n/κ* [Pa/m]; σ_c tensile strength [Pa]; c cohesion
+//! [Pa]; φ friction angle [rad]; μ friction coefficient [-]; N elements (≤ [`MAX_ELEMENTS`]).
+//!
+//! **State.** g_s [m], θ_b [rad], and per element: bonded flag, F_s,e [N/m].
+//!
+//! **Breakage** (per bonded element, σ_e = F_n,e/A_e tension +, τ_e = |F_s,e*|/A_e):
+//! tension first — σ_e ≥ σ_c breaks it (tension crack), its normal force is recomputed as unbonded
+//! and F_s,e = 0; otherwise τ_e ≥ τ_c = c − σ_e tan φ breaks it in shear, the normal force is
+//! recomputed as unbonded and the shear trial is capped at μ max(−F_n,e, 0).
+//! Unbonded elements slip at μ max(−F_n,e, 0); an open element carries no shear.
+//!
+//! **Restrictions.** 2D (no twist); bonded installation type only (no gapped or slit elements), g_0 = 0;
+//! no residual cohesion. When no element is bonded and the whole interface is open the contact
+//! expires and the router replaces it by a default linear contact.
+//!
+//! **References.** Potyondy (2012, 2015) flat-joint model; PFC 6/7 `cmflatjoint`; physics.md §2.
+
+use super::{ContactLaw, Kinematics, Mode, Response, Stiffness};
+use crate::units::THICKNESS;
+
+/// Largest number of elements per interface.
+pub const MAX_ELEMENTS: usize = 4;
+
+/// Strength and stiffness of a flat joint.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct FlatJointParams {
+    /// Normal stiffness per unit area k_n [Pa/m].
+    pub kn: f64,
+    /// Shear stiffness per unit area k_s [Pa/m].
+    pub ks: f64,
+    /// Tensile strength σ_c [Pa].
+    pub tensile: f64,
+    /// Cohesion c [Pa].
+    pub cohesion: f64,
+    /// tan φ of the friction angle [-].
+    pub tan_friction_angle: f64,
+    /// Friction coefficient μ [-].
+    pub friction: f64,
+}
+
+/// Flat joint: geometry, parameters and state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FlatJoint {
+    /// Stiffness and strength.
+    pub params: FlatJointParams,
+    /// Interface half-length R [m].
+    pub half_length: f64,
+    /// Number of elements N [-].
+    pub elements: u8,
+    /// Surface gap at the interface centre g_s [m].
+    pub gap: f64,
+    /// Accumulated relative rotation θ_b [rad].
+    pub bend: f64,
+    /// Bit e: element e is bonded.
+    pub bonded: u8,
+    /// Shear force per element [N/m].
+    pub shear: [f64; MAX_ELEMENTS],
+    /// Normal force per element from the last update (+ tension) [N/m].
+    pub normal: [f64; MAX_ELEMENTS],
+}
+
+impl FlatJoint {
+    /// A fully bonded, stress-free joint between balls of radii r1, r2 [m].
+    pub fn bonded(params: FlatJointParams, r1: f64, r2: f64, elements: u8) -> FlatJoint {
+        let n = elements.clamp(1, MAX_ELEMENTS as u8);
+        FlatJoint {
+            params,
+            half_length: r1.min(r2),
+            elements: n,
+            gap: 0.0,
+            bend: 0.0,
+            bonded: ((1u16 << n) - 1) as u8,
+            shear: [0.0; MAX_ELEMENTS],
+            normal: [0.0; MAX_ELEMENTS],
+        }
+    }
+
+    /// Element length ℓ [m].
+    pub fn element_length(&self) -> f64 {
+        2.0 * self.half_length / self.elements as f64
+    }
+
+    /// Centroid offset s_e of element `e` along t̂ [m].
+    pub fn element_offset(&self, e: usize) -> f64 {
+        -self.half_length + (e as f64 + 0.5) * self.element_length()
+    }
+
+    /// Whether element `e` is bonded.
+    pub fn is_bonded(&self, e: usize) -> bool {
+        self.bonded & (1 << e) != 0
+    }
+
+    /// Bending inertia of the interface I = (2/3)R³t [m⁴/m].
+    pub fn bending_inertia(&self) -> f64 {
+        2.0 / 3.0 * self.half_length.powi(3) * THICKNESS
+    }
+
+    /// ∫g ds and ∫g s ds over [s1, s2] for g(s) = g_s − θ_b s.
+    #[inline]
+    fn integrals(&self, s1: f64, s2: f64) -> (f64, f64) {
+        let (g, th) = (self.gap, self.bend);
+        let j0 = g * (s2 - s1) - th * (s2 * s2 - s1 * s1) * 0.5;
+        let j1 = g * (s2 * s2 - s1 * s1) * 0.5 - th * (s2 * s2 * s2 - s1 * s1 * s1) / 3.0;
+        (j0, j1)
+    }
+
+    /// Normal force and moment of an element over [a, b]: bonded over all of it, unbonded over the
+    /// part where g(s) < 0.
+    #[inline]
+    fn element_load(&self, a: f64, b: f64, bonded: bool) -> (f64, f64) {
+        let kt = self.params.kn * THICKNESS;
+        if bonded {
+            let (j0, j1) = self.integrals(a, b);
+            return (kt * j0, kt * j1);
+        }
+        let (lo, hi) = if self.bend == 0.0 {
+            if self.gap < 0.0 { (a, b) } else { return (0.0, 0.0) }
+        } else {
+            let s_star = self.gap / self.bend;
+            if self.bend > 0.0 { (a.max(s_star), b) } else { (a, b.min(s_star)) }
+        };
+        if hi <= lo {
+            return (0.0, 0.0);
+        }
+        let (j0, j1) = self.integrals(lo, hi);
+        (kt * j0.min(0.0), kt * j1)
+    }
+
+    /// Whether any part of the interface is closed (g(s) < 0 somewhere on [−R, R]).
+    fn any_closed(&self) -> bool {
+        let r = self.half_length;
+        self.gap - self.bend * r < 0.0 || self.gap + self.bend * r < 0.0
+    }
+}
+
+impl ContactLaw for FlatJoint {
+    fn respond(&mut self, k: &Kinematics) -> Response {
+        self.gap += k.normal_increment();
+        self.bend += k.bend_increment;
+        let ds = k.shear_increment();
+        let ell = self.element_length();
+        let area = ell * THICKNESS;
+        let p = self.params;
+        let (mut fn_sum, mut fs_sum, mut m_sum) = (0.0, 0.0, 0.0);
+        let (mut broken, mut in_shear) = (0u8, 0u8);
+        for e in 0..self.elements as usize {
+            let a = -self.half_length + e as f64 * ell;
+            let b = a + ell;
+            let bit = 1u8 << e;
+            let trial = self.shear[e] - p.ks * area * ds;
+            let (fs, fne, me);
+            if self.bonded & bit != 0 {
+                let (f, m) = self.element_load(a, b, true);
+                let sigma = f / area;
+                let tau = trial.abs() / area;
+                if sigma >= p.tensile {
+                    self.bonded &= !bit;
+                    broken |= bit;
+                    (fne, me) = self.element_load(a, b, false);
+                    fs = 0.0;
+                } else if tau >= p.cohesion - sigma * p.tan_friction_angle {
+                    self.bonded &= !bit;
+                    broken |= bit;
+                    in_shear |= bit;
+                    (fne, me) = self.element_load(a, b, false);
+                    let cap = p.friction * (-fne).max(0.0);
+                    fs = if trial.abs() > cap { cap.copysign(trial) } else { trial };
+                } else {
+                    (fne, me) = (f, m);
+                    fs = trial;
+                }
+            } else {
+                (fne, me) = self.element_load(a, b, false);
+                let cap = p.friction * (-fne).max(0.0);
+                fs = if trial.abs() > cap { cap.copysign(trial) } else { trial };
+            }
+            self.shear[e] = fs;
+            self.normal[e] = fne;
+            fn_sum += fne;
+            fs_sum += fs;
+            m_sum += me;
+        }
+        let expired = self.bonded == 0 && !self.any_closed();
+        Response {
+            force: [
+                -fn_sum * k.normal[0] + fs_sum * k.tangent[0],
+                -fn_sum * k.normal[1] + fs_sum * k.tangent[1],
+            ],
+            moment: m_sum,
+            normal_force: fn_sum,
+            shear_force: fs_sum,
+            broken,
+            broken_in_shear: in_shear,
+            expired,
+        }
+    }
+
+    fn stiffness(&self) -> Stiffness {
+        let area = 2.0 * self.half_length * THICKNESS;
+        Stiffness {
+            normal: self.params.kn * area,
+            shear: self.params.ks * area,
+            rotational: self.params.kn * self.bending_inertia(),
+        }
+    }
+
+    fn strain_energy(&self) -> f64 {
+        // Normal: ½ k_n t ∫ g² over the loaded parts; shear: Σ F_s,e² / (2 k_s A_e).
+        let ell = self.element_length();
+        let kt = self.params.kn * THICKNESS;
+        let g2 = |s1: f64, s2: f64| {
+            let (g, th) = (self.gap, self.bend);
+            let f = |s: f64| g * g * s - g * th * s * s + th * th * s * s * s / 3.0;
+            f(s2) - f(s1)
+        };
+        let mut e = 0.0;
+        for el in 0..self.elements as usize {
+            let a = -self.half_length + el as f64 * ell;
+            let b = a + ell;
+            let (lo, hi) = if self.is_bonded(el) {
+                (a, b)
+            } else if self.bend == 0.0 {
+                if self.gap < 0.0 { (a, b) } else { (0.0, 0.0) }
+            } else {
+                let s_star = self.gap / self.bend;
+                if self.bend > 0.0 { (a.max(s_star), b) } else { (a, b.min(s_star)) }
+            };
+            if hi > lo {
+                e += 0.5 * kt * g2(lo, hi);
+            }
+            let ks_a = self.params.ks * ell * THICKNESS;
+            if ks_a > 0.0 {
+                e += 0.5 * self.shear[el] * self.shear[el] / ks_a;
+            }
+        }
+        e
+    }
+
+    fn bonded_elements(&self) -> u32 {
+        self.bonded.count_ones()
+    }
+}
+
+/// Mode of element `e` in a response.
+pub fn element_mode(r: &Response, e: usize) -> Mode {
+    if r.broken_in_shear & (1 << e) != 0 { Mode::Shear } else { Mode::Tension }
+}

@@ -1,0 +1,57 @@
+//! VTK XML PolyData (ASCII): balls as points with radius, grain and mineral; bonds as lines with
+//! their kind (0 = flat joint, 1 = smooth joint).
+
+use crate::packing::{AssembledSpecimen, BondKind};
+use std::fmt::Write;
+
+/// The assembled specimen as a .vtp document.
+pub fn specimen(s: &AssembledSpecimen) -> String {
+    let n = s.centres.len();
+    let m = s.bonds.len();
+    let mut o = String::new();
+    let _ = writeln!(o, "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\">\n<PolyData>");
+    let _ = writeln!(o, "<Piece NumberOfPoints=\"{n}\" NumberOfVerts=\"{n}\" NumberOfLines=\"{m}\">");
+    o.push_str("<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n");
+    for c in &s.centres {
+        let _ = writeln!(o, "{:e} {:e} 0", c[0], c[1]);
+    }
+    o.push_str("</DataArray></Points>\n<PointData Scalars=\"radius\">\n");
+    o.push_str("<DataArray type=\"Float64\" Name=\"radius\" format=\"ascii\">\n");
+    for r in &s.radii {
+        let _ = writeln!(o, "{r:e}");
+    }
+    o.push_str("</DataArray>\n<DataArray type=\"Int32\" Name=\"grain\" format=\"ascii\">\n");
+    for g in &s.grain {
+        let _ = writeln!(o, "{g}");
+    }
+    o.push_str("</DataArray>\n<DataArray type=\"Int32\" Name=\"mineral\" format=\"ascii\">\n");
+    for g in &s.mineral {
+        let _ = writeln!(o, "{g}");
+    }
+    o.push_str("</DataArray>\n</PointData>\n<CellData Scalars=\"kind\">\n<DataArray type=\"Int32\" Name=\"kind\" format=\"ascii\">\n");
+    for _ in 0..n {
+        o.push_str("-1\n");
+    }
+    for b in &s.bonds {
+        o.push_str(if matches!(b.kind, BondKind::FlatJoint) { "0\n" } else { "1\n" });
+    }
+    o.push_str("</DataArray>\n</CellData>\n");
+    o.push_str("<Verts><DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n");
+    for k in 0..n {
+        let _ = writeln!(o, "{k}");
+    }
+    o.push_str("</DataArray><DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n");
+    for k in 0..n {
+        let _ = writeln!(o, "{}", k + 1);
+    }
+    o.push_str("</DataArray></Verts>\n<Lines><DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n");
+    for b in &s.bonds {
+        let _ = writeln!(o, "{} {}", b.i, b.j);
+    }
+    o.push_str("</DataArray><DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n");
+    for k in 0..m {
+        let _ = writeln!(o, "{}", 2 * (k + 1));
+    }
+    o.push_str("</DataArray></Lines>\n</Piece>\n</PolyData>\n</VTKFile>\n");
+    o
+}

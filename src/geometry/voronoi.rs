@@ -1,0 +1,115 @@
+//! Voronoi ("Tyson") cells of the mineral seeds, built with spade's Delaunay triangulation.
+//!
+//! Outer Voronoi cells are unbounded. The seeds are mirrored across the four sides of the domain
+//! rectangle; afterwards every original cell is bounded and equals its cell clipped to the domain
+//! exactly (the mirror images make the domain sides perpendicular bisectors), so the cells tile the
+//! domain. Cell vertices are ordered by angle around the site, not by spade's edge iteration order.
+
+use super::Point;
+use crate::error::{Error, Result};
+use spade::{DelaunayTriangulation, Point2, Triangulation};
+
+/// A bounded Voronoi cell.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Cell {
+    /// Site (seed centre) [m].
+    pub site: Point,
+    /// Vertices, counter-clockwise [m].
+    pub vertices: Vec<Point>,
+    /// `neighbours[k]` is the cell across edge (vertices[k], vertices[k+1]); `None` on the domain edge.
+    pub neighbours: Vec<Option<u32>>,
+}
+
+/// Voronoi cells of `sites` inside the rectangle `[-hx, hx] × [-hy, hy]`; sites must lie inside.
+pub fn cells(sites: &[Point], hx: f64, hy: f64) -> Result<Vec<Cell>> {
+    let n = sites.len();
+    let mut pts = Vec::with_capacity(5 * n);
+    pts.extend(sites.iter().map(|p| Point2::new(p[0], p[1])));
+    for p in sites {
+        pts.push(Point2::new(2.0 * hx - p[0], p[1]));
+        pts.push(Point2::new(-2.0 * hx - p[0], p[1]));
+        pts.push(Point2::new(p[0], 2.0 * hy - p[1]));
+        pts.push(Point2::new(p[0], -2.0 * hy - p[1]));
+    }
+    let dt = DelaunayTriangulation::<Point2<f64>>::bulk_load_stable(pts).map_err(|e| Error::Geometry {
+        stage: "tessellate",
+        what: format!("Delaunay triangulation failed: {e:?}"),
+    })?;
+    if dt.num_vertices() != 5 * n {
+        return Err(Error::Geometry {
+            stage: "tessellate",
+            what: format!(
+                "{} duplicate seed points were dropped by the triangulation",
+                5 * n - dt.num_vertices()
+            ),
+        });
+    }
+    let scale = hx.max(hy);
+    let mut out = Vec::with_capacity(n);
+    for v in dt.vertices().take(n) {
+        let idx = v.fix().index();
+        debug_assert!(idx < n);
+        let s = v.position();
+        // (angle of neighbour direction, neighbour index, circumcentre of the face left of the edge)
+        let mut fan: Vec<(f64, usize, Point)> = Vec::new();
+        for e in v.out_edges() {
+            let to = e.to();
+            let tp = to.position();
+            let face = e.face().as_inner().ok_or_else(|| Error::Geometry {
+                stage: "tessellate",
+                what: format!("cell of seed {idx} is unbounded after mirroring"),
+            })?;
+            let c = face.circumcenter();
+            fan.push(((tp.y - s.y).atan2(tp.x - s.x), to.fix().index(), [c.x, c.y]));
+        }
+        fan.sort_by(|a, b| a.0.total_cmp(&b.0));
+        // Vertex k is left of edge k; the cell edge from vertex k to k+1 is dual to Delaunay edge k+1.
+        let m = fan.len();
+        let mut vertices = Vec::with_capacity(m);
+        let mut neighbours = Vec::with_capacity(m);
+        for k in 0..m {
+            let next = fan[(k + 1) % m].1;
+            vertices.push(fan[k].2);
+            neighbours.push(if next < n { Some(next as u32) } else { None });
+        }
+        // Mirrored seeds are cocircular in pairs, which creates zero-length edges. Dropping the start
+        // vertex and the neighbour of each such edge keeps every remaining edge paired with its cell.
+        let keep: Vec<bool> = (0..m)
+            .map(|k| {
+                let (a, b) = (vertices[k], vertices[(k + 1) % m]);
+                (a[0] - b[0]).abs() + (a[1] - b[1]).abs() >= 1e-12 * scale
+            })
+            .collect();
+        let vertices: Vec<Point> = vertices.into_iter().zip(&keep).filter(|(_, k)| **k).map(|(v, _)| v).collect();
+        let neighbours: Vec<Option<u32>> =
+            neighbours.into_iter().zip(&keep).filter(|(_, k)| **k).map(|(v, _)| v).collect();
+        out.push(Cell {
+            site: [s.x, s.y],
+            vertices,
+            neighbours,
+        });
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::polygon::area;
+
+    #[test]
+    fn cells_tile_the_domain_and_neighbours_are_mutual() {
+        let mut rng = crate::rng::stream(3, "test", "voronoi", 0);
+        let sites: Vec<Point> = (0..300)
+            .map(|_| [crate::rng::uniform(&mut rng, -2.0, 2.0), crate::rng::uniform(&mut rng, -1.0, 1.0)])
+            .collect();
+        let cells = cells(&sites, 2.0, 1.0).unwrap();
+        let total: f64 = cells.iter().map(|c| area(&c.vertices)).sum();
+        assert!((total - 8.0).abs() < 8.0 * 1e-9, "{total}");
+        for (i, c) in cells.iter().enumerate() {
+            for nb in c.neighbours.iter().flatten() {
+                assert!(cells[*nb as usize].neighbours.contains(&Some(i as u32)));
+            }
+        }
+    }
+}

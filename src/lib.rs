@@ -1,0 +1,45 @@
+//! # gbm2d
+//!
+//! A reproducible replacement for the PFC2D + FISH workflow of Hu et al. (2024), *Discrete element
+//! simulation study on effects of grain preferred orientation on micro-cracking and macro-mechanical
+//! behavior of crystalline rocks*: a grain-based model (GBM) of Lac du Bonnet granite with
+//! flat-joint contacts inside grains and smooth-joint contacts on grain boundaries, grains made by
+//! the paper's microstructure transformation method (MTM).
+//!
+//! ## Stage order
+//!
+//! tessellate → transform → pack → assemble → calibrate → ucs / brazilian → classify → fit →
+//! figures → report. Each stage instance (per case and replica) is a content-addressed cache entry;
+//! see [`pipeline`].
+//!
+//! ## Conventions
+//!
+//! SI inside, unit suffixes in study files, forces per metre of thickness, normal forces + in
+//! tension, reported rock stresses + in compression: see [`units`].
+//!
+//! ## Layout
+//!
+//! * [`config`]: study file → validated [`config::Study`].
+//! * [`geometry`]: polygons, Voronoi cells, MTM, shape statistics.
+//! * [`packing`]: disc packing, grain assignment, bonded specimen assembly.
+//! * [`model`], [`contact`], [`solver`]: the DEM engine.
+//! * [`record`]: break events.
+//! * [`pipeline`]: stages, cache, executor.
+//! * [`plot`], [`export`]: figures (SVG), VTK, DXF and polygon files.
+
+pub mod bench;
+pub mod config;
+pub mod contact;
+pub mod error;
+pub mod export;
+pub mod geometry;
+pub mod model;
+pub mod packing;
+pub mod pipeline;
+pub mod plot;
+pub mod record;
+pub mod rng;
+pub mod solver;
+pub mod units;
+
+pub use error::{Error, Result};

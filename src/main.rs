@@ -1,0 +1,125 @@
+//! Thin binary over the library: parse → run → exit status (0 ok, 1 failure, 2 bad input).
+
+mod cli;
+
+use anyhow::Context as _;
+use clap::Parser;
+use gbm2d::config::Study;
+use gbm2d::pipeline::{self, Cache, Options, StageKind, Status};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+fn load(study: Option<&Path>) -> gbm2d::Result<Study> {
+    match study {
+        Some(p) => Study::load(p),
+        None => Ok(Study::quick()),
+    }
+}
+
+fn describe(s: &Status) -> String {
+    match s {
+        Status::Hit { .. } => "hit".into(),
+        Status::Miss { reasons, .. } => format!("miss: {}", reasons.join("; ")),
+        Status::Pending { upstream } => format!("pending: {upstream} runs first (may still hit after early cutoff)"),
+        Status::Computed { seconds, .. } => format!("computed in {seconds:.2} s"),
+        Status::NotImplemented { issue } => format!("not implemented yet ({issue})"),
+        Status::Blocked { upstream } => format!("blocked: {upstream} is not available"),
+    }
+}
+
+fn real_main(cli: cli::Cli) -> anyhow::Result<()> {
+    if let Some(j) = cli.jobs {
+        rayon::ThreadPoolBuilder::new().num_threads(j.max(1)).build_global().context("thread pool")?;
+    }
+    let cache_dir = cli.cache_dir.clone().unwrap_or_else(|| PathBuf::from("pipeline/.cache"));
+    match cli.command {
+        cli::Command::Run { study, force, out_dir } => {
+            let study = load(study.as_deref())?;
+            let force = force.iter().map(|f| StageKind::from_name(f)).collect::<gbm2d::Result<Vec<_>>>()?;
+            let opts = Options { cache_dir, out_root: out_dir, force, quiet: cli.quiet };
+            let report = pipeline::run(&study, &opts)?;
+            for c in &report.corrupt {
+                eprintln!("warning: discarded damaged cache entry and recomputed it: {c}");
+            }
+            let computed = report.instances.iter().filter(|(_, s)| matches!(s, Status::Computed { .. })).count();
+            let hits = report.instances.iter().filter(|(_, s)| matches!(s, Status::Hit { .. })).count();
+            let pending = report.instances.iter().filter(|(_, s)| matches!(s, Status::NotImplemented { .. } | Status::Blocked { .. })).count();
+            if !cli.quiet {
+                for (id, s) in &report.instances {
+                    if matches!(s, Status::Computed { .. }) {
+                        println!("{id}: {}", describe(s));
+                    }
+                }
+            }
+            println!(
+                "study {}: {computed} computed, {hits} cached, {pending} not yet implemented or blocked; {} files written, {} removed",
+                study.name,
+                report.written.len(),
+                report.removed.len()
+            );
+        }
+        cli::Command::Status { study, json } => {
+            let study = load(study.as_deref())?;
+            let st = pipeline::status(&study, &Cache::new(&cache_dir))?;
+            if json {
+                let v: Vec<_> = st.iter().map(|(id, s)| serde_json::json!({"instance": id, "status": s})).collect();
+                println!("{}", serde_json::to_string_pretty(&v)?);
+            } else {
+                for (id, s) in &st {
+                    println!("{id}: {}", describe(s));
+                }
+            }
+        }
+        cli::Command::Gc { keep, keep_quick } => {
+            let cache = Cache::new(&cache_dir);
+            let keep_set = if keep.is_empty() && !keep_quick {
+                None
+            } else {
+                let mut studies = keep.iter().map(|p| Study::load(p)).collect::<gbm2d::Result<Vec<_>>>()?;
+                if keep_quick {
+                    studies.push(Study::quick());
+                }
+                let mut set = std::collections::BTreeSet::new();
+                for s in &studies {
+                    for (_, st) in pipeline::status(s, &cache)? {
+                        if let Status::Hit { key } = st {
+                            set.insert(key);
+                        }
+                    }
+                }
+                Some(set)
+            };
+            let (entries, tmp) = cache.gc(keep_set.as_ref())?;
+            println!("removed {entries} cache entries and {tmp} temporary files or stale locks");
+        }
+        cli::Command::Bench { balls, steps, warmup, json } => {
+            let study = Study::quick();
+            let mut s = gbm2d::bench::specimen(&study, balls)?;
+            let r = gbm2d::bench::run(&mut s, warmup, steps)?;
+            if json {
+                println!("{}", serde_json::to_string(&r)?);
+            } else {
+                println!(
+                    "{} balls, {} contacts, {} steps on {} threads: {:.3} s, {:.2} M contact-steps/s, {:.2} M particle-steps/s, {} breaks",
+                    r.balls, r.contacts, r.steps, r.threads, r.wall_s, r.contact_steps_per_s * 1e-6, r.particle_steps_per_s * 1e-6, r.breaks
+                );
+                for (k, v) in &r.phase_share {
+                    println!("  {k:>12}: {:5.1} %", v * 100.0);
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = cli::Cli::parse();
+    match real_main(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            let user = e.downcast_ref::<gbm2d::Error>().is_some_and(gbm2d::Error::is_user_error);
+            eprintln!("error: {e}");
+            ExitCode::from(if user { 2 } else { 1 })
+        }
+    }
+}

@@ -1,0 +1,169 @@
+//! Disc packing inside a rectangular vessel (physics.md §6.2): radii uniform in [R_min, R_max],
+//! balls added until their area reaches (1 − n) of the vessel, placed at random at reduced radii,
+//! then grown in stages (PFC4-style radius expansion) and cycled with frictionless linear contacts
+//! and local damping until the mean unbalanced-force ratio is ≤ 1e-4.
+
+use crate::config::Particles;
+use crate::error::{Error, Result};
+use crate::geometry::Point;
+use crate::model::{Balls, Wall};
+use crate::rng::uniform;
+use crate::solver::{NewContacts, Settings, Solver};
+use rand_chacha::ChaCha8Rng;
+
+/// Radius factors of the expansion stages.
+const STAGES: [f64; 4] = [0.6, 0.8, 0.93, 1.0];
+/// Equilibrium criterion of the final stage (PFC `model solve ratio-average 1e-4`).
+pub const RATIO_TARGET: f64 = 1e-4;
+/// Cycle limit per stage.
+const MAX_STEPS_PER_STAGE: u64 = 40_000;
+/// Packing stiffness: soft enough for large steps, stiff enough that final overlaps are tiny [Pa].
+const PACKING_EMOD: f64 = 1.0e9;
+
+/// A packing: ball centres and radii inside a vessel centred at the origin.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Packing {
+    /// Vessel width [m].
+    pub width: f64,
+    /// Vessel height [m].
+    pub height: f64,
+    /// Ball centres [m].
+    pub centres: Vec<Point>,
+    /// Ball radii [m].
+    pub radii: Vec<f64>,
+    /// Measured properties.
+    pub stats: PackStats,
+}
+
+/// Measured packing properties.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PackStats {
+    /// Number of balls.
+    pub balls: usize,
+    /// 1 − (ball area inside the vessel, overlaps counted once per ball)/(vessel area) [-].
+    pub porosity: f64,
+    /// Final mean unbalanced-force ratio [-].
+    pub unbalanced_ratio: f64,
+    /// Cycles used.
+    pub cycles: u64,
+    /// Mean number of touching neighbours per ball [-].
+    pub mean_coordination: f64,
+    /// Largest ball–ball overlap over the smaller radius [-].
+    pub max_overlap_ratio: f64,
+    /// Balls with fewer than 2 touching neighbours [-].
+    pub floaters: usize,
+}
+
+/// Pack a `width` × `height` vessel [m].
+pub fn pack(width: f64, height: f64, p: &Particles, rng: &mut ChaCha8Rng) -> Result<Packing> {
+    let (rmin, rmax) = (p.radius_min, p.radius_max());
+    let target = (1.0 - p.porosity) * width * height;
+    let mut radii = Vec::new();
+    let mut area = 0.0;
+    while area < target {
+        let r = uniform(rng, rmin, rmax);
+        area += std::f64::consts::PI * r * r;
+        radii.push(r);
+    }
+    let (hx, hy) = (0.5 * width, 0.5 * height);
+    let centres: Vec<Point> = radii
+        .iter()
+        .map(|&r| {
+            let s = STAGES[0] * r;
+            [uniform(rng, -hx + s, hx - s), uniform(rng, -hy + s, hy - s)]
+        })
+        .collect();
+    let walls = vec![
+        Wall::new([-hx, -hy], [hx, -hy]),
+        Wall::new([hx, -hy], [hx, hy]),
+        Wall::new([hx, hy], [-hx, hy]),
+        Wall::new([-hx, hy], [-hx, -hy]),
+    ];
+    let settings = Settings {
+        damping: 0.7,
+        timestep_safety: 0.8,
+        skin: 0.2 * rmin,
+        max_speed: 1e4,
+        fixed_timestep: None,
+    };
+    let new = NewContacts {
+        emod: vec![PACKING_EMOD],
+        kratio: 1.0,
+        friction: 0.0,
+        wall_emod: PACKING_EMOD,
+        wall_friction: 0.0,
+    };
+    let scaled: Vec<f64> = radii.iter().map(|r| r * STAGES[0]).collect();
+    // Density is irrelevant to the equilibrium reached; use the real one for honest timesteps.
+    let mut s = Solver::new(Balls::new(&centres, &scaled, p.density), walls, Vec::new(), new, settings);
+    let mut cycles = 0;
+    let mut ratio = f64::INFINITY;
+    for (k, &f) in STAGES.iter().enumerate() {
+        for (r, r0) in s.balls.radius.iter_mut().zip(&radii) {
+            *r = r0 * f;
+        }
+        let n = s.balls.len();
+        for i in 0..n {
+            let r = s.balls.radius[i];
+            s.balls.mass[i] = p.density * std::f64::consts::PI * r * r;
+            s.balls.inertia[i] = 0.5 * s.balls.mass[i] * r * r;
+        }
+        s.rebuild();
+        s.compute_forces(0.0);
+        let goal = if k + 1 == STAGES.len() { RATIO_TARGET } else { 1e-2 };
+        let mut steps = 0;
+        loop {
+            s.run(50)?;
+            steps += 50;
+            ratio = s.unbalanced_ratio();
+            if ratio <= goal || steps >= MAX_STEPS_PER_STAGE {
+                break;
+            }
+        }
+        cycles += steps;
+    }
+    if ratio > 10.0 * RATIO_TARGET {
+        return Err(Error::Geometry {
+            stage: "pack",
+            what: format!("packing did not reach equilibrium: unbalanced ratio {ratio:.2e} after {cycles} cycles"),
+        });
+    }
+    let centres: Vec<Point> = (0..s.balls.len()).map(|i| s.balls.position(i)).collect();
+    let stats = measure(&centres, &radii, width, height, ratio, cycles);
+    Ok(Packing {
+        width,
+        height,
+        centres,
+        radii,
+        stats,
+    })
+}
+
+fn measure(centres: &[Point], radii: &[f64], w: f64, h: f64, ratio: f64, cycles: u64) -> PackStats {
+    let n = centres.len();
+    let solid: f64 = radii.iter().map(|r| std::f64::consts::PI * r * r).sum();
+    let mut touching = vec![0usize; n];
+    let mut max_overlap: f64 = 0.0;
+    let balls = Balls::new(centres, radii, 1.0);
+    for (i, js) in crate::solver::candidate_pairs(&balls, 0.0).iter().enumerate() {
+        for &j in js {
+            let j = j as usize;
+            let d = ((centres[j][0] - centres[i][0]).powi(2) + (centres[j][1] - centres[i][1]).powi(2)).sqrt();
+            let ov = radii[i] + radii[j] - d;
+            if ov > 0.0 {
+                touching[i] += 1;
+                touching[j] += 1;
+                max_overlap = max_overlap.max(ov / radii[i].min(radii[j]));
+            }
+        }
+    }
+    PackStats {
+        balls: n,
+        porosity: 1.0 - solid / (w * h),
+        unbalanced_ratio: ratio,
+        cycles,
+        mean_coordination: touching.iter().sum::<usize>() as f64 / n.max(1) as f64,
+        max_overlap_ratio: max_overlap,
+        floaters: touching.iter().filter(|&&t| t < 2).count(),
+    }
+}

@@ -1,0 +1,287 @@
+//! The executor: walks the plan level by level (every instance of a level has all its upstream
+//! instances in earlier levels), runs the instances of a level concurrently with rayon, and copies
+//! the figures and report outputs into `figures/<study>/` and `paper/<study>/`.
+
+use super::cache::{Cache, Entry};
+use super::key::{FORMAT, KeyRecord, explain};
+use super::plan::Plan;
+use super::stage::{Context, Input, StageKind, Status};
+use crate::config::Study;
+use crate::error::{Error, IoContext, Result};
+use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// How to run.
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// Cache root.
+    pub cache_dir: PathBuf,
+    /// Where `figures/` and `paper/` live.
+    pub out_root: PathBuf,
+    /// Stages to recompute even when cached.
+    pub force: Vec<StageKind>,
+    /// No progress bars.
+    pub quiet: bool,
+}
+
+/// What a run did.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct RunReport {
+    /// (instance id, status) in plan order.
+    pub instances: Vec<(String, Status)>,
+    /// Damaged entries found, discarded and recomputed.
+    pub corrupt: Vec<String>,
+    /// Files written into figures/ or paper/.
+    pub written: Vec<PathBuf>,
+    /// Files removed from figures/ or paper/ (no longer produced).
+    pub removed: Vec<PathBuf>,
+}
+
+fn environment() -> BTreeMap<String, String> {
+    BTreeMap::from([("rng".to_string(), crate::rng::RNG_CRATES.to_string())])
+}
+
+fn record(plan: &Plan, i: usize, digests: &[Option<String>]) -> KeyRecord {
+    let inst = &plan.instances[i];
+    KeyRecord {
+        format: FORMAT,
+        stage: inst.stage.name().to_string(),
+        stage_version: inst.stage.version(),
+        instance: inst.id.clone(),
+        params: inst.params.clone(),
+        upstream: inst
+            .deps
+            .iter()
+            .map(|&d| (plan.instances[d].id.clone(), digests[d].clone().unwrap_or_default()))
+            .collect(),
+        environment: environment(),
+    }
+}
+
+fn levels(plan: &Plan) -> Vec<Vec<usize>> {
+    let mut depth = vec![0usize; plan.instances.len()];
+    for (i, inst) in plan.instances.iter().enumerate() {
+        depth[i] = inst.deps.iter().map(|&d| depth[d] + 1).max().unwrap_or(0);
+    }
+    let max = depth.iter().copied().max().unwrap_or(0);
+    (0..=max).map(|l| (0..depth.len()).filter(|&i| depth[i] == l).collect()).collect()
+}
+
+/// Hit or miss (with reasons) for every instance, without computing anything.
+pub fn status(study: &Study, cache: &Cache) -> Result<Vec<(String, Status)>> {
+    let plan = Plan::new(study);
+    let n = plan.instances.len();
+    let mut digests: Vec<Option<String>> = vec![None; n];
+    let mut out: Vec<Option<Status>> = vec![None; n];
+    for level in levels(&plan) {
+        for i in level {
+            let inst = &plan.instances[i];
+            if let Some(issue) = inst.stage.pending() {
+                out[i] = Some(Status::NotImplemented { issue: issue.into() });
+                continue;
+            }
+            if let Some(&d) = inst.deps.iter().find(|&&d| digests[d].is_none()) {
+                let up = &plan.instances[d];
+                out[i] = Some(match &out[d] {
+                    Some(Status::NotImplemented { .. } | Status::Blocked { .. }) => Status::Blocked { upstream: up.id.clone() },
+                    _ => Status::Pending { upstream: up.id.clone() },
+                });
+                continue;
+            }
+            let rec = record(&plan, i, &digests);
+            let key = rec.key();
+            match cache.lookup(inst.stage.name(), &key) {
+                Ok(Some(e)) => {
+                    digests[i] = Some(e.manifest.output_digest);
+                    out[i] = Some(Status::Hit { key });
+                }
+                other => {
+                    let mut reasons = match cache.last_record(&study.name, inst.stage.name(), &inst.id) {
+                        Some(old) if old.key() != key => explain(&old, &rec),
+                        Some(_) => vec!["entry missing from the cache".into()],
+                        None => vec!["never computed".into()],
+                    };
+                    if let Err(e) = other {
+                        reasons.insert(0, format!("damaged entry ({e})"));
+                    }
+                    out[i] = Some(Status::Miss { key, reasons });
+                }
+            }
+        }
+    }
+    Ok(plan.instances.iter().map(|i| i.id.clone()).zip(out.into_iter().map(|s| s.expect("every instance visited"))).collect())
+}
+
+/// Run a study: compute every cache miss of the implemented stages, then export outputs.
+pub fn run(study: &Study, opts: &Options) -> Result<RunReport> {
+    let plan = Plan::new(study);
+    let cache = Cache::new(&opts.cache_dir);
+    let n = plan.instances.len();
+    let progress = if opts.quiet {
+        MultiProgress::with_draw_target(ProgressDrawTarget::hidden())
+    } else {
+        MultiProgress::new()
+    };
+    let overall = progress.add(ProgressBar::new(n as u64));
+    overall.set_style(
+        ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} instances {msg}")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    overall.set_prefix(format!("gbm2d run {}", study.name));
+    let mut digests: Vec<Option<String>> = vec![None; n];
+    let mut dirs: Vec<Option<PathBuf>> = vec![None; n];
+    let mut statuses: Vec<Option<Status>> = vec![None; n];
+    let mut corrupt = Vec::new();
+    for level in levels(&plan) {
+        let results: Vec<(usize, Result<(Status, Option<Entry>, Option<String>)>)> = level
+            .par_iter()
+            .map(|&i| (i, run_one(study, &plan, i, &cache, &digests, &dirs, opts, &progress)))
+            .collect();
+        for (i, r) in results {
+            let (status, entry, damaged) = r?;
+            if let Some(d) = damaged {
+                corrupt.push(d);
+            }
+            if let Some(e) = entry {
+                digests[i] = Some(e.manifest.output_digest.clone());
+                dirs[i] = Some(e.dir);
+            }
+            statuses[i] = Some(status);
+            overall.inc(1);
+        }
+    }
+    overall.finish_and_clear();
+    let mut written = Vec::new();
+    let mut removed = Vec::new();
+    for (stage, folder) in [(StageKind::Figures, "figures"), (StageKind::Report, "paper")] {
+        if let Some(i) = plan.instances.iter().position(|x| x.stage == stage)
+            && let Some(dir) = &dirs[i]
+        {
+            let dest = opts.out_root.join(folder).join(&study.name);
+            export(dir, &dest, &mut written, &mut removed)?;
+        }
+    }
+    Ok(RunReport {
+        instances: plan.instances.iter().map(|x| x.id.clone()).zip(statuses.into_iter().map(|s| s.expect("visited"))).collect(),
+        corrupt,
+        written,
+        removed,
+    })
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run_one(
+    study: &Study,
+    plan: &Plan,
+    i: usize,
+    cache: &Cache,
+    digests: &[Option<String>],
+    dirs: &[Option<PathBuf>],
+    opts: &Options,
+    progress: &MultiProgress,
+) -> Result<(Status, Option<Entry>, Option<String>)> {
+    let inst = &plan.instances[i];
+    if let Some(issue) = inst.stage.pending() {
+        return Ok((Status::NotImplemented { issue: issue.into() }, None, None));
+    }
+    if let Some(&d) = inst.deps.iter().find(|&&d| digests[d].is_none()) {
+        return Ok((Status::Blocked { upstream: plan.instances[d].id.clone() }, None, None));
+    }
+    let rec = record(plan, i, digests);
+    let key = rec.key();
+    let stage = inst.stage.name();
+    let forced = opts.force.contains(&inst.stage);
+    let mut damaged = None;
+    let mut check = |cache: &Cache| -> Result<Option<Entry>> {
+        match cache.lookup(stage, &key) {
+            Ok(e) => Ok(e),
+            Err(e @ Error::CorruptEntry { .. }) => {
+                damaged = Some(e.to_string());
+                cache.discard(stage, &key)?;
+                Ok(None)
+            }
+            Err(e) => Err(e),
+        }
+    };
+    if !forced && let Some(e) = check(cache)? {
+        cache.set_last_record(&study.name, &rec)?;
+        return Ok((Status::Hit { key }, Some(e), damaged));
+    }
+    let _lock = cache.lock(&key)?;
+    if !forced && let Some(e) = check(cache)? {
+        cache.set_last_record(&study.name, &rec)?;
+        return Ok((Status::Hit { key }, Some(e), damaged));
+    }
+    let inputs: Vec<Input> = inst
+        .deps
+        .iter()
+        .map(|&d| Input {
+            id: plan.instances[d].id.clone(),
+            stage: plan.instances[d].stage,
+            dir: dirs[d].clone().expect("upstream has an entry"),
+        })
+        .collect();
+    let bar = progress.add(ProgressBar::new_spinner());
+    bar.set_message(inst.id.clone());
+    bar.enable_steady_tick(std::time::Duration::from_millis(250));
+    let ctx = Context { study, instance: inst, inputs, progress };
+    let t0 = Instant::now();
+    let outputs = inst.stage.run(&ctx)?;
+    let seconds = t0.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+    let entry = match check(cache)? {
+        // Forced recompute of an existing entry: keep it, but say if the bytes differ.
+        Some(existing) => {
+            let fresh: BTreeMap<String, String> =
+                outputs.iter().map(|(k, v)| (k.clone(), super::key::hex_digest(v))).collect();
+            if fresh != existing.manifest.outputs {
+                return Err(Error::Output {
+                    file: existing.dir.display().to_string(),
+                    what: format!("{} recomputed different bytes for the same key: the stage is not deterministic", inst.id),
+                });
+            }
+            existing
+        }
+        None => cache.publish(&rec, &outputs, seconds)?,
+    };
+    cache.set_last_record(&study.name, &rec)?;
+    Ok((Status::Computed { key, seconds }, Some(entry), damaged))
+}
+
+/// Copy an entry's outputs into `dest`, writing only files whose bytes differ and removing files
+/// that the entry no longer produces (these folders hold generated files only).
+fn export(entry: &Path, dest: &Path, written: &mut Vec<PathBuf>, removed: &mut Vec<PathBuf>) -> Result<()> {
+    std::fs::create_dir_all(dest).at(dest)?;
+    let manifest: super::cache::Manifest =
+        serde_json::from_slice(&std::fs::read(entry.join(super::cache::MANIFEST)).at(entry)?).map_err(|e| {
+            Error::CorruptEntry { path: entry.to_path_buf(), why: e.to_string() }
+        })?;
+    for name in manifest.outputs.keys() {
+        let bytes = std::fs::read(entry.join(name)).at(entry.join(name))?;
+        let target = dest.join(name);
+        if std::fs::read(&target).ok().as_deref() != Some(bytes.as_slice()) {
+            let tmp = dest.join(format!(".{name}.tmp"));
+            std::fs::write(&tmp, &bytes).at(&tmp)?;
+            std::fs::rename(&tmp, &target).at(&target)?;
+            written.push(target);
+        }
+    }
+    let mut stale = Vec::new();
+    for e in std::fs::read_dir(dest).at(dest)? {
+        let p = e.at(dest)?.path();
+        let name = p.file_name().and_then(|s| s.to_str()).unwrap_or_default().to_string();
+        if p.is_file() && !manifest.outputs.contains_key(&name) {
+            stale.push(p);
+        }
+    }
+    stale.sort();
+    for p in stale {
+        std::fs::remove_file(&p).at(&p)?;
+        removed.push(p);
+    }
+    Ok(())
+}

@@ -1,0 +1,48 @@
+//! The pipeline: stages, the plan of stage instances, the content-addressed cache and the executor.
+//!
+//! # What is hashed, and why (the cache key)
+//!
+//! Every stage instance (a stage for one case and replica, e.g. `transform/R2.00-th030/r0`) has a
+//! **key record**, a canonical JSON object holding exactly:
+//!
+//! * `format`: the version of the key-record layout itself;
+//! * `stage` and `stage_version`: the stage's name and its `VERSION`, bumped by hand whenever the
+//!   stage's output for the same inputs would change (a physics fix, a new output file);
+//! * `instance`: the instance id (case and replica labels);
+//! * `params`: the part of the study the stage reads, with sorted keys, floats written in their
+//!   shortest round-trip form (so the bits are exact), units in the names;
+//! * `upstream`: for each upstream instance it reads, the **digest of that instance's outputs**,
+//!   not its key — early cutoff: an upstream rerun that produces identical bytes does not
+//!   invalidate anything downstream;
+//! * `environment`: versions of the crates whose numbers enter the results (the random-number
+//!   crates), because a minor release may change the stream drawn from a seed.
+//!
+//! The key is the sha256 of that record's bytes. Never hashed: modification times, absolute paths,
+//! host names, thread counts, the tool's own version (a stage's `VERSION` says when outputs
+//! change), wall times. The same study therefore gives the same keys in any directory and on any
+//! machine, and the results do not depend on the thread count (tests compare bits).
+//!
+//! # Store
+//!
+//! `<cache>/<stage>/<key[..2]>/<key>/` holds the output files and `manifest.json` (the key record,
+//! each output's sha256, the output digest, wall time, tool version and git revision when known).
+//! An entry is only ever created by renaming a complete temporary directory from `<cache>/tmp/`
+//! (same filesystem) into place, so a reader sees a whole entry or none; if the destination already
+//! exists, another writer won and its entry is used. A per-key lock file (`<cache>/locks/`) only
+//! avoids duplicate work. Every hit is verified against its manifest: an entry with a missing or
+//! edited file or manifest is reported, moved aside and recomputed, never used.
+//!
+//! `<cache>/refs/<study>/<stage>/` keeps the last key record of each instance of a study, so that
+//! `gbm2d status` can say *why* an instance misses by diffing the stored record with the new one.
+
+pub mod cache;
+pub mod executor;
+pub mod key;
+pub mod plan;
+pub mod stage;
+pub mod stages;
+
+pub use cache::Cache;
+pub use executor::{Options, RunReport, run, status};
+pub use plan::{Instance, Plan};
+pub use stage::{StageKind, Status};

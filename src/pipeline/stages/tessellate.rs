@@ -1,0 +1,73 @@
+//! tessellate: mineral seed discs → Voronoi cells labelled with their seed's mineral.
+
+use crate::error::Result;
+use crate::geometry::polygon::area;
+use crate::geometry::{seeds, voronoi};
+use crate::pipeline::cache::Outputs;
+use crate::pipeline::plan::tessellation_domain;
+use crate::pipeline::stage::{Context, Stage, json};
+use serde::{Deserialize, Serialize};
+
+/// The stage.
+pub struct Tessellate;
+
+/// The tessellation of one replica.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Tessellation {
+    /// Domain half-width [m].
+    pub half_width: f64,
+    /// Domain half-height [m].
+    pub half_height: f64,
+    /// Mineral seed discs.
+    pub seeds: Vec<seeds::Seed>,
+    /// Voronoi cells, index = seed index.
+    pub cells: Vec<voronoi::Cell>,
+}
+
+/// Measured properties.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct TessellationStats {
+    /// Number of cells.
+    pub cells: usize,
+    /// Sum of cell areas over domain area − 1 [-].
+    pub tiling_error: f64,
+    /// Per mineral: seed-disc area fraction [-].
+    pub seed_fractions: Vec<f64>,
+    /// Per mineral: cell area fraction over the whole domain [-].
+    pub cell_fractions: Vec<f64>,
+}
+
+impl Stage for Tessellate {
+    const NAME: &'static str = "tessellate";
+    const VERSION: u32 = 1;
+
+    fn run(ctx: &Context) -> Result<Outputs> {
+        let study = ctx.study;
+        let replica = ctx.instance.replica.unwrap_or(0);
+        let (hx, hy) = tessellation_domain(study);
+        let mut rng = crate::rng::stream(study.seed, Self::NAME, "", replica);
+        let seeds = seeds::generate(&study.minerals, hx, hy, &mut rng)?;
+        let sites: Vec<_> = seeds.iter().map(|s| s.centre).collect();
+        let cells = voronoi::cells(&sites, hx, hy)?;
+        let n = study.minerals.len();
+        let mut seed_area = vec![0.0; n];
+        let mut cell_area = vec![0.0; n];
+        for (s, c) in seeds.iter().zip(&cells) {
+            seed_area[s.mineral as usize] += std::f64::consts::PI * s.radius * s.radius;
+            cell_area[s.mineral as usize] += area(&c.vertices);
+        }
+        let total_seed: f64 = seed_area.iter().sum();
+        let total_cell: f64 = cell_area.iter().sum();
+        let stats = TessellationStats {
+            cells: cells.len(),
+            tiling_error: total_cell / (4.0 * hx * hy) - 1.0,
+            seed_fractions: seed_area.iter().map(|a| a / total_seed).collect(),
+            cell_fractions: cell_area.iter().map(|a| a / total_cell).collect(),
+        };
+        let t = Tessellation { half_width: hx, half_height: hy, seeds, cells };
+        Ok(Outputs::from([
+            ("tessellation.json".to_string(), json(&t)),
+            ("stats.json".to_string(), json(&stats)),
+        ]))
+    }
+}

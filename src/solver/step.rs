@@ -1,0 +1,371 @@
+//! One cycle of the engine and the contact-detection rebuild.
+
+use super::{Solver, contact_set, grid, timestep};
+use crate::contact::{Body, ContactLaw, Kinematics, Law, LawKind, Mode, cross, kinematics, moments_about_centres};
+use crate::error::{Error, Result};
+use crate::geometry::Point;
+use crate::geometry::polygon::segment_distance;
+use crate::record::BreakEvent;
+use rayon::prelude::*;
+use std::time::{Duration, Instant};
+
+/// Smallest number of items a rayon task handles: large enough that task overhead is small, and
+/// irrelevant to the results (every item writes only its own slot).
+const MIN_LEN: usize = 1024;
+
+/// Wall time per phase of the cycle.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PhaseTimes {
+    /// Leapfrog update and damping.
+    pub motion: Duration,
+    /// Contact detection rebuilds.
+    pub detection: Duration,
+    /// Contact force–displacement.
+    pub forces: Duration,
+    /// Accumulation onto balls and ball–wall contacts.
+    pub accumulation: Duration,
+    /// Break events and expired contacts.
+    pub events: Duration,
+}
+
+/// What one contact evaluation leaves for the accumulation.
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct ContactOut {
+    force: Point,
+    m1: f64,
+    m2: f64,
+    broken: u8,
+    in_shear: u8,
+    expired: bool,
+}
+
+#[derive(Debug, Clone, Default)]
+pub(super) struct Workspace {
+    out: Vec<ContactOut>,
+    list_start: Vec<u32>,
+    list: Vec<u32>,
+    ref_x: Vec<f64>,
+    ref_y: Vec<f64>,
+    wall_ref: Vec<Point>,
+}
+
+#[inline]
+fn body(b: &crate::model::Balls, i: usize) -> Body {
+    Body {
+        position: [b.x[i], b.y[i]],
+        velocity: [b.vx[i], b.vy[i]],
+        spin: b.spin[i],
+        radius: b.radius[i],
+    }
+}
+
+/// Ball–facet kinematics (ball = piece 1, wall = piece 2).
+fn wall_kinematics(b: &Body, a: Point, e: Point, wall_velocity: Point, dt: f64) -> Kinematics {
+    let (dist, t) = segment_distance(a, e, b.position);
+    let p = [a[0] + t * (e[0] - a[0]), a[1] + t * (e[1] - a[1])];
+    let normal = if dist > 0.0 {
+        [(p[0] - b.position[0]) / dist, (p[1] - b.position[1]) / dist]
+    } else {
+        [0.0, 1.0]
+    };
+    let gap = dist - b.radius;
+    let arm = b.radius + 0.5 * gap;
+    let point = [b.position[0] + arm * normal[0], b.position[1] + arm * normal[1]];
+    let u1 = crate::contact::point_velocity(b, point);
+    Kinematics {
+        normal,
+        tangent: [-normal[1], normal[0]],
+        gap,
+        point,
+        increment: [(wall_velocity[0] - u1[0]) * dt, (wall_velocity[1] - u1[1]) * dt],
+        bend_increment: -b.spin * dt,
+    }
+}
+
+impl Solver {
+    /// Advance one cycle.
+    pub fn cycle(&mut self) -> Result<()> {
+        let t0 = Instant::now();
+        let moved = self.motion()?;
+        let t1 = Instant::now();
+        self.times.motion += t1 - t0;
+        for w in &mut self.walls {
+            for p in [&mut w.a, &mut w.b] {
+                p[0] += w.velocity[0] * self.dt;
+                p[1] += w.velocity[1] * self.dt;
+            }
+        }
+        let wall_moved = self
+            .walls
+            .iter()
+            .zip(&self.state.wall_ref)
+            .map(|(w, r)| ((w.a[0] - r[0]).powi(2) + (w.a[1] - r[1]).powi(2)).sqrt())
+            .fold(0.0, f64::max);
+        if moved.sqrt() + wall_moved > 0.5 * self.settings.skin {
+            self.rebuild();
+        }
+        let t2 = Instant::now();
+        self.times.detection += t2 - t1;
+        self.compute_forces(self.dt);
+        self.step += 1;
+        self.time += self.dt;
+        Ok(())
+    }
+
+    /// Run `n` cycles.
+    pub fn run(&mut self, n: u64) -> Result<()> {
+        for _ in 0..n {
+            self.cycle()?;
+        }
+        Ok(())
+    }
+
+    /// Leapfrog update with local damping; returns the largest squared displacement since the last
+    /// rebuild. Fails on a non-finite or runaway ball (the lowest such index, so the error is
+    /// deterministic).
+    fn motion(&mut self) -> Result<f64> {
+        let dt = self.dt;
+        let alpha = self.settings.damping;
+        let vmax2 = self.settings.max_speed * self.settings.max_speed;
+        let b = &mut self.balls;
+        let (rx, ry) = (&self.state.ref_x, &self.state.ref_y);
+        let damp = |f: f64, v: f64| f - alpha * f.abs() * v.signum() * (v != 0.0) as u8 as f64;
+        let worst = b
+            .x
+            .par_iter_mut()
+            .zip(b.y.par_iter_mut())
+            .zip(b.vx.par_iter_mut().zip(b.vy.par_iter_mut()))
+            .zip(b.rotation.par_iter_mut().zip(b.spin.par_iter_mut()))
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .map(|(i, (((x, y), (vx, vy)), (rot, spin)))| {
+                let m = b.mass[i];
+                *vx += damp(b.fx[i], *vx) / m * dt;
+                *vy += damp(b.fy[i], *vy) / m * dt;
+                *spin += damp(b.moment[i], *spin) / b.inertia[i] * dt;
+                *x += *vx * dt;
+                *y += *vy * dt;
+                *rot += *spin * dt;
+                let v2 = *vx * *vx + *vy * *vy;
+                let bad = !(x.is_finite() && y.is_finite() && spin.is_finite()) || v2 > vmax2;
+                let d2 = (*x - rx[i]).powi(2) + (*y - ry[i]).powi(2);
+                (if bad { i } else { usize::MAX }, d2)
+            })
+            .reduce(|| (usize::MAX, 0.0), |a, c| (a.0.min(c.0), a.1.max(c.1)));
+        if worst.0 != usize::MAX {
+            let i = worst.0;
+            return Err(Error::Unstable {
+                step: self.step,
+                ball: i,
+                what: format!(
+                    "position ({:.3e}, {:.3e}) m, velocity ({:.3e}, {:.3e}) m/s (limit {:.1e} m/s)",
+                    b.x[i], b.y[i], b.vx[i], b.vy[i], self.settings.max_speed
+                ),
+            });
+        }
+        Ok(worst.1)
+    }
+
+    /// Contact detection: new candidate pairs, per-ball lists, wall candidates, timestep.
+    pub fn rebuild(&mut self) {
+        let skin = self.settings.skin;
+        let candidates = grid::candidate_pairs(&self.balls, skin);
+        let old = std::mem::take(&mut self.contacts);
+        self.contacts = contact_set::merge(old, &candidates, &self.balls, &self.new_contacts);
+        let (start, list) = contact_set::ball_lists(&self.contacts, self.balls.len());
+        self.state.list_start = start;
+        self.state.list = list;
+        let old = std::mem::take(&mut self.wall_contacts);
+        self.wall_contacts = contact_set::wall_candidates(old, &self.walls, &self.balls, skin, &self.new_contacts);
+        self.state.out.resize(self.contacts.len(), ContactOut::default());
+        self.state.ref_x.clone_from(&self.balls.x);
+        self.state.ref_y.clone_from(&self.balls.y);
+        self.state.wall_ref = self.walls.iter().map(|w| w.a).collect();
+        self.dt = self.settings.fixed_timestep.unwrap_or_else(|| {
+            timestep::critical(&self.balls, &self.contacts, &self.wall_contacts, self.settings.timestep_safety)
+        });
+        if !self.dt.is_finite() {
+            // No contact at all: any step is stable; use the free-flight time over a tenth of R_min.
+            self.dt = 1e-6;
+        }
+        self.rebuilds += 1;
+    }
+
+    /// Force–displacement for all contacts over an increment of `dt` [s] (0 = recompute forces from
+    /// the current state without motion), then accumulate onto balls and walls.
+    pub fn compute_forces(&mut self, dt: f64) {
+        let t0 = Instant::now();
+        let balls = &self.balls;
+        self.contacts
+            .par_iter_mut()
+            .zip(self.state.out.par_iter_mut())
+            .with_min_len(MIN_LEN)
+            .for_each(|(c, out)| {
+                let (i, j) = (c.i as usize, c.j as usize);
+                let (b1, b2) = (body(balls, i), body(balls, j));
+                let k = kinematics(&b1, &b2, dt);
+                let r = c.law.respond(&k);
+                let (m1, m2) = moments_about_centres(&r, k.point, b1.position, b2.position);
+                *out = ContactOut {
+                    force: r.force,
+                    m1,
+                    m2,
+                    broken: r.broken,
+                    in_shear: r.broken_in_shear,
+                    expired: r.expired,
+                };
+            });
+        let t1 = Instant::now();
+        self.times.forces += t1 - t0;
+        self.accumulate(dt);
+        let t2 = Instant::now();
+        self.times.accumulation += t2 - t1;
+        self.collect_events();
+        self.times.events += Instant::now() - t2;
+    }
+
+    fn accumulate(&mut self, dt: f64) {
+        let out = &self.state.out;
+        let (start, list) = (&self.state.list_start, &self.state.list);
+        let b = &mut self.balls;
+        b.fx.par_iter_mut()
+            .zip(b.fy.par_iter_mut())
+            .zip(b.moment.par_iter_mut())
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .for_each(|(p, ((fx, fy), m))| {
+                let (mut sx, mut sy, mut sm) = (0.0, 0.0, 0.0);
+                for &e in &list[start[p] as usize..start[p + 1] as usize] {
+                    let o = &out[(e >> 1) as usize];
+                    if e & 1 == 1 {
+                        sx += o.force[0];
+                        sy += o.force[1];
+                        sm += o.m2;
+                    } else {
+                        sx -= o.force[0];
+                        sy -= o.force[1];
+                        sm += o.m1;
+                    }
+                }
+                *fx = sx;
+                *fy = sy;
+                *m = sm;
+            });
+        for w in &mut self.walls {
+            w.force = [0.0, 0.0];
+        }
+        for c in &mut self.wall_contacts {
+            let i = c.ball as usize;
+            let w = &mut self.walls[c.wall as usize];
+            let bd = body(b, i);
+            let k = wall_kinematics(&bd, w.a, w.b, w.velocity, dt);
+            let r = c.law.respond(&k);
+            let arm = [k.point[0] - bd.position[0], k.point[1] - bd.position[1]];
+            b.fx[i] -= r.force[0];
+            b.fy[i] -= r.force[1];
+            b.moment[i] -= cross(arm, r.force);
+            w.force[0] += r.force[0];
+            w.force[1] += r.force[1];
+        }
+    }
+
+    /// Break events in contact order; expired flat joints become default contacts.
+    fn collect_events(&mut self) {
+        for (idx, o) in self.state.out.iter().enumerate() {
+            if o.broken == 0 && !o.expired {
+                continue;
+            }
+            let c = &mut self.contacts[idx];
+            let (i, j) = (c.i as usize, c.j as usize);
+            if o.broken != 0 {
+                let k = kinematics(&body(&self.balls, i), &body(&self.balls, j), 0.0);
+                let minerals = [self.balls.mineral[i], self.balls.mineral[j]];
+                let base = BreakEvent {
+                    step: self.step,
+                    time: self.time,
+                    ball1: c.i,
+                    ball2: c.j,
+                    law: c.law.kind(),
+                    mode: Mode::Tension,
+                    element: 0,
+                    position: k.point,
+                    direction: k.tangent,
+                    length: 0.0,
+                    joint_normal: [0.0, 0.0],
+                    minerals,
+                };
+                match &c.law {
+                    Law::FlatJoint(fj) => {
+                        for e in 0..fj.elements as usize {
+                            if o.broken & (1 << e) == 0 {
+                                continue;
+                            }
+                            let s = fj.element_offset(e);
+                            self.breaks.push(BreakEvent {
+                                mode: if o.in_shear & (1 << e) != 0 { Mode::Shear } else { Mode::Tension },
+                                element: e as u8,
+                                position: [k.point[0] + s * k.tangent[0], k.point[1] + s * k.tangent[1]],
+                                length: fj.element_length(),
+                                ..base
+                            });
+                        }
+                    }
+                    Law::SmoothJoint(sj) => self.breaks.push(BreakEvent {
+                        mode: if o.in_shear != 0 { Mode::Shear } else { Mode::Tension },
+                        length: sj.area / crate::units::THICKNESS,
+                        joint_normal: sj.normal,
+                        ..base
+                    }),
+                    Law::Linear(_) => {}
+                }
+            }
+            if o.expired && c.law.kind() == LawKind::FlatJoint {
+                c.law = Law::Linear(self.new_contacts.ball_ball(&self.balls, i, j));
+            }
+        }
+    }
+
+    /// Mean unbalanced force over mean contact force (PFC's `ratio-average`).
+    pub fn unbalanced_ratio(&self) -> f64 {
+        let b = &self.balls;
+        let unbalanced: f64 = (0..b.len()).map(|i| (b.fx[i].powi(2) + b.fy[i].powi(2)).sqrt()).sum();
+        let (mut contact, mut n) = (0.0, 0usize);
+        for o in &self.state.out {
+            let f = (o.force[0].powi(2) + o.force[1].powi(2)).sqrt();
+            if f > 0.0 {
+                contact += f;
+                n += 1;
+            }
+        }
+        for c in &self.wall_contacts {
+            let f = c.law.normal_force.abs();
+            if f > 0.0 {
+                contact += f;
+                n += 1;
+            }
+        }
+        if n == 0 || contact == 0.0 {
+            return 0.0;
+        }
+        (unbalanced / b.len().max(1) as f64) / (contact / n as f64)
+    }
+
+    /// Strain energy in all contacts [J/m].
+    pub fn strain_energy(&self) -> f64 {
+        self.contacts.iter().map(|c| c.law.strain_energy()).sum::<f64>()
+            + self.wall_contacts.iter().map(|c| c.law.strain_energy()).sum::<f64>()
+    }
+
+    /// Number of intact bond elements by law (flat-joint elements, smooth joints).
+    pub fn intact_bonds(&self) -> (u64, u64) {
+        let (mut fj, mut sj) = (0, 0);
+        for c in &self.contacts {
+            match &c.law {
+                Law::FlatJoint(l) => fj += l.bonded_elements() as u64,
+                Law::SmoothJoint(l) => sj += l.bonded_elements() as u64,
+                Law::Linear(_) => {}
+            }
+        }
+        (fj, sj)
+    }
+}
