@@ -47,14 +47,27 @@ pub fn specimen(study: &Study, balls: usize) -> Result<Solver> {
     let packing = crate::packing::pack::pack(w, h, p, &mut rng)?;
     let (hx, hy) = (0.5 * w + 5e-3, 0.5 * h + 5e-3);
     let mut rng = crate::rng::stream(study.seed, "bench", "tessellate", 0);
-    let sd = seeds::generate(&study.minerals, hx, hy, &mut rng)?;
+    let shares: Vec<f64> = study.minerals.iter().map(|m| m.area_fraction).collect();
+    let sd = seeds::generate(&study.minerals, &shares, hx, hy, &mut rng)?;
     let cells = voronoi::cells(&sd.iter().map(|s| s.centre).collect::<Vec<_>>(), hx, hy)?;
-    let grains = transform_cells(&cells, &sd.iter().map(|s| s.mineral).collect::<Vec<_>>(), &Mtm::new(1.0, 0.0));
-    let spec = assemble(&grains, &packing, Outline::Rectangle(w, h), p.installation_gap_ratio)?;
+    let grains = transform_cells(
+        &cells,
+        &sd.iter().map(|s| s.mineral).collect::<Vec<_>>(),
+        &Mtm::new(1.0, 0.0),
+    );
+    let spec = assemble(
+        &grains,
+        &packing,
+        Outline::Rectangle(w, h),
+        p.installation_gap_ratio,
+    )?;
     let table = MaterialTable::new(study, &Multipliers::default());
     let rmax = spec.radii.iter().copied().fold(0.0, f64::max);
     let top = 0.5 * h + rmax;
-    let mut walls = vec![Wall::new([-w, -top], [w, -top]), Wall::new([w, top], [-w, top])];
+    let mut walls = vec![
+        Wall::new([-w, -top], [w, -top]),
+        Wall::new([w, top], [-w, top]),
+    ];
     let v = study.loading.platen_velocity;
     walls[0].velocity = [0.0, v];
     walls[1].velocity = [0.0, -v];
@@ -72,8 +85,12 @@ pub fn specimen(study: &Study, balls: usize) -> Result<Solver> {
         },
     );
     // Start with the platens touching the specimen.
-    let ymax = (0..s.balls.len()).map(|i| s.balls.y[i] + s.balls.radius[i]).fold(f64::MIN, f64::max);
-    let ymin = (0..s.balls.len()).map(|i| s.balls.y[i] - s.balls.radius[i]).fold(f64::MAX, f64::min);
+    let ymax = (0..s.balls.len())
+        .map(|i| s.balls.y[i] + s.balls.radius[i])
+        .fold(f64::MIN, f64::max);
+    let ymin = (0..s.balls.len())
+        .map(|i| s.balls.y[i] - s.balls.radius[i])
+        .fold(f64::MAX, f64::min);
     s.walls[0].a[1] = ymin;
     s.walls[0].b[1] = ymin;
     s.walls[1].a[1] = ymax;
@@ -99,7 +116,11 @@ pub fn run(s: &mut Solver, warmup: u64, steps: u64) -> Result<BenchResult> {
         ("accumulation", t.accumulation),
         ("events", t.events),
     ];
-    let total: f64 = phases.iter().map(|p| p.1.as_secs_f64()).sum::<f64>().max(1e-12);
+    let total: f64 = phases
+        .iter()
+        .map(|p| p.1.as_secs_f64())
+        .sum::<f64>()
+        .max(1e-12);
     Ok(BenchResult {
         balls: s.balls.len(),
         contacts: s.contacts.len(),
@@ -109,6 +130,9 @@ pub fn run(s: &mut Solver, warmup: u64, steps: u64) -> Result<BenchResult> {
         particle_steps_per_s: s.balls.len() as f64 * steps as f64 / wall,
         contact_steps_per_s: s.contacts.len() as f64 * steps as f64 / wall,
         breaks: s.breaks.len(),
-        phase_share: phases.iter().map(|(k, d)| (k.to_string(), d.as_secs_f64() / total)).collect(),
+        phase_share: phases
+            .iter()
+            .map(|(k, d)| (k.to_string(), d.as_secs_f64() / total))
+            .collect(),
     })
 }

@@ -315,9 +315,8 @@ impl Study {
 
     /// Parse and validate study text; `source_name` is used in messages.
     pub fn parse(text: &str, source_name: &str) -> Result<Study> {
-        let de = toml::Deserializer::parse(text).map_err(|e| {
-            Error::config(source_name, "(file)", None, one_line(e.message()))
-        })?;
+        let de = toml::Deserializer::parse(text)
+            .map_err(|e| Error::config(source_name, "(file)", None, one_line(e.message())))?;
         let raw: RawStudy = serde_path_to_error::deserialize(de).map_err(|e| {
             let path = e.path().to_string();
             Error::config(source_name, path, None, one_line(e.inner().message()))
@@ -427,10 +426,8 @@ fn validate(r: RawStudy, source: &str) -> Result<Study> {
         radius_ratio: p.radius_ratio,
         porosity: c.open_unit("particles.porosity", p.porosity)?,
         density: c.positive("particles.density_kg_m3", p.density_kg_m3)?,
-        installation_gap_ratio: c.non_negative(
-            "particles.installation_gap_ratio",
-            p.installation_gap_ratio,
-        )?,
+        installation_gap_ratio: c
+            .non_negative("particles.installation_gap_ratio", p.installation_gap_ratio)?,
     };
     let smallest_side = specimen
         .ucs_width
@@ -486,7 +483,11 @@ fn validate(r: RawStudy, source: &str) -> Result<Study> {
             fj_friction: c.non_negative(&f("fj_friction"), m.fj_friction)?,
             fj_elements: m.fj_elements,
             fj_cohesion: mpa(c.non_negative(&f("fj_cohesion_mpa"), m.fj_cohesion_mpa)?),
-            fj_friction_angle: c.angle_deg(&f("fj_friction_angle_deg"), m.fj_friction_angle_deg, 90.0)?,
+            fj_friction_angle: c.angle_deg(
+                &f("fj_friction_angle_deg"),
+                m.fj_friction_angle_deg,
+                90.0,
+            )?,
             fj_tensile: mpa(c.non_negative(&f("fj_tensile_mpa"), m.fj_tensile_mpa)?),
         });
     }
@@ -521,7 +522,10 @@ fn validate(r: RawStudy, source: &str) -> Result<Study> {
                 return Err(c.fail(
                     "grain_boundary.alpha_friction_angle",
                     g.alpha_friction_angle,
-                    &format!("gives a {}-{} boundary friction angle >= 90°", m.short, n.short),
+                    &format!(
+                        "gives a {}-{} boundary friction angle >= 90°",
+                        m.short, n.short
+                    ),
                 ));
             }
         }
@@ -532,14 +536,26 @@ fn validate(r: RawStudy, source: &str) -> Result<Study> {
     };
     let s = &r.sweep;
     if s.aspect_ratios.is_empty() {
-        return Err(c.fail("sweep.aspect_ratios", "[]", "needs at least one aspect ratio"));
+        return Err(c.fail(
+            "sweep.aspect_ratios",
+            "[]",
+            "needs at least one aspect ratio",
+        ));
     }
     if s.orientations_deg.is_empty() {
-        return Err(c.fail("sweep.orientations_deg", "[]", "needs at least one orientation"));
+        return Err(c.fail(
+            "sweep.orientations_deg",
+            "[]",
+            "needs at least one orientation",
+        ));
     }
     for (i, &a) in s.aspect_ratios.iter().enumerate() {
         if !(a.is_finite() && (1.0..=10.0).contains(&a)) {
-            return Err(c.fail(&format!("sweep.aspect_ratios[{i}]"), a, "must be in [1, 10]"));
+            return Err(c.fail(
+                &format!("sweep.aspect_ratios[{i}]"),
+                a,
+                "must be in [1, 10]",
+            ));
         }
     }
     let mut orientations = Vec::new();
@@ -592,17 +608,20 @@ fn validate(r: RawStudy, source: &str) -> Result<Study> {
         )?,
         ucs: mpa(c.positive("calibration.ucs_mpa", k.ucs_mpa)?),
         ucs_tolerance: mpa(c.positive("calibration.ucs_tolerance_mpa", k.ucs_tolerance_mpa)?),
-        tensile_strength: mpa(c.positive(
-            "calibration.tensile_strength_mpa",
-            k.tensile_strength_mpa,
-        )?),
+        tensile_strength: mpa(
+            c.positive("calibration.tensile_strength_mpa", k.tensile_strength_mpa)?
+        ),
         tensile_strength_tolerance: mpa(c.positive(
             "calibration.tensile_strength_tolerance_mpa",
             k.tensile_strength_tolerance_mpa,
         )?),
         max_iterations: {
             if !(1..=100).contains(&k.max_iterations) {
-                return Err(c.fail("calibration.max_iterations", k.max_iterations, "must be in 1..=100"));
+                return Err(c.fail(
+                    "calibration.max_iterations",
+                    k.max_iterations,
+                    "must be in 1..=100",
+                ));
             }
             k.max_iterations
         },
@@ -642,7 +661,9 @@ mod tests {
     }
 
     fn bad(edit: impl Fn(&str) -> String) -> String {
-        Study::parse(&edit(QUICK_STUDY), "x.toml").unwrap_err().to_string()
+        Study::parse(&edit(QUICK_STUDY), "x.toml")
+            .unwrap_err()
+            .to_string()
     }
 
     #[test]
@@ -658,7 +679,10 @@ mod tests {
         let e = bad(|s| s.replace("aspect_ratios = [2.0]", "aspect_ratios = [0.5]"));
         assert!(e.contains("sweep.aspect_ratios[0] = 0.5"), "{e}");
         let e = bad(|s| s.replace("porosity = 0.14", "porosity = 0.14\ncolour = 3"));
-        assert!(e.contains("particles.colour") || e.contains("colour"), "{e}");
+        assert!(
+            e.contains("particles.colour") || e.contains("colour"),
+            "{e}"
+        );
         let e = bad(|s| s.replace("porosity = 0.14", "porosity = \"high\""));
         assert!(e.contains("particles.porosity"), "{e}");
     }

@@ -20,7 +20,9 @@ fn describe(s: &Status) -> String {
     match s {
         Status::Hit { .. } => "hit".into(),
         Status::Miss { reasons, .. } => format!("miss: {}", reasons.join("; ")),
-        Status::Pending { upstream } => format!("pending: {upstream} runs first (may still hit after early cutoff)"),
+        Status::Pending { upstream } => {
+            format!("pending: {upstream} runs first (may still hit after early cutoff)")
+        }
         Status::Computed { seconds, .. } => format!("computed in {seconds:.2} s"),
         Status::NotImplemented { issue } => format!("not implemented yet ({issue})"),
         Status::Blocked { upstream } => format!("blocked: {upstream} is not available"),
@@ -29,21 +31,53 @@ fn describe(s: &Status) -> String {
 
 fn real_main(cli: cli::Cli) -> anyhow::Result<()> {
     if let Some(j) = cli.jobs {
-        rayon::ThreadPoolBuilder::new().num_threads(j.max(1)).build_global().context("thread pool")?;
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(j.max(1))
+            .build_global()
+            .context("thread pool")?;
     }
-    let cache_dir = cli.cache_dir.clone().unwrap_or_else(|| PathBuf::from("pipeline/.cache"));
+    let cache_dir = cli
+        .cache_dir
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("pipeline/.cache"));
     match cli.command {
-        cli::Command::Run { study, force, out_dir } => {
+        cli::Command::Run {
+            study,
+            force,
+            out_dir,
+        } => {
             let study = load(study.as_deref())?;
-            let force = force.iter().map(|f| StageKind::from_name(f)).collect::<gbm2d::Result<Vec<_>>>()?;
-            let opts = Options { cache_dir, out_root: out_dir, force, quiet: cli.quiet };
+            let force = force
+                .iter()
+                .map(|f| StageKind::from_name(f))
+                .collect::<gbm2d::Result<Vec<_>>>()?;
+            let opts = Options {
+                cache_dir,
+                out_root: out_dir,
+                force,
+                quiet: cli.quiet,
+            };
             let report = pipeline::run(&study, &opts)?;
             for c in &report.corrupt {
                 eprintln!("warning: discarded damaged cache entry and recomputed it: {c}");
             }
-            let computed = report.instances.iter().filter(|(_, s)| matches!(s, Status::Computed { .. })).count();
-            let hits = report.instances.iter().filter(|(_, s)| matches!(s, Status::Hit { .. })).count();
-            let pending = report.instances.iter().filter(|(_, s)| matches!(s, Status::NotImplemented { .. } | Status::Blocked { .. })).count();
+            let computed = report
+                .instances
+                .iter()
+                .filter(|(_, s)| matches!(s, Status::Computed { .. }))
+                .count();
+            let hits = report
+                .instances
+                .iter()
+                .filter(|(_, s)| matches!(s, Status::Hit { .. }))
+                .count();
+            let pending = report
+                .instances
+                .iter()
+                .filter(|(_, s)| {
+                    matches!(s, Status::NotImplemented { .. } | Status::Blocked { .. })
+                })
+                .count();
             if !cli.quiet {
                 for (id, s) in &report.instances {
                     if matches!(s, Status::Computed { .. }) {
@@ -62,7 +96,10 @@ fn real_main(cli: cli::Cli) -> anyhow::Result<()> {
             let study = load(study.as_deref())?;
             let st = pipeline::status(&study, &Cache::new(&cache_dir))?;
             if json {
-                let v: Vec<_> = st.iter().map(|(id, s)| serde_json::json!({"instance": id, "status": s})).collect();
+                let v: Vec<_> = st
+                    .iter()
+                    .map(|(id, s)| serde_json::json!({"instance": id, "status": s}))
+                    .collect();
                 println!("{}", serde_json::to_string_pretty(&v)?);
             } else {
                 for (id, s) in &st {
@@ -75,7 +112,10 @@ fn real_main(cli: cli::Cli) -> anyhow::Result<()> {
             let keep_set = if keep.is_empty() && !keep_quick {
                 None
             } else {
-                let mut studies = keep.iter().map(|p| Study::load(p)).collect::<gbm2d::Result<Vec<_>>>()?;
+                let mut studies = keep
+                    .iter()
+                    .map(|p| Study::load(p))
+                    .collect::<gbm2d::Result<Vec<_>>>()?;
                 if keep_quick {
                     studies.push(Study::quick());
                 }
@@ -92,7 +132,12 @@ fn real_main(cli: cli::Cli) -> anyhow::Result<()> {
             let (entries, tmp) = cache.gc(keep_set.as_ref())?;
             println!("removed {entries} cache entries and {tmp} temporary files or stale locks");
         }
-        cli::Command::Bench { balls, steps, warmup, json } => {
+        cli::Command::Bench {
+            balls,
+            steps,
+            warmup,
+            json,
+        } => {
             let study = Study::quick();
             let mut s = gbm2d::bench::specimen(&study, balls)?;
             let r = gbm2d::bench::run(&mut s, warmup, steps)?;
@@ -101,7 +146,14 @@ fn real_main(cli: cli::Cli) -> anyhow::Result<()> {
             } else {
                 println!(
                     "{} balls, {} contacts, {} steps on {} threads: {:.3} s, {:.2} M contact-steps/s, {:.2} M particle-steps/s, {} breaks",
-                    r.balls, r.contacts, r.steps, r.threads, r.wall_s, r.contact_steps_per_s * 1e-6, r.particle_steps_per_s * 1e-6, r.breaks
+                    r.balls,
+                    r.contacts,
+                    r.steps,
+                    r.threads,
+                    r.wall_s,
+                    r.contact_steps_per_s * 1e-6,
+                    r.particle_steps_per_s * 1e-6,
+                    r.breaks
                 );
                 for (k, v) in &r.phase_share {
                     println!("  {k:>12}: {:5.1} %", v * 100.0);
@@ -117,7 +169,9 @@ fn main() -> ExitCode {
     match real_main(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            let user = e.downcast_ref::<gbm2d::Error>().is_some_and(gbm2d::Error::is_user_error);
+            let user = e
+                .downcast_ref::<gbm2d::Error>()
+                .is_some_and(gbm2d::Error::is_user_error);
             eprintln!("error: {e}");
             ExitCode::from(if user { 2 } else { 1 })
         }

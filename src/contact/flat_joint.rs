@@ -132,10 +132,18 @@ impl FlatJoint {
             return (kt * j0, kt * j1);
         }
         let (lo, hi) = if self.bend == 0.0 {
-            if self.gap < 0.0 { (a, b) } else { return (0.0, 0.0) }
+            if self.gap < 0.0 {
+                (a, b)
+            } else {
+                return (0.0, 0.0);
+            }
         } else {
             let s_star = self.gap / self.bend;
-            if self.bend > 0.0 { (a.max(s_star), b) } else { (a, b.min(s_star)) }
+            if self.bend > 0.0 {
+                (a.max(s_star), b)
+            } else {
+                (a, b.min(s_star))
+            }
         };
         if hi <= lo {
             return (0.0, 0.0);
@@ -182,7 +190,11 @@ impl ContactLaw for FlatJoint {
                     in_shear |= bit;
                     (fne, me) = self.element_load(a, b, false);
                     let cap = p.friction * (-fne).max(0.0);
-                    fs = if trial.abs() > cap { cap.copysign(trial) } else { trial };
+                    fs = if trial.abs() > cap {
+                        cap.copysign(trial)
+                    } else {
+                        trial
+                    };
                 } else {
                     (fne, me) = (f, m);
                     fs = trial;
@@ -190,7 +202,11 @@ impl ContactLaw for FlatJoint {
             } else {
                 (fne, me) = self.element_load(a, b, false);
                 let cap = p.friction * (-fne).max(0.0);
-                fs = if trial.abs() > cap { cap.copysign(trial) } else { trial };
+                fs = if trial.abs() > cap {
+                    cap.copysign(trial)
+                } else {
+                    trial
+                };
             }
             self.shear[e] = fs;
             self.normal[e] = fne;
@@ -241,7 +257,11 @@ impl ContactLaw for FlatJoint {
                 if self.gap < 0.0 { (a, b) } else { (0.0, 0.0) }
             } else {
                 let s_star = self.gap / self.bend;
-                if self.bend > 0.0 { (a.max(s_star), b) } else { (a, b.min(s_star)) }
+                if self.bend > 0.0 {
+                    (a.max(s_star), b)
+                } else {
+                    (a, b.min(s_star))
+                }
             };
             if hi > lo {
                 e += 0.5 * kt * g2(lo, hi);
@@ -261,5 +281,9 @@ impl ContactLaw for FlatJoint {
 
 /// Mode of element `e` in a response.
 pub fn element_mode(r: &Response, e: usize) -> Mode {
-    if r.broken_in_shear & (1 << e) != 0 { Mode::Shear } else { Mode::Tension }
+    if r.broken_in_shear & (1 << e) != 0 {
+        Mode::Shear
+    } else {
+        Mode::Tension
+    }
 }

@@ -2,7 +2,7 @@
 //!
 //! **Summary.** Linear springs in normal and shear with a Coulomb slider; no tension, no moment.
 //!
-//! **Equations.** Surface gap g_s = g_c (reference gap 0). Active when g_s < 0:
+//! **Equations.** Surface gap g_s = g_c − g_r (reference gap g_r, 0 unless stated). Active when g_s < 0:
 //! F_n = k_n g_s (negative = compression). Shear trial F_s* = F_s − k_s Δδ_s; limit F^μ = −μ F_n;
 //! |F_s*| > F^μ ⇒ F_s = F^μ sign(F_s*) (slip), else F_s = F_s*. Inactive (g_s ≥ 0): F_n = F_s = 0.
 //!
@@ -35,6 +35,9 @@ pub struct Linear {
     pub shear_force: f64,
     /// Last normal force (+ tension) [N/m].
     pub normal_force: f64,
+    /// Reference gap g_r [m]: 0 for contacts made by detection; the overlap at replacement for a
+    /// contact that replaces an expired flat joint, so it starts force-free (see `solver`).
+    pub reference_gap: f64,
 }
 
 impl Linear {
@@ -58,6 +61,7 @@ impl Linear {
             friction,
             shear_force: 0.0,
             normal_force: 0.0,
+            reference_gap: 0.0,
         }
     }
 }
@@ -65,15 +69,20 @@ impl Linear {
 impl ContactLaw for Linear {
     #[inline]
     fn respond(&mut self, k: &Kinematics) -> Response {
-        if k.gap >= 0.0 {
+        let gap = k.gap - self.reference_gap;
+        if gap >= 0.0 {
             self.shear_force = 0.0;
             self.normal_force = 0.0;
             return Response::default();
         }
-        let fn_ = self.kn * k.gap;
+        let fn_ = self.kn * gap;
         let trial = self.shear_force - self.ks * k.shear_increment();
         let limit = -self.friction * fn_;
-        let fs = if trial.abs() > limit { limit.copysign(trial) } else { trial };
+        let fs = if trial.abs() > limit {
+            limit.copysign(trial)
+        } else {
+            trial
+        };
         self.shear_force = fs;
         self.normal_force = fn_;
         Response {

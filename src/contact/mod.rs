@@ -144,7 +144,9 @@ impl ContactLaw for Law {
 }
 
 /// Which family a law belongs to (for crack classification and output).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
 pub enum LawKind {
     /// Linear.
     Linear,
@@ -195,10 +197,17 @@ pub fn kinematics(b1: &Body, b2: &Body, dt: f64) -> Kinematics {
     let dx = b2.position[0] - b1.position[0];
     let dy = b2.position[1] - b1.position[1];
     let d = (dx * dx + dy * dy).sqrt();
-    let normal = if d > 0.0 { [dx / d, dy / d] } else { [1.0, 0.0] };
+    let normal = if d > 0.0 {
+        [dx / d, dy / d]
+    } else {
+        [1.0, 0.0]
+    };
     let gap = d - b1.radius - b2.radius;
     let a = b1.radius + 0.5 * gap;
-    let point = [b1.position[0] + a * normal[0], b1.position[1] + a * normal[1]];
+    let point = [
+        b1.position[0] + a * normal[0],
+        b1.position[1] + a * normal[1],
+    ];
     let u1 = point_velocity(b1, point);
     let u2 = point_velocity(b2, point);
     Kinematics {

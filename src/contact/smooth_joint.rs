@@ -103,7 +103,11 @@ impl SmoothJoint {
         }
         let limit = -self.params.friction * fn_;
         if trial.abs() > limit {
-            let slip = if ks > 0.0 { (trial.abs() - limit) / ks } else { 0.0 };
+            let slip = if ks > 0.0 {
+                (trial.abs() - limit) / ks
+            } else {
+                0.0
+            };
             self.dilation += self.params.tan_dilation * slip;
             (self.unbonded_normal(), limit.copysign(trial))
         } else {
@@ -126,7 +130,9 @@ impl ContactLaw for SmoothJoint {
                 self.bonded = false;
                 broken = 1;
                 (self.unbonded_normal(), 0.0)
-            } else if trial.abs() / self.area >= self.params.cohesion - sigma * self.params.tan_friction_angle {
+            } else if trial.abs() / self.area
+                >= self.params.cohesion - sigma * self.params.tan_friction_angle
+            {
                 self.bonded = false;
                 broken = 1;
                 in_shear = 1;

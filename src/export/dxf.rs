@@ -5,9 +5,15 @@
 pub fn write(grains: &[(u8, Vec<[f64; 2]>)], shorts: &[&str]) -> String {
     let mut s = String::from("0\nSECTION\n2\nENTITIES\n");
     for (m, p) in grains {
-        s.push_str(&format!("0\nPOLYLINE\n8\n{}\n66\n1\n70\n1\n", shorts[*m as usize]));
+        s.push_str(&format!(
+            "0\nPOLYLINE\n8\n{}\n66\n1\n70\n1\n",
+            shorts[*m as usize]
+        ));
         for v in p {
-            s.push_str(&format!("0\nVERTEX\n8\n{}\n10\n{:e}\n20\n{:e}\n30\n0.0\n", shorts[*m as usize], v[0], v[1]));
+            s.push_str(&format!(
+                "0\nVERTEX\n8\n{}\n10\n{:e}\n20\n{:e}\n30\n0.0\n",
+                shorts[*m as usize], v[0], v[1]
+            ));
         }
         s.push_str("0\nSEQEND\n");
     }

@@ -9,8 +9,14 @@ pub fn specimen(s: &AssembledSpecimen) -> String {
     let n = s.centres.len();
     let m = s.bonds.len();
     let mut o = String::new();
-    let _ = writeln!(o, "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\">\n<PolyData>");
-    let _ = writeln!(o, "<Piece NumberOfPoints=\"{n}\" NumberOfVerts=\"{n}\" NumberOfLines=\"{m}\">");
+    let _ = writeln!(
+        o,
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\">\n<PolyData>"
+    );
+    let _ = writeln!(
+        o,
+        "<Piece NumberOfPoints=\"{n}\" NumberOfVerts=\"{n}\" NumberOfLines=\"{m}\">"
+    );
     o.push_str("<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n");
     for c in &s.centres {
         let _ = writeln!(o, "{:e} {:e} 0", c[0], c[1]);
@@ -33,7 +39,11 @@ pub fn specimen(s: &AssembledSpecimen) -> String {
         o.push_str("-1\n");
     }
     for b in &s.bonds {
-        o.push_str(if matches!(b.kind, BondKind::FlatJoint) { "0\n" } else { "1\n" });
+        o.push_str(if matches!(b.kind, BondKind::FlatJoint) {
+            "0\n"
+        } else {
+            "1\n"
+        });
     }
     o.push_str("</DataArray>\n</CellData>\n");
     o.push_str("<Verts><DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n");

@@ -33,7 +33,10 @@ impl Mtm {
     /// Apply the inverse (the map has determinant 1).
     pub fn invert(&self, p: Point) -> Point {
         let m = &self.m;
-        [m[1][1] * p[0] - m[0][1] * p[1], -m[1][0] * p[0] + m[0][0] * p[1]]
+        [
+            m[1][1] * p[0] - m[0][1] * p[1],
+            -m[1][0] * p[0] + m[0][0] * p[1],
+        ]
     }
 
     /// Determinant (1 up to rounding: the stretch preserves area).
@@ -51,10 +54,16 @@ mod tests {
     fn stretch_preserves_area_and_rotates_long_axis_to_theta() {
         let t = Mtm::new(2.0, 30f64.to_radians());
         assert!((t.determinant() - 1.0).abs() < 1e-15);
-        let sq: Vec<Point> = rectangle(1.0, 1.0).into_iter().map(|p| t.apply(p)).collect();
+        let sq: Vec<Point> = rectangle(1.0, 1.0)
+            .into_iter()
+            .map(|p| t.apply(p))
+            .collect();
         assert!((area(&sq) - 1.0).abs() < 1e-14);
         let up = t.apply([0.0, 1.0]);
-        assert!((up[0] + 2f64.sqrt() * 0.5).abs() < 1e-14 && (up[1] - 2f64.sqrt() * 3f64.sqrt() / 2.0).abs() < 1e-14);
+        assert!(
+            (up[0] + 2f64.sqrt() * 0.5).abs() < 1e-14
+                && (up[1] - 2f64.sqrt() * 3f64.sqrt() / 2.0).abs() < 1e-14
+        );
         let back = t.invert(t.apply([0.3, -0.7]));
         assert!((back[0] - 0.3).abs() < 1e-15 && (back[1] + 0.7).abs() < 1e-15);
     }

@@ -23,8 +23,15 @@ pub struct Seed {
     pub mineral: u8,
 }
 
-/// Draw and relax the seeds over the rectangle `[-hx, hx] × [-hy, hy]` [m].
-pub fn generate(minerals: &[Mineral], hx: f64, hy: f64, rng: &mut ChaCha8Rng) -> Result<Vec<Seed>> {
+/// Draw and relax the seeds over the rectangle `[-hx, hx] × [-hy, hy]` [m]; mineral m gets the
+/// share `shares[m]` of the total seed-disc area.
+pub fn generate(
+    minerals: &[Mineral],
+    shares: &[f64],
+    hx: f64,
+    hy: f64,
+    rng: &mut ChaCha8Rng,
+) -> Result<Vec<Seed>> {
     let domain_area = 4.0 * hx * hy;
     let target_total = SEED_PACKING_FRACTION * domain_area;
     let mut placed = vec![0.0; minerals.len()];
@@ -34,23 +41,32 @@ pub fn generate(minerals: &[Mineral], hx: f64, hy: f64, rng: &mut ChaCha8Rng) ->
         // The mineral furthest below its share gets the next disc: fractions hold at any count.
         let m = (0..minerals.len())
             .max_by(|&a, &b| {
-                let da = minerals[a].area_fraction - placed[a] / target_total;
-                let db = minerals[b].area_fraction - placed[b] / target_total;
+                let da = shares[a] - placed[a] / target_total;
+                let db = shares[b] - placed[b] / target_total;
                 da.total_cmp(&db).then(b.cmp(&a))
             })
             .unwrap_or(0);
         let mi = &minerals[m];
-        let d = uniform(rng, mi.seed_diameter_min, mi.seed_diameter_max.max(mi.seed_diameter_min));
+        let d = uniform(
+            rng,
+            mi.seed_diameter_min,
+            mi.seed_diameter_max.max(mi.seed_diameter_min),
+        );
         let r = 0.5 * d;
         let centre = [uniform(rng, -hx + r, hx - r), uniform(rng, -hy + r, hy - r)];
         let a = std::f64::consts::PI * r * r;
         placed[m] += a;
         total += a;
-        seeds.push(Seed { centre, radius: r, mineral: m as u8 });
+        seeds.push(Seed {
+            centre,
+            radius: r,
+            mineral: m as u8,
+        });
         if seeds.len() > 2_000_000 {
             return Err(Error::Geometry {
                 stage: "tessellate",
-                what: "more than 2e6 mineral seeds: the domain is far larger than the seed sizes".into(),
+                what: "more than 2e6 mineral seeds: the domain is far larger than the seed sizes"
+                    .into(),
             });
         }
     }
@@ -96,7 +112,11 @@ fn relax(seeds: &mut [Seed], hx: f64, hy: f64) -> Result<()> {
                         let overlap = s.radius + o.radius - d;
                         if overlap > 0.0 {
                             worst = worst.max(overlap);
-                            let (ux, uy) = if d > 0.0 { (dx / d, dy / d) } else { (1.0, 0.0) };
+                            let (ux, uy) = if d > 0.0 {
+                                (dx / d, dy / d)
+                            } else {
+                                (1.0, 0.0)
+                            };
                             // Each disc of the pair moves half the overlap (slightly more to converge).
                             shift[k][0] += 0.55 * overlap * ux;
                             shift[k][1] += 0.55 * overlap * uy;
@@ -115,6 +135,7 @@ fn relax(seeds: &mut [Seed], hx: f64, hy: f64) -> Result<()> {
     }
     Err(Error::Geometry {
         stage: "tessellate",
-        what: "mineral seed discs did not relax to a non-overlapping arrangement in 5000 sweeps".into(),
+        what: "mineral seed discs did not relax to a non-overlapping arrangement in 5000 sweeps"
+            .into(),
     })
 }

@@ -72,9 +72,15 @@ mod tests {
     #[test]
     fn a_stretched_rotated_square_has_aspect_r_and_orientation_theta() {
         let t = Mtm::new(1.5, 60f64.to_radians());
-        let p: Vec<Point> = rectangle(1.0, 1.0).into_iter().map(|q| t.apply(q)).collect();
+        let p: Vec<Point> = rectangle(1.0, 1.0)
+            .into_iter()
+            .map(|q| t.apply(q))
+            .collect();
         let s = summarize([p.as_slice()]);
         assert!((s.aspect_ratio - 1.5).abs() < 1e-12, "{s:?}");
-        assert!(axial_difference_deg(s.orientation_deg, 60.0).abs() < 1e-9, "{s:?}");
+        assert!(
+            axial_difference_deg(s.orientation_deg, 60.0).abs() < 1e-9,
+            "{s:?}"
+        );
     }
 }

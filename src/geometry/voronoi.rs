@@ -31,9 +31,11 @@ pub fn cells(sites: &[Point], hx: f64, hy: f64) -> Result<Vec<Cell>> {
         pts.push(Point2::new(p[0], 2.0 * hy - p[1]));
         pts.push(Point2::new(p[0], -2.0 * hy - p[1]));
     }
-    let dt = DelaunayTriangulation::<Point2<f64>>::bulk_load_stable(pts).map_err(|e| Error::Geometry {
-        stage: "tessellate",
-        what: format!("Delaunay triangulation failed: {e:?}"),
+    let dt = DelaunayTriangulation::<Point2<f64>>::bulk_load_stable(pts).map_err(|e| {
+        Error::Geometry {
+            stage: "tessellate",
+            what: format!("Delaunay triangulation failed: {e:?}"),
+        }
     })?;
     if dt.num_vertices() != 5 * n {
         return Err(Error::Geometry {
@@ -80,9 +82,18 @@ pub fn cells(sites: &[Point], hx: f64, hy: f64) -> Result<Vec<Cell>> {
                 (a[0] - b[0]).abs() + (a[1] - b[1]).abs() >= 1e-12 * scale
             })
             .collect();
-        let vertices: Vec<Point> = vertices.into_iter().zip(&keep).filter(|(_, k)| **k).map(|(v, _)| v).collect();
-        let neighbours: Vec<Option<u32>> =
-            neighbours.into_iter().zip(&keep).filter(|(_, k)| **k).map(|(v, _)| v).collect();
+        let vertices: Vec<Point> = vertices
+            .into_iter()
+            .zip(&keep)
+            .filter(|(_, k)| **k)
+            .map(|(v, _)| v)
+            .collect();
+        let neighbours: Vec<Option<u32>> = neighbours
+            .into_iter()
+            .zip(&keep)
+            .filter(|(_, k)| **k)
+            .map(|(v, _)| v)
+            .collect();
         out.push(Cell {
             site: [s.x, s.y],
             vertices,
@@ -101,7 +112,12 @@ mod tests {
     fn cells_tile_the_domain_and_neighbours_are_mutual() {
         let mut rng = crate::rng::stream(3, "test", "voronoi", 0);
         let sites: Vec<Point> = (0..300)
-            .map(|_| [crate::rng::uniform(&mut rng, -2.0, 2.0), crate::rng::uniform(&mut rng, -1.0, 1.0)])
+            .map(|_| {
+                [
+                    crate::rng::uniform(&mut rng, -2.0, 2.0),
+                    crate::rng::uniform(&mut rng, -1.0, 1.0),
+                ]
+            })
             .collect();
         let cells = cells(&sites, 2.0, 1.0).unwrap();
         let total: f64 = cells.iter().map(|c| area(&c.vertices)).sum();

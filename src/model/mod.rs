@@ -51,7 +51,11 @@ impl Balls {
             vy: vec![0.0; n],
             rotation: vec![0.0; n],
             spin: vec![0.0; n],
-            inertia: mass.iter().zip(radii).map(|(m, r)| 0.5 * m * r * r).collect(),
+            inertia: mass
+                .iter()
+                .zip(radii)
+                .map(|(m, r)| 0.5 * m * r * r)
+                .collect(),
             mass,
             radius: radii.to_vec(),
             fx: vec![0.0; n],

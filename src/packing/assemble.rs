@@ -125,7 +125,14 @@ impl<'a> GrainIndex<'a> {
                 }
             }
         }
-        GrainIndex { grains, origin: lo, cell, nx, ny, buckets }
+        GrainIndex {
+            grains,
+            origin: lo,
+            cell,
+            nx,
+            ny,
+            buckets,
+        }
     }
 
     fn bucket_of(lo: Point, cell: f64, nx: usize, ny: usize, p: Point) -> (usize, usize) {
@@ -170,7 +177,12 @@ fn bbox(p: &[Point]) -> (Point, Point) {
 }
 
 /// Build the bonded specimen.
-pub fn assemble(grains: &[Grain], packing: &Packing, outline: Outline, gap_ratio: f64) -> Result<AssembledSpecimen> {
+pub fn assemble(
+    grains: &[Grain],
+    packing: &Packing,
+    outline: Outline,
+    gap_ratio: f64,
+) -> Result<AssembledSpecimen> {
     let index = GrainIndex::new(grains);
     let mut stats = AssemblyStats::default();
     let mut centres = Vec::new();
@@ -198,7 +210,10 @@ pub fn assemble(grains: &[Grain], packing: &Packing, outline: Outline, gap_ratio
     let rmax = radii.iter().copied().fold(0.0, f64::max);
     let balls = Balls::new(&centres, &radii, 1.0);
     let mut bonds = Vec::new();
-    for (i, js) in crate::solver::candidate_pairs(&balls, gap_ratio * rmax).iter().enumerate() {
+    for (i, js) in crate::solver::candidate_pairs(&balls, gap_ratio * rmax)
+        .iter()
+        .enumerate()
+    {
         for &j in js {
             let j = j as usize;
             let (a, b) = (centres[i], centres[j]);
@@ -214,9 +229,15 @@ pub fn assemble(grains: &[Grain], packing: &Packing, outline: Outline, gap_ratio
                 let gap = d - radii[i] - radii[j];
                 let t = (radii[i] + 0.5 * gap) / d;
                 let xc = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
-                BondKind::SmoothJoint(joint_normal(grains, &index, grain[i], grain[j], a, b, xc, &mut stats))
+                BondKind::SmoothJoint(joint_normal(
+                    grains, &index, grain[i], grain[j], a, b, xc, &mut stats,
+                ))
             };
-            bonds.push(BondSpec { i: i as u32, j: j as u32, kind });
+            bonds.push(BondSpec {
+                i: i as u32,
+                j: j as u32,
+                kind,
+            });
         }
     }
     let mut degree = vec![0usize; centres.len()];
@@ -255,21 +276,29 @@ fn joint_normal(
         let n = p.polygon.len();
         (0..n).map(move |k| (p.polygon[k], p.polygon[(k + 1) % n], p.neighbours[k]))
     };
-    let shared: Vec<(Point, Point)> = edges(ga).filter(|e| e.2 == Some(gb)).map(|e| (e.0, e.1)).collect();
+    let shared: Vec<(Point, Point)> = edges(ga)
+        .filter(|e| e.2 == Some(gb))
+        .map(|e| (e.0, e.1))
+        .collect();
     let edge = if let Some(&(a, b)) = shared.iter().find(|(a, b)| segments_cross(x1, x2, *a, *b)) {
         stats.normal_from_crossed_edge += 1;
         (a, b)
-    } else if let Some(&(a, b)) = shared
-        .iter()
-        .min_by(|p, q| segment_distance(p.0, p.1, xc).0.total_cmp(&segment_distance(q.0, q.1, xc).0))
-    {
+    } else if let Some(&(a, b)) = shared.iter().min_by(|p, q| {
+        segment_distance(p.0, p.1, xc)
+            .0
+            .total_cmp(&segment_distance(q.0, q.1, xc).0)
+    }) {
         stats.normal_from_nearest_shared_edge += 1;
         (a, b)
     } else {
         stats.normal_from_nearest_edge += 1;
         let g = index.locate(xc).unwrap_or(ga);
         let (a, b, _) = edges(g)
-            .min_by(|p, q| segment_distance(p.0, p.1, xc).0.total_cmp(&segment_distance(q.0, q.1, xc).0))
+            .min_by(|p, q| {
+                segment_distance(p.0, p.1, xc)
+                    .0
+                    .total_cmp(&segment_distance(q.0, q.1, xc).0)
+            })
             .expect("grains have edges");
         (a, b)
     };
@@ -292,7 +321,10 @@ impl AssembledSpecimen {
     }
 
     /// Solver contacts: the bonds with the material table's parameters.
-    pub fn contacts(&self, table: &crate::contact::assignment::MaterialTable) -> Vec<crate::solver::Contact> {
+    pub fn contacts(
+        &self,
+        table: &crate::contact::assignment::MaterialTable,
+    ) -> Vec<crate::solver::Contact> {
         use crate::contact::Law;
         self.bonds
             .iter()
@@ -300,7 +332,9 @@ impl AssembledSpecimen {
                 let (i, j) = (b.i as usize, b.j as usize);
                 let (r1, r2) = (self.radii[i], self.radii[j]);
                 let law = match b.kind {
-                    BondKind::FlatJoint => Law::FlatJoint(table.flat_joint(self.mineral[i] as usize, r1, r2)),
+                    BondKind::FlatJoint => {
+                        Law::FlatJoint(table.flat_joint(self.mineral[i] as usize, r1, r2))
+                    }
                     BondKind::SmoothJoint(n) => Law::SmoothJoint(table.smooth_joint(
                         self.mineral[i] as usize,
                         self.mineral[j] as usize,
@@ -309,7 +343,11 @@ impl AssembledSpecimen {
                         n,
                     )),
                 };
-                crate::solver::Contact { i: b.i, j: b.j, law }
+                crate::solver::Contact {
+                    i: b.i,
+                    j: b.j,
+                    law,
+                }
             })
             .collect()
     }

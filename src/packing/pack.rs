@@ -95,7 +95,13 @@ pub fn pack(width: f64, height: f64, p: &Particles, rng: &mut ChaCha8Rng) -> Res
     };
     let scaled: Vec<f64> = radii.iter().map(|r| r * STAGES[0]).collect();
     // Density is irrelevant to the equilibrium reached; use the real one for honest timesteps.
-    let mut s = Solver::new(Balls::new(&centres, &scaled, p.density), walls, Vec::new(), new, settings);
+    let mut s = Solver::new(
+        Balls::new(&centres, &scaled, p.density),
+        walls,
+        Vec::new(),
+        new,
+        settings,
+    );
     let mut cycles = 0;
     let mut ratio = f64::INFINITY;
     for (k, &f) in STAGES.iter().enumerate() {
@@ -110,7 +116,11 @@ pub fn pack(width: f64, height: f64, p: &Particles, rng: &mut ChaCha8Rng) -> Res
         }
         s.rebuild();
         s.compute_forces(0.0);
-        let goal = if k + 1 == STAGES.len() { RATIO_TARGET } else { 1e-2 };
+        let goal = if k + 1 == STAGES.len() {
+            RATIO_TARGET
+        } else {
+            1e-2
+        };
         let mut steps = 0;
         loop {
             s.run(50)?;
@@ -125,7 +135,9 @@ pub fn pack(width: f64, height: f64, p: &Particles, rng: &mut ChaCha8Rng) -> Res
     if ratio > 10.0 * RATIO_TARGET {
         return Err(Error::Geometry {
             stage: "pack",
-            what: format!("packing did not reach equilibrium: unbalanced ratio {ratio:.2e} after {cycles} cycles"),
+            what: format!(
+                "packing did not reach equilibrium: unbalanced ratio {ratio:.2e} after {cycles} cycles"
+            ),
         });
     }
     let centres: Vec<Point> = (0..s.balls.len()).map(|i| s.balls.position(i)).collect();
@@ -145,10 +157,15 @@ fn measure(centres: &[Point], radii: &[f64], w: f64, h: f64, ratio: f64, cycles:
     let mut touching = vec![0usize; n];
     let mut max_overlap: f64 = 0.0;
     let balls = Balls::new(centres, radii, 1.0);
-    for (i, js) in crate::solver::candidate_pairs(&balls, 0.0).iter().enumerate() {
+    for (i, js) in crate::solver::candidate_pairs(&balls, 0.0)
+        .iter()
+        .enumerate()
+    {
         for &j in js {
             let j = j as usize;
-            let d = ((centres[j][0] - centres[i][0]).powi(2) + (centres[j][1] - centres[i][1]).powi(2)).sqrt();
+            let d = ((centres[j][0] - centres[i][0]).powi(2)
+                + (centres[j][1] - centres[i][1]).powi(2))
+            .sqrt();
             let ov = radii[i] + radii[j] - d;
             if ov > 0.0 {
                 touching[i] += 1;

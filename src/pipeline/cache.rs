@@ -70,17 +70,24 @@ impl Cache {
         if !dir.exists() {
             return Ok(None);
         }
-        let corrupt = |why: String| Error::CorruptEntry { path: dir.clone(), why };
-        let text = fs::read(dir.join(MANIFEST)).map_err(|e| corrupt(format!("manifest unreadable: {e}")))?;
-        let manifest: Manifest =
-            serde_json::from_slice(&text).map_err(|e| corrupt(format!("manifest malformed: {e}")))?;
+        let corrupt = |why: String| Error::CorruptEntry {
+            path: dir.clone(),
+            why,
+        };
+        let text = fs::read(dir.join(MANIFEST))
+            .map_err(|e| corrupt(format!("manifest unreadable: {e}")))?;
+        let manifest: Manifest = serde_json::from_slice(&text)
+            .map_err(|e| corrupt(format!("manifest malformed: {e}")))?;
         if manifest.key != key || manifest.record.key() != key {
             return Err(corrupt("manifest does not match its key".into()));
         }
         for (name, digest) in &manifest.outputs {
-            let bytes = fs::read(dir.join(name)).map_err(|e| corrupt(format!("output {name} unreadable: {e}")))?;
+            let bytes = fs::read(dir.join(name))
+                .map_err(|e| corrupt(format!("output {name} unreadable: {e}")))?;
             if &hex_digest(&bytes) != digest {
-                return Err(corrupt(format!("output {name} does not match its sha256 (edited or truncated)")));
+                return Err(corrupt(format!(
+                    "output {name} does not match its sha256 (edited or truncated)"
+                )));
             }
         }
         if output_digest(&manifest.outputs) != manifest.output_digest {
@@ -105,15 +112,27 @@ impl Cache {
 
     /// Publish outputs atomically. Returns the entry now in place (ours, or another writer's if it
     /// won the race).
-    pub fn publish(&self, record: &KeyRecord, outputs: &Outputs, wall_seconds: f64) -> Result<Entry> {
+    pub fn publish(
+        &self,
+        record: &KeyRecord,
+        outputs: &Outputs,
+        wall_seconds: f64,
+    ) -> Result<Entry> {
         let key = record.key();
         let stage = &record.stage;
         let tmp = self.tmp_dir()?.join(format!("{stage}-{key}-{}", unique()));
         fs::create_dir_all(&tmp).at(&tmp)?;
         let mut digests = BTreeMap::new();
         for (name, bytes) in outputs {
-            if name == MANIFEST || name.contains('/') || name.contains('\\') || name.starts_with('.') {
-                return Err(Error::Output { file: name.clone(), what: "not a plain output file name".into() });
+            if name == MANIFEST
+                || name.contains('/')
+                || name.contains('\\')
+                || name.starts_with('.')
+            {
+                return Err(Error::Output {
+                    file: name.clone(),
+                    what: "not a plain output file name".into(),
+                });
             }
             write_synced(&tmp.join(name), bytes)?;
             digests.insert(name.clone(), hex_digest(bytes));
@@ -133,16 +152,25 @@ impl Cache {
         let parent = dest.parent().expect("entry dirs have parents");
         fs::create_dir_all(parent).at(parent)?;
         match fs::rename(&tmp, &dest) {
-            Ok(()) => Ok(Entry { dir: dest, manifest }),
+            Ok(()) => Ok(Entry {
+                dir: dest,
+                manifest,
+            }),
             Err(_) if dest.exists() => {
                 // Another writer won the race: its entry is as good as ours (same key).
                 fs::remove_dir_all(&tmp).at(&tmp)?;
                 match self.lookup(stage, &key)? {
                     Some(e) => Ok(e),
-                    None => Err(Error::CorruptEntry { path: dest, why: "vanished after publish".into() }),
+                    None => Err(Error::CorruptEntry {
+                        path: dest,
+                        why: "vanished after publish".into(),
+                    }),
                 }
             }
-            Err(e) => Err(Error::Io { path: dest, source: e }),
+            Err(e) => Err(Error::Io {
+                path: dest,
+                source: e,
+            }),
         }
     }
 
@@ -151,7 +179,12 @@ impl Cache {
         let dir = self.root.join("locks");
         fs::create_dir_all(&dir).at(&dir)?;
         let path = dir.join(format!("{key}.lock"));
-        let f = fs::OpenOptions::new().create(true).truncate(false).write(true).open(&path).at(&path)?;
+        let f = fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(&path)
+            .at(&path)?;
         f.lock().at(&path)?;
         Ok(f)
     }
@@ -192,7 +225,12 @@ impl Cache {
         if tmp.exists() {
             for e in fs::read_dir(&tmp).at(&tmp)? {
                 let p = e.at(&tmp)?.path();
-                if p.is_dir() { fs::remove_dir_all(&p) } else { fs::remove_file(&p) }.at(&p)?;
+                if p.is_dir() {
+                    fs::remove_dir_all(&p)
+                } else {
+                    fs::remove_file(&p)
+                }
+                .at(&p)?;
                 tmp_removed += 1;
             }
         }
@@ -222,7 +260,11 @@ impl Cache {
                     let shard = shard.at(&sdir)?.path();
                     for entry in fs::read_dir(&shard).at(&shard)? {
                         let p = entry.at(&shard)?.path();
-                        let key = p.file_name().and_then(|s| s.to_str()).unwrap_or_default().to_string();
+                        let key = p
+                            .file_name()
+                            .and_then(|s| s.to_str())
+                            .unwrap_or_default()
+                            .to_string();
                         if !keep.contains(&key) {
                             fs::remove_dir_all(&p).at(&p)?;
                             removed += 1;
@@ -250,5 +292,10 @@ fn unique() -> String {
         .duration_since(std::time::UNIX_EPOCH)
         .map(|d| d.as_nanos())
         .unwrap_or(0);
-    format!("{}-{}-{}", std::process::id(), nanos, COUNTER.fetch_add(1, Ordering::Relaxed))
+    format!(
+        "{}-{}-{}",
+        std::process::id(),
+        nanos,
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    )
 }

@@ -55,7 +55,12 @@ fn record(plan: &Plan, i: usize, digests: &[Option<String>]) -> KeyRecord {
         upstream: inst
             .deps
             .iter()
-            .map(|&d| (plan.instances[d].id.clone(), digests[d].clone().unwrap_or_default()))
+            .map(|&d| {
+                (
+                    plan.instances[d].id.clone(),
+                    digests[d].clone().unwrap_or_default(),
+                )
+            })
             .collect(),
         environment: environment(),
     }
@@ -67,7 +72,9 @@ fn levels(plan: &Plan) -> Vec<Vec<usize>> {
         depth[i] = inst.deps.iter().map(|&d| depth[d] + 1).max().unwrap_or(0);
     }
     let max = depth.iter().copied().max().unwrap_or(0);
-    (0..=max).map(|l| (0..depth.len()).filter(|&i| depth[i] == l).collect()).collect()
+    (0..=max)
+        .map(|l| (0..depth.len()).filter(|&i| depth[i] == l).collect())
+        .collect()
 }
 
 /// Hit or miss (with reasons) for every instance, without computing anything.
@@ -80,14 +87,22 @@ pub fn status(study: &Study, cache: &Cache) -> Result<Vec<(String, Status)>> {
         for i in level {
             let inst = &plan.instances[i];
             if let Some(issue) = inst.stage.pending() {
-                out[i] = Some(Status::NotImplemented { issue: issue.into() });
+                out[i] = Some(Status::NotImplemented {
+                    issue: issue.into(),
+                });
                 continue;
             }
             if let Some(&d) = inst.deps.iter().find(|&&d| digests[d].is_none()) {
                 let up = &plan.instances[d];
                 out[i] = Some(match &out[d] {
-                    Some(Status::NotImplemented { .. } | Status::Blocked { .. }) => Status::Blocked { upstream: up.id.clone() },
-                    _ => Status::Pending { upstream: up.id.clone() },
+                    Some(Status::NotImplemented { .. } | Status::Blocked { .. }) => {
+                        Status::Blocked {
+                            upstream: up.id.clone(),
+                        }
+                    }
+                    _ => Status::Pending {
+                        upstream: up.id.clone(),
+                    },
                 });
                 continue;
             }
@@ -99,11 +114,12 @@ pub fn status(study: &Study, cache: &Cache) -> Result<Vec<(String, Status)>> {
                     out[i] = Some(Status::Hit { key });
                 }
                 other => {
-                    let mut reasons = match cache.last_record(&study.name, inst.stage.name(), &inst.id) {
-                        Some(old) if old.key() != key => explain(&old, &rec),
-                        Some(_) => vec!["entry missing from the cache".into()],
-                        None => vec!["never computed".into()],
-                    };
+                    let mut reasons =
+                        match cache.last_record(&study.name, inst.stage.name(), &inst.id) {
+                            Some(old) if old.key() != key => explain(&old, &rec),
+                            Some(_) => vec!["entry missing from the cache".into()],
+                            None => vec!["never computed".into()],
+                        };
                     if let Err(e) = other {
                         reasons.insert(0, format!("damaged entry ({e})"));
                     }
@@ -112,7 +128,12 @@ pub fn status(study: &Study, cache: &Cache) -> Result<Vec<(String, Status)>> {
             }
         }
     }
-    Ok(plan.instances.iter().map(|i| i.id.clone()).zip(out.into_iter().map(|s| s.expect("every instance visited"))).collect())
+    Ok(plan
+        .instances
+        .iter()
+        .map(|i| i.id.clone())
+        .zip(out.into_iter().map(|s| s.expect("every instance visited")))
+        .collect())
 }
 
 /// Run a study: compute every cache miss of the implemented stages, then export outputs.
@@ -139,7 +160,12 @@ pub fn run(study: &Study, opts: &Options) -> Result<RunReport> {
     for level in levels(&plan) {
         let results: Vec<(usize, Result<(Status, Option<Entry>, Option<String>)>)> = level
             .par_iter()
-            .map(|&i| (i, run_one(study, &plan, i, &cache, &digests, &dirs, opts, &progress)))
+            .map(|&i| {
+                (
+                    i,
+                    run_one(study, &plan, i, &cache, &digests, &dirs, opts, &progress),
+                )
+            })
             .collect();
         for (i, r) in results {
             let (status, entry, damaged) = r?;
@@ -157,7 +183,10 @@ pub fn run(study: &Study, opts: &Options) -> Result<RunReport> {
     overall.finish_and_clear();
     let mut written = Vec::new();
     let mut removed = Vec::new();
-    for (stage, folder) in [(StageKind::Figures, "figures"), (StageKind::Report, "paper")] {
+    for (stage, folder) in [
+        (StageKind::Figures, "figures"),
+        (StageKind::Report, "paper"),
+    ] {
         if let Some(i) = plan.instances.iter().position(|x| x.stage == stage)
             && let Some(dir) = &dirs[i]
         {
@@ -166,7 +195,12 @@ pub fn run(study: &Study, opts: &Options) -> Result<RunReport> {
         }
     }
     Ok(RunReport {
-        instances: plan.instances.iter().map(|x| x.id.clone()).zip(statuses.into_iter().map(|s| s.expect("visited"))).collect(),
+        instances: plan
+            .instances
+            .iter()
+            .map(|x| x.id.clone())
+            .zip(statuses.into_iter().map(|s| s.expect("visited")))
+            .collect(),
         corrupt,
         written,
         removed,
@@ -186,10 +220,22 @@ fn run_one(
 ) -> Result<(Status, Option<Entry>, Option<String>)> {
     let inst = &plan.instances[i];
     if let Some(issue) = inst.stage.pending() {
-        return Ok((Status::NotImplemented { issue: issue.into() }, None, None));
+        return Ok((
+            Status::NotImplemented {
+                issue: issue.into(),
+            },
+            None,
+            None,
+        ));
     }
     if let Some(&d) = inst.deps.iter().find(|&&d| digests[d].is_none()) {
-        return Ok((Status::Blocked { upstream: plan.instances[d].id.clone() }, None, None));
+        return Ok((
+            Status::Blocked {
+                upstream: plan.instances[d].id.clone(),
+            },
+            None,
+            None,
+        ));
     }
     let rec = record(plan, i, digests);
     let key = rec.key();
@@ -228,7 +274,12 @@ fn run_one(
     let bar = progress.add(ProgressBar::new_spinner());
     bar.set_message(inst.id.clone());
     bar.enable_steady_tick(std::time::Duration::from_millis(250));
-    let ctx = Context { study, instance: inst, inputs, progress };
+    let ctx = Context {
+        study,
+        instance: inst,
+        inputs,
+        progress,
+    };
     let t0 = Instant::now();
     let outputs = inst.stage.run(&ctx)?;
     let seconds = t0.elapsed().as_secs_f64();
@@ -236,12 +287,17 @@ fn run_one(
     let entry = match check(cache)? {
         // Forced recompute of an existing entry: keep it, but say if the bytes differ.
         Some(existing) => {
-            let fresh: BTreeMap<String, String> =
-                outputs.iter().map(|(k, v)| (k.clone(), super::key::hex_digest(v))).collect();
+            let fresh: BTreeMap<String, String> = outputs
+                .iter()
+                .map(|(k, v)| (k.clone(), super::key::hex_digest(v)))
+                .collect();
             if fresh != existing.manifest.outputs {
                 return Err(Error::Output {
                     file: existing.dir.display().to_string(),
-                    what: format!("{} recomputed different bytes for the same key: the stage is not deterministic", inst.id),
+                    what: format!(
+                        "{} recomputed different bytes for the same key: the stage is not deterministic",
+                        inst.id
+                    ),
                 });
             }
             existing
@@ -254,12 +310,19 @@ fn run_one(
 
 /// Copy an entry's outputs into `dest`, writing only files whose bytes differ and removing files
 /// that the entry no longer produces (these folders hold generated files only).
-fn export(entry: &Path, dest: &Path, written: &mut Vec<PathBuf>, removed: &mut Vec<PathBuf>) -> Result<()> {
+fn export(
+    entry: &Path,
+    dest: &Path,
+    written: &mut Vec<PathBuf>,
+    removed: &mut Vec<PathBuf>,
+) -> Result<()> {
     std::fs::create_dir_all(dest).at(dest)?;
     let manifest: super::cache::Manifest =
-        serde_json::from_slice(&std::fs::read(entry.join(super::cache::MANIFEST)).at(entry)?).map_err(|e| {
-            Error::CorruptEntry { path: entry.to_path_buf(), why: e.to_string() }
-        })?;
+        serde_json::from_slice(&std::fs::read(entry.join(super::cache::MANIFEST)).at(entry)?)
+            .map_err(|e| Error::CorruptEntry {
+                path: entry.to_path_buf(),
+                why: e.to_string(),
+            })?;
     for name in manifest.outputs.keys() {
         let bytes = std::fs::read(entry.join(name)).at(entry.join(name))?;
         let target = dest.join(name);
@@ -273,7 +336,11 @@ fn export(entry: &Path, dest: &Path, written: &mut Vec<PathBuf>, removed: &mut V
     let mut stale = Vec::new();
     for e in std::fs::read_dir(dest).at(dest)? {
         let p = e.at(dest)?.path();
-        let name = p.file_name().and_then(|s| s.to_str()).unwrap_or_default().to_string();
+        let name = p
+            .file_name()
+            .and_then(|s| s.to_str())
+            .unwrap_or_default()
+            .to_string();
         if p.is_file() && !manifest.outputs.contains_key(&name) {
             stale.push(p);
         }

@@ -30,7 +30,8 @@ pub struct KeyRecord {
 impl KeyRecord {
     /// Canonical bytes: serde_json with sorted maps and shortest round-trip floats.
     pub fn canonical(&self) -> Vec<u8> {
-        serde_json::to_vec(&serde_json::to_value(self).expect("records serialize")).expect("values serialize")
+        serde_json::to_vec(&serde_json::to_value(self).expect("records serialize"))
+            .expect("values serialize")
     }
 
     /// sha256 of the canonical bytes, hex.
@@ -68,7 +69,10 @@ pub fn explain(old: &KeyRecord, new: &KeyRecord) -> Vec<String> {
         why.push(format!("key format {}->{}", old.format, new.format));
     }
     if old.stage_version != new.stage_version {
-        why.push(format!("{} VERSION {}->{}", new.stage, old.stage_version, new.stage_version));
+        why.push(format!(
+            "{} VERSION {}->{}",
+            new.stage, old.stage_version, new.stage_version
+        ));
     }
     diff_value("", &old.params, &new.params, &mut why);
     for (id, d) in &new.upstream {
@@ -96,14 +100,22 @@ pub fn explain(old: &KeyRecord, new: &KeyRecord) -> Vec<String> {
 
 fn short(v: &Value) -> String {
     let s = v.to_string();
-    if s.len() > 60 { format!("{}…", &s[..57]) } else { s }
+    if s.len() > 60 {
+        format!("{}…", &s[..57])
+    } else {
+        s
+    }
 }
 
 fn diff_value(path: &str, old: &Value, new: &Value, out: &mut Vec<String>) {
     match (old, new) {
         (Value::Object(a), Value::Object(b)) => {
             for (k, vb) in b {
-                let p = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
+                let p = if path.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{path}.{k}")
+                };
                 match a.get(k) {
                     Some(va) => diff_value(&p, va, vb, out),
                     None => out.push(format!("{p} added ({})", short(vb))),
@@ -111,12 +123,18 @@ fn diff_value(path: &str, old: &Value, new: &Value, out: &mut Vec<String>) {
             }
             for k in a.keys() {
                 if !b.contains_key(k) {
-                    let p = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
+                    let p = if path.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{path}.{k}")
+                    };
                     out.push(format!("{p} removed"));
                 }
             }
         }
-        (Value::Array(a), Value::Array(b)) if a.iter().chain(b).all(|v| !v.is_object() && !v.is_array()) => {
+        (Value::Array(a), Value::Array(b))
+            if a.iter().chain(b).all(|v| !v.is_object() && !v.is_array()) =>
+        {
             let added: Vec<String> = b.iter().filter(|v| !a.contains(v)).map(short).collect();
             let removed: Vec<String> = a.iter().filter(|v| !b.contains(v)).map(short).collect();
             if !added.is_empty() {
@@ -160,10 +178,16 @@ mod tests {
     fn explanation_names_the_changed_field() {
         let a = rec(json!({"sweep": {"orientations_deg": [0.0, 30.0]}, "seed": 1}));
         let b = rec(json!({"sweep": {"orientations_deg": [0.0, 30.0, 75.0]}, "seed": 1}));
-        assert_eq!(explain(&a, &b), vec!["sweep.orientations_deg added 75.0".to_string()]);
+        assert_eq!(
+            explain(&a, &b),
+            vec!["sweep.orientations_deg added 75.0".to_string()]
+        );
         let c = rec(json!({"sweep": {"orientations_deg": [0.0, 30.0]}, "seed": 2}));
         assert_eq!(explain(&a, &c), vec!["seed 1->2".to_string()]);
         assert_ne!(a.key(), b.key());
-        assert_eq!(a.key(), rec(json!({"seed": 1, "sweep": {"orientations_deg": [0.0, 30.0]}})).key());
+        assert_eq!(
+            a.key(),
+            rec(json!({"seed": 1, "sweep": {"orientations_deg": [0.0, 30.0]}})).key()
+        );
     }
 }

@@ -36,7 +36,10 @@ pub struct Case {
 
 impl Case {
     /// The isotropic calibration case (R = 1, θ = 0).
-    pub const ISOTROPIC: Case = Case { aspect_ratio: 1.0, orientation_deg: 0.0 };
+    pub const ISOTROPIC: Case = Case {
+        aspect_ratio: 1.0,
+        orientation_deg: 0.0,
+    };
 
     /// Label such as `R2.00-th030`.
     pub fn label(&self) -> String {
@@ -88,20 +91,33 @@ pub fn tessellation_domain(study: &Study) -> (f64, f64) {
     let rho = (0.25 * (s.ucs_width * s.ucs_width + s.ucs_height * s.ucs_height))
         .sqrt()
         .max(0.5 * s.brazilian_diameter);
-    let rmax = study.sweep.aspect_ratios.iter().copied().fold(1.0, f64::max);
-    (rho * rmax.sqrt() + study.domain_margin, rho + study.domain_margin)
+    let rmax = study
+        .sweep
+        .aspect_ratios
+        .iter()
+        .copied()
+        .fold(1.0, f64::max);
+    (
+        rho * rmax.sqrt() + study.domain_margin,
+        rho + study.domain_margin,
+    )
 }
 
 impl Plan {
     /// Expand a study into its instances.
     pub fn new(study: &Study) -> Plan {
-        let mut b = Builder { instances: Vec::new() };
+        let mut b = Builder {
+            instances: Vec::new(),
+        };
         let cases: Vec<Case> = study
             .sweep
             .aspect_ratios
             .iter()
             .flat_map(|&r| {
-                study.sweep.orientations_deg.iter().map(move |&t| Case { aspect_ratio: r, orientation_deg: t })
+                study.sweep.orientations_deg.iter().map(move |&t| Case {
+                    aspect_ratio: r,
+                    orientation_deg: t,
+                })
             })
             .collect();
         let (hx, hy) = tessellation_domain(study);
@@ -201,7 +217,15 @@ impl Plan {
         let calibration = json!({"targets": study.calibration, "loading": study.loading,
             "minerals": study.minerals, "grain_boundary": study.grain_boundary,
             "default_contact": study.default_contact, "density_kg_m3": p.density});
-        let calibrate = b.add(StageKind::Calibrate, "calibrate".into(), None, None, None, calibration, assembled_iso);
+        let calibrate = b.add(
+            StageKind::Calibrate,
+            "calibrate".into(),
+            None,
+            None,
+            None,
+            calibration,
+            assembled_iso,
+        );
         let mut fit_deps = Vec::new();
         for (case, r, a) in assembled_cases {
             let ucs = b.add(
@@ -243,8 +267,18 @@ impl Plan {
                    "aspect_ratios": study.sweep.aspect_ratios, "orientations_deg": study.sweep.orientations_deg}),
             figure_deps,
         );
-        b.add(StageKind::Report, "report".into(), None, None, None, json!({"study": study.name}), vec![figures, fit]);
-        Plan { instances: b.instances }
+        b.add(
+            StageKind::Report,
+            "report".into(),
+            None,
+            None,
+            None,
+            json!({"study": study.name}),
+            vec![figures, fit],
+        );
+        Plan {
+            instances: b.instances,
+        }
     }
 
     /// Index of an instance by id.
@@ -269,7 +303,15 @@ impl Builder {
         params: Value,
         deps: Vec<usize>,
     ) -> usize {
-        self.instances.push(Instance { stage, id, replica, case, specimen, params, deps });
+        self.instances.push(Instance {
+            stage,
+            id,
+            replica,
+            case,
+            specimen,
+            params,
+            deps,
+        });
         self.instances.len() - 1
     }
 }

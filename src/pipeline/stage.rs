@@ -135,12 +135,20 @@ stages! {
 impl StageKind {
     /// Look a stage up by name (for `--force`).
     pub fn from_name(name: &str) -> Result<StageKind> {
-        StageKind::ALL.iter().copied().find(|s| s.name() == name).ok_or_else(|| Error::Usage {
-            what: format!(
-                "unknown stage {name:?}; stages are {}",
-                StageKind::ALL.iter().map(|s| s.name()).collect::<Vec<_>>().join(", ")
-            ),
-        })
+        StageKind::ALL
+            .iter()
+            .copied()
+            .find(|s| s.name() == name)
+            .ok_or_else(|| Error::Usage {
+                what: format!(
+                    "unknown stage {name:?}; stages are {}",
+                    StageKind::ALL
+                        .iter()
+                        .map(|s| s.name())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            })
     }
 }
 
@@ -183,4 +191,3 @@ pub enum Status {
         upstream: String,
     },
 }
-

@@ -35,6 +35,9 @@ pub struct BreakEvent {
 impl BreakEvent {
     /// Crack orientation: the segment direction folded into [0°, 180°) from the x axis [deg].
     pub fn orientation_deg(&self) -> f64 {
-        self.direction[1].atan2(self.direction[0]).to_degrees().rem_euclid(180.0)
+        self.direction[1]
+            .atan2(self.direction[0])
+            .to_degrees()
+            .rem_euclid(180.0)
     }
 }

@@ -9,7 +9,12 @@ use crate::model::{Balls, Wall};
 /// Merge candidate pairs (grouped by i, sorted) into `contacts` (sorted by (i, j)). Bonded laws are
 /// kept whatever the distance; a linear contact is kept (with its state) while it is a candidate;
 /// a new candidate gets a fresh default contact.
-pub fn merge(contacts: Vec<Contact>, candidates: &[Vec<u32>], balls: &Balls, new: &NewContacts) -> Vec<Contact> {
+pub fn merge(
+    contacts: Vec<Contact>,
+    candidates: &[Vec<u32>],
+    balls: &Balls,
+    new: &NewContacts,
+) -> Vec<Contact> {
     let total: usize = candidates.iter().map(Vec::len).sum();
     let mut out = Vec::with_capacity(total.max(contacts.len()));
     let mut old = contacts.into_iter().peekable();
@@ -34,7 +39,11 @@ pub fn merge(contacts: Vec<Contact>, candidates: &[Vec<u32>], balls: &Balls, new
                 (_, Some(nj)) => {
                     js.next();
                     let law = new.ball_ball(balls, i as usize, nj as usize);
-                    out.push(Contact { i, j: nj, law: Law::Linear(law) });
+                    out.push(Contact {
+                        i,
+                        j: nj,
+                        law: Law::Linear(law),
+                    });
                 }
                 (Some(_), None) => unreachable!("covered by the arm above"),
             }
@@ -99,7 +108,11 @@ pub fn wall_candidates(
                 Some(c) if (c.wall, c.ball) == key => old.next().expect("peeked").law,
                 _ => new.ball_wall(balls, b),
             };
-            out.push(WallContact { ball: b as u32, wall: w as u32, law });
+            out.push(WallContact {
+                ball: b as u32,
+                wall: w as u32,
+                law,
+            });
         }
     }
     out

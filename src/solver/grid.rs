@@ -11,7 +11,12 @@ pub fn candidate_pairs(balls: &Balls, skin: f64) -> Vec<Vec<u32>> {
         return Vec::new();
     }
     let rmax = balls.radius.iter().copied().fold(0.0, f64::max);
-    let (mut x0, mut y0, mut x1, mut y1) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+    let (mut x0, mut y0, mut x1, mut y1) = (
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    );
     for i in 0..n {
         x0 = x0.min(balls.x[i]);
         y0 = y0.min(balls.y[i]);

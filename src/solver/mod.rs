@@ -70,11 +70,22 @@ impl NewContacts {
 
     fn ball_ball(&self, balls: &Balls, i: usize, j: usize) -> Linear {
         let e = 0.5 * (self.emod[balls.mineral[i] as usize] + self.emod[balls.mineral[j] as usize]);
-        Linear::ball_ball(balls.radius[i], balls.radius[j], e, self.kratio, self.friction)
+        Linear::ball_ball(
+            balls.radius[i],
+            balls.radius[j],
+            e,
+            self.kratio,
+            self.friction,
+        )
     }
 
     fn ball_wall(&self, balls: &Balls, i: usize) -> Linear {
-        Linear::ball_wall(balls.radius[i], self.wall_emod, self.kratio, self.wall_friction)
+        Linear::ball_wall(
+            balls.radius[i],
+            self.wall_emod,
+            self.kratio,
+            self.wall_friction,
+        )
     }
 }
 

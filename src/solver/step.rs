@@ -1,7 +1,9 @@
 //! One cycle of the engine and the contact-detection rebuild.
 
 use super::{Solver, contact_set, grid, timestep};
-use crate::contact::{Body, ContactLaw, Kinematics, Law, LawKind, Mode, cross, kinematics, moments_about_centres};
+use crate::contact::{
+    Body, ContactLaw, Kinematics, Law, LawKind, Mode, cross, kinematics, moments_about_centres,
+};
 use crate::error::{Error, Result};
 use crate::geometry::Point;
 use crate::geometry::polygon::segment_distance;
@@ -70,14 +72,20 @@ fn wall_kinematics(b: &Body, a: Point, e: Point, wall_velocity: Point, dt: f64) 
     };
     let gap = dist - b.radius;
     let arm = b.radius + 0.5 * gap;
-    let point = [b.position[0] + arm * normal[0], b.position[1] + arm * normal[1]];
+    let point = [
+        b.position[0] + arm * normal[0],
+        b.position[1] + arm * normal[1],
+    ];
     let u1 = crate::contact::point_velocity(b, point);
     Kinematics {
         normal,
         tangent: [-normal[1], normal[0]],
         gap,
         point,
-        increment: [(wall_velocity[0] - u1[0]) * dt, (wall_velocity[1] - u1[1]) * dt],
+        increment: [
+            (wall_velocity[0] - u1[0]) * dt,
+            (wall_velocity[1] - u1[1]) * dt,
+        ],
         bend_increment: -b.spin * dt,
     }
 }
@@ -130,28 +138,27 @@ impl Solver {
         let b = &mut self.balls;
         let (rx, ry) = (&self.state.ref_x, &self.state.ref_y);
         let damp = |f: f64, v: f64| f - alpha * f.abs() * v.signum() * (v != 0.0) as u8 as f64;
-        let worst = b
-            .x
-            .par_iter_mut()
-            .zip(b.y.par_iter_mut())
-            .zip(b.vx.par_iter_mut().zip(b.vy.par_iter_mut()))
-            .zip(b.rotation.par_iter_mut().zip(b.spin.par_iter_mut()))
-            .enumerate()
-            .with_min_len(MIN_LEN)
-            .map(|(i, (((x, y), (vx, vy)), (rot, spin)))| {
-                let m = b.mass[i];
-                *vx += damp(b.fx[i], *vx) / m * dt;
-                *vy += damp(b.fy[i], *vy) / m * dt;
-                *spin += damp(b.moment[i], *spin) / b.inertia[i] * dt;
-                *x += *vx * dt;
-                *y += *vy * dt;
-                *rot += *spin * dt;
-                let v2 = *vx * *vx + *vy * *vy;
-                let bad = !(x.is_finite() && y.is_finite() && spin.is_finite()) || v2 > vmax2;
-                let d2 = (*x - rx[i]).powi(2) + (*y - ry[i]).powi(2);
-                (if bad { i } else { usize::MAX }, d2)
-            })
-            .reduce(|| (usize::MAX, 0.0), |a, c| (a.0.min(c.0), a.1.max(c.1)));
+        let worst =
+            b.x.par_iter_mut()
+                .zip(b.y.par_iter_mut())
+                .zip(b.vx.par_iter_mut().zip(b.vy.par_iter_mut()))
+                .zip(b.rotation.par_iter_mut().zip(b.spin.par_iter_mut()))
+                .enumerate()
+                .with_min_len(MIN_LEN)
+                .map(|(i, (((x, y), (vx, vy)), (rot, spin)))| {
+                    let m = b.mass[i];
+                    *vx += damp(b.fx[i], *vx) / m * dt;
+                    *vy += damp(b.fy[i], *vy) / m * dt;
+                    *spin += damp(b.moment[i], *spin) / b.inertia[i] * dt;
+                    *x += *vx * dt;
+                    *y += *vy * dt;
+                    *rot += *spin * dt;
+                    let v2 = *vx * *vx + *vy * *vy;
+                    let bad = !(x.is_finite() && y.is_finite() && spin.is_finite()) || v2 > vmax2;
+                    let d2 = (*x - rx[i]).powi(2) + (*y - ry[i]).powi(2);
+                    (if bad { i } else { usize::MAX }, d2)
+                })
+                .reduce(|| (usize::MAX, 0.0), |a, c| (a.0.min(c.0), a.1.max(c.1)));
         if worst.0 != usize::MAX {
             let i = worst.0;
             return Err(Error::Unstable {
@@ -176,13 +183,21 @@ impl Solver {
         self.state.list_start = start;
         self.state.list = list;
         let old = std::mem::take(&mut self.wall_contacts);
-        self.wall_contacts = contact_set::wall_candidates(old, &self.walls, &self.balls, skin, &self.new_contacts);
-        self.state.out.resize(self.contacts.len(), ContactOut::default());
+        self.wall_contacts =
+            contact_set::wall_candidates(old, &self.walls, &self.balls, skin, &self.new_contacts);
+        self.state
+            .out
+            .resize(self.contacts.len(), ContactOut::default());
         self.state.ref_x.clone_from(&self.balls.x);
         self.state.ref_y.clone_from(&self.balls.y);
         self.state.wall_ref = self.walls.iter().map(|w| w.a).collect();
         self.dt = self.settings.fixed_timestep.unwrap_or_else(|| {
-            timestep::critical(&self.balls, &self.contacts, &self.wall_contacts, self.settings.timestep_safety)
+            timestep::critical(
+                &self.balls,
+                &self.contacts,
+                &self.wall_contacts,
+                self.settings.timestep_safety,
+            )
         });
         if !self.dt.is_finite() {
             // No contact at all: any step is stable; use the free-flight time over a tenth of R_min.
@@ -302,16 +317,27 @@ impl Solver {
                             }
                             let s = fj.element_offset(e);
                             self.breaks.push(BreakEvent {
-                                mode: if o.in_shear & (1 << e) != 0 { Mode::Shear } else { Mode::Tension },
+                                mode: if o.in_shear & (1 << e) != 0 {
+                                    Mode::Shear
+                                } else {
+                                    Mode::Tension
+                                },
                                 element: e as u8,
-                                position: [k.point[0] + s * k.tangent[0], k.point[1] + s * k.tangent[1]],
+                                position: [
+                                    k.point[0] + s * k.tangent[0],
+                                    k.point[1] + s * k.tangent[1],
+                                ],
                                 length: fj.element_length(),
                                 ..base
                             });
                         }
                     }
                     Law::SmoothJoint(sj) => self.breaks.push(BreakEvent {
-                        mode: if o.in_shear != 0 { Mode::Shear } else { Mode::Tension },
+                        mode: if o.in_shear != 0 {
+                            Mode::Shear
+                        } else {
+                            Mode::Tension
+                        },
                         length: sj.area / crate::units::THICKNESS,
                         joint_normal: sj.normal,
                         ..base
@@ -320,7 +346,13 @@ impl Solver {
                 }
             }
             if o.expired && c.law.kind() == LawKind::FlatJoint {
-                c.law = Law::Linear(self.new_contacts.ball_ball(&self.balls, i, j));
+                // Flat joints are installed stress-free on overlapping balls, so an expired joint's
+                // balls may still overlap geometrically; the replacing contact takes that overlap
+                // as its reference gap instead of firing an impulsive force.
+                let mut l = self.new_contacts.ball_ball(&self.balls, i, j);
+                let k = kinematics(&body(&self.balls, i), &body(&self.balls, j), 0.0);
+                l.reference_gap = k.gap.min(0.0);
+                c.law = Law::Linear(l);
             }
         }
     }
@@ -328,7 +360,9 @@ impl Solver {
     /// Mean unbalanced force over mean contact force (PFC's `ratio-average`).
     pub fn unbalanced_ratio(&self) -> f64 {
         let b = &self.balls;
-        let unbalanced: f64 = (0..b.len()).map(|i| (b.fx[i].powi(2) + b.fy[i].powi(2)).sqrt()).sum();
+        let unbalanced: f64 = (0..b.len())
+            .map(|i| (b.fx[i].powi(2) + b.fy[i].powi(2)).sqrt())
+            .sum();
         let (mut contact, mut n) = (0.0, 0usize);
         for o in &self.state.out {
             let f = (o.force[0].powi(2) + o.force[1].powi(2)).sqrt();
@@ -352,8 +386,15 @@ impl Solver {
 
     /// Strain energy in all contacts [J/m].
     pub fn strain_energy(&self) -> f64 {
-        self.contacts.iter().map(|c| c.law.strain_energy()).sum::<f64>()
-            + self.wall_contacts.iter().map(|c| c.law.strain_energy()).sum::<f64>()
+        self.contacts
+            .iter()
+            .map(|c| c.law.strain_energy())
+            .sum::<f64>()
+            + self
+                .wall_contacts
+                .iter()
+                .map(|c| c.law.strain_energy())
+                .sum::<f64>()
     }
 
     /// Number of intact bond elements by law (flat-joint elements, smooth joints).

@@ -1,1 +1,7 @@
+//! The one integration-test binary: pipeline and cache behaviour through the CLI, bad input, and
+//! physics checks of the engine.
 
+mod common;
+mod geometry;
+mod physics;
+mod pipeline;

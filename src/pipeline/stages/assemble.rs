@@ -20,11 +20,20 @@ impl Stage for Assemble {
         let grains: Vec<Grain> = ctx.read_json(ctx.input(StageKind::Transform)?, "grains.json")?;
         let packing: Packing = ctx.read_json(ctx.input(StageKind::Pack)?, "packing.json")?;
         let sp = &ctx.study.specimen;
-        let outline = match ctx.instance.specimen.expect("assemble instances have a specimen") {
+        let outline = match ctx
+            .instance
+            .specimen
+            .expect("assemble instances have a specimen")
+        {
             SpecimenKind::Ucs => Outline::Rectangle(sp.ucs_width, sp.ucs_height),
             SpecimenKind::Brazilian => Outline::Disc(sp.brazilian_diameter),
         };
-        let s = assemble(&grains, &packing, outline, ctx.study.particles.installation_gap_ratio)?;
+        let s = assemble(
+            &grains,
+            &packing,
+            outline,
+            ctx.study.particles.installation_gap_ratio,
+        )?;
         Ok(Outputs::from([
             ("stats.json".to_string(), json(&s.stats)),
             ("specimen.vtp".to_string(), vtk::specimen(&s).into_bytes()),

@@ -23,10 +23,20 @@ fn polys(c: &[(u8, Vec<Point>)]) -> Vec<(u8, &[Point])> {
 
 fn ucs_window(ctx: &Context) -> (f64, f64, f64, f64) {
     let s = &ctx.study.specimen;
-    (-0.5 * s.ucs_width, 0.5 * s.ucs_width, -0.5 * s.ucs_height, 0.5 * s.ucs_height)
+    (
+        -0.5 * s.ucs_width,
+        0.5 * s.ucs_width,
+        -0.5 * s.ucs_height,
+        0.5 * s.ucs_height,
+    )
 }
 
-fn case_input<'a>(ctx: &'a Context, stage: StageKind, case: Case, kind: Option<SpecimenKind>) -> Option<&'a Input> {
+fn case_input<'a>(
+    ctx: &'a Context,
+    stage: StageKind,
+    case: Case,
+    kind: Option<SpecimenKind>,
+) -> Option<&'a Input> {
     ctx.inputs.iter().find(|i| {
         i.stage == stage
             && i.id.contains(&case.label())
@@ -40,15 +50,24 @@ impl Stage for Figures {
 
     fn run(ctx: &Context) -> Result<Outputs> {
         let names: Vec<String> = ctx.study.minerals.iter().map(|m| m.name.clone()).collect();
-        let legend = Legend { minerals: &names, contacts: false };
-        let missing = |what: &str| Error::Upstream { stage: Self::NAME, file: what.into(), what: "missing".into() };
+        let legend = Legend {
+            minerals: &names,
+            contacts: false,
+        };
+        let missing = |what: &str| Error::Upstream {
+            stage: Self::NAME,
+            file: what.into(),
+            what: "missing".into(),
+        };
         let mut out = Outputs::new();
         let window = ucs_window(ctx);
-        let tess: Tessellation = ctx.read_json(ctx.input(StageKind::Tessellate)?, "tessellation.json")?;
+        let tess: Tessellation =
+            ctx.read_json(ctx.input(StageKind::Tessellate)?, "tessellation.json")?;
         let region = rectangle(window.1 - window.0, window.3 - window.2);
 
         // Fig 4: seeds → Delaunay → Voronoi, in the UCS window.
-        let inside = |p: Point| p[0] >= window.0 && p[0] <= window.1 && p[1] >= window.2 && p[1] <= window.3;
+        let inside =
+            |p: Point| p[0] >= window.0 && p[0] <= window.1 && p[1] >= window.2 && p[1] <= window.3;
         let seeds: Vec<(Point, f64, Option<u8>)> = tess
             .seeds
             .iter()
@@ -64,110 +83,284 @@ impl Stage for Figures {
                 }
             }
         }
-        let iso_grains: Vec<Grain> =
-            ctx.read_json(case_input(ctx, StageKind::Transform, Case::ISOTROPIC, None).ok_or_else(|| missing("transform iso"))?, "grains.json")?;
-        let clip = |g: &[Grain]| clip_all(g, &region).into_iter().map(|(k, p)| (g[k].mineral, p)).collect::<Vec<_>>();
+        let iso_grains: Vec<Grain> = ctx.read_json(
+            case_input(ctx, StageKind::Transform, Case::ISOTROPIC, None)
+                .ok_or_else(|| missing("transform iso"))?,
+            "grains.json",
+        )?;
+        let clip = |g: &[Grain]| {
+            clip_all(g, &region)
+                .into_iter()
+                .map(|(k, p)| (g[k].mineral, p))
+                .collect::<Vec<_>>()
+        };
         let iso_clipped = clip(&iso_grains);
         let fig4 = [
-            Panel { title: "(a) mineral seeds".into(), window, discs: seeds.clone(), ..Panel::default() },
-            Panel { title: "(b) Delaunay triangulation".into(), window, discs: seeds.iter().map(|s| (s.0, 0.25e-3, s.2)).collect(), segments: delaunay, ..Panel::default() },
-            Panel { title: "(c) Voronoi cells".into(), window, polygons: polys(&iso_clipped), ..Panel::default() },
+            Panel {
+                title: "(a) mineral seeds".into(),
+                window,
+                discs: seeds.clone(),
+                ..Panel::default()
+            },
+            Panel {
+                title: "(b) Delaunay triangulation".into(),
+                window,
+                discs: seeds.iter().map(|s| (s.0, 0.25e-3, s.2)).collect(),
+                segments: delaunay,
+                ..Panel::default()
+            },
+            Panel {
+                title: "(c) Voronoi cells".into(),
+                window,
+                polygons: polys(&iso_clipped),
+                ..Panel::default()
+            },
         ];
-        out.insert("fig04_voronoi_generation.svg".into(), figure("Fig 4: Voronoi (Tyson) grain generation", &fig4, 3, &legend)?.into_bytes());
+        out.insert(
+            "fig04_voronoi_generation.svg".into(),
+            figure("Fig 4: Voronoi (Tyson) grain generation", &fig4, 3, &legend)?.into_bytes(),
+        );
 
         // Fig 5: MTM steps for the largest aspect ratio.
-        let rmax = ctx.study.sweep.aspect_ratios.iter().copied().fold(1.0, f64::max);
-        let theta = ctx.study.sweep.orientations_deg.iter().copied().find(|&t| t > 0.0).unwrap_or(0.0);
-        let stretched = Case { aspect_ratio: rmax, orientation_deg: 0.0 };
-        let rotated = Case { aspect_ratio: rmax, orientation_deg: theta };
-        let mut fig5 = vec![Panel { title: "(a) standard cells".into(), window, polygons: polys(&iso_clipped), ..Panel::default() }];
+        let rmax = ctx
+            .study
+            .sweep
+            .aspect_ratios
+            .iter()
+            .copied()
+            .fold(1.0, f64::max);
+        let theta = ctx
+            .study
+            .sweep
+            .orientations_deg
+            .iter()
+            .copied()
+            .find(|&t| t > 0.0)
+            .unwrap_or(0.0);
+        let stretched = Case {
+            aspect_ratio: rmax,
+            orientation_deg: 0.0,
+        };
+        let rotated = Case {
+            aspect_ratio: rmax,
+            orientation_deg: theta,
+        };
+        let mut fig5 = vec![Panel {
+            title: "(a) standard cells".into(),
+            window,
+            polygons: polys(&iso_clipped),
+            ..Panel::default()
+        }];
         let mut kept = Vec::new();
-        for (c, label) in [(stretched, format!("(b) stretched, R = {rmax}")), (rotated, format!("(c) rotated, θ = {theta}°"))] {
+        for (c, label) in [
+            (stretched, format!("(b) stretched, R = {rmax}")),
+            (rotated, format!("(c) rotated, θ = {theta}°")),
+        ] {
             if let Some(i) = case_input(ctx, StageKind::Transform, c, None) {
                 let g: Vec<Grain> = ctx.read_json(i, "grains.json")?;
                 kept.push((label, clip(&g)));
             }
         }
         for (label, c) in &kept {
-            fig5.push(Panel { title: label.clone(), window, polygons: polys(c), ..Panel::default() });
+            fig5.push(Panel {
+                title: label.clone(),
+                window,
+                polygons: polys(c),
+                ..Panel::default()
+            });
         }
-        out.insert("fig05_mtm_transform.svg".into(), figure("Fig 5: microstructure transformation method (MTM)", &fig5, 3, &legend)?.into_bytes());
+        out.insert(
+            "fig05_mtm_transform.svg".into(),
+            figure(
+                "Fig 5: microstructure transformation method (MTM)",
+                &fig5,
+                3,
+                &legend,
+            )?
+            .into_bytes(),
+        );
 
         // Fig 6 and 7: packing, grain assignment, specimen and contact types (isotropic case).
         let pack: Packing = ctx.read_json(
-            ctx.inputs_of(StageKind::Pack).find(|i| i.id.contains("/ucs/")).ok_or_else(|| missing("pack ucs"))?,
+            ctx.inputs_of(StageKind::Pack)
+                .find(|i| i.id.contains("/ucs/"))
+                .ok_or_else(|| missing("pack ucs"))?,
             "packing.json",
         )?;
         let ucs: AssembledSpecimen = ctx.read_json(
-            case_input(ctx, StageKind::Assemble, Case::ISOTROPIC, Some(SpecimenKind::Ucs)).ok_or_else(|| missing("assemble ucs"))?,
+            case_input(
+                ctx,
+                StageKind::Assemble,
+                Case::ISOTROPIC,
+                Some(SpecimenKind::Ucs),
+            )
+            .ok_or_else(|| missing("assemble ucs"))?,
             "specimen.json",
         )?;
         let braz: AssembledSpecimen = ctx.read_json(
-            case_input(ctx, StageKind::Assemble, Case::ISOTROPIC, Some(SpecimenKind::Brazilian)).ok_or_else(|| missing("assemble brazilian"))?,
+            case_input(
+                ctx,
+                StageKind::Assemble,
+                Case::ISOTROPIC,
+                Some(SpecimenKind::Brazilian),
+            )
+            .ok_or_else(|| missing("assemble brazilian"))?,
             "specimen.json",
         )?;
         let coloured = |s: &AssembledSpecimen| -> Vec<(Point, f64, Option<u8>)> {
-            s.centres.iter().zip(&s.radii).zip(&s.mineral).map(|((c, r), m)| (*c, *r, Some(*m))).collect()
+            s.centres
+                .iter()
+                .zip(&s.radii)
+                .zip(&s.mineral)
+                .map(|((c, r), m)| (*c, *r, Some(*m)))
+                .collect()
         };
         let bd = ctx.study.specimen.brazilian_diameter;
         let fig6 = [
-            Panel { title: "(a) packed discs".into(), window, discs: pack.centres.iter().zip(&pack.radii).map(|(c, r)| (*c, *r, None)).collect(), ..Panel::default() },
-            Panel { title: "(b) discs grouped by grain".into(), window, discs: coloured(&ucs), polygons: polys(&iso_clipped), outline_only: true, ..Panel::default() },
-            Panel { title: "(c) Brazilian disc trimmed".into(), window: (-0.5 * bd, 0.5 * bd, -0.5 * bd, 0.5 * bd), discs: coloured(&braz), ..Panel::default() },
+            Panel {
+                title: "(a) packed discs".into(),
+                window,
+                discs: pack
+                    .centres
+                    .iter()
+                    .zip(&pack.radii)
+                    .map(|(c, r)| (*c, *r, None))
+                    .collect(),
+                ..Panel::default()
+            },
+            Panel {
+                title: "(b) discs grouped by grain".into(),
+                window,
+                discs: coloured(&ucs),
+                polygons: polys(&iso_clipped),
+                outline_only: true,
+                ..Panel::default()
+            },
+            Panel {
+                title: "(c) Brazilian disc trimmed".into(),
+                window: (-0.5 * bd, 0.5 * bd, -0.5 * bd, 0.5 * bd),
+                discs: coloured(&braz),
+                ..Panel::default()
+            },
         ];
-        out.insert("fig06_gbm_generation.svg".into(), figure("Fig 6: GBM generation", &fig6, 3, &legend)?.into_bytes());
+        out.insert(
+            "fig06_gbm_generation.svg".into(),
+            figure("Fig 6: GBM generation", &fig6, 3, &legend)?.into_bytes(),
+        );
         let segs: Vec<(Point, Point, bool)> = ucs
             .bonds
             .iter()
-            .map(|b| (ucs.centres[b.i as usize], ucs.centres[b.j as usize], matches!(b.kind, BondKind::SmoothJoint(_))))
+            .map(|b| {
+                (
+                    ucs.centres[b.i as usize],
+                    ucs.centres[b.j as usize],
+                    matches!(b.kind, BondKind::SmoothJoint(_)),
+                )
+            })
             .collect();
         let fig7 = [
-            Panel { title: "(a) mineral map".into(), window, discs: coloured(&ucs), ..Panel::default() },
-            Panel { title: "(b) contact types".into(), window, segments: segs, ..Panel::default() },
+            Panel {
+                title: "(a) mineral map".into(),
+                window,
+                discs: coloured(&ucs),
+                ..Panel::default()
+            },
+            Panel {
+                title: "(b) contact types".into(),
+                window,
+                segments: segs,
+                ..Panel::default()
+            },
         ];
-        let legend7 = Legend { minerals: &names, contacts: true };
-        out.insert("fig07_ldb_granite_model.svg".into(), figure("Fig 7: Lac du Bonnet granite GBM", &fig7, 2, &legend7)?.into_bytes());
+        let legend7 = Legend {
+            minerals: &names,
+            contacts: true,
+        };
+        out.insert(
+            "fig07_ldb_granite_model.svg".into(),
+            figure("Fig 7: Lac du Bonnet granite GBM", &fig7, 2, &legend7)?.into_bytes(),
+        );
 
         // Fig 10: grain maps for every aspect ratio × orientation, and the geometry table.
         let mut fig10 = Vec::new();
         let mut grids = Vec::new();
-        let mut rows = String::from("aspect_ratio,orientation_deg,measured_aspect_ratio,measured_orientation_deg,mean_cell_aspect_ratio,cells_measured,max_area_change");
+        let mut rows = String::from(
+            "aspect_ratio,orientation_deg,measured_aspect_ratio,measured_orientation_deg,mean_cell_aspect_ratio,cells_measured,max_area_change",
+        );
         for m in &ctx.study.minerals {
             rows.push_str(&format!(",fraction_{}", m.short));
         }
         rows.push_str(",balls,flat_joints,smooth_joints,mean_coordination,unassigned_balls,normal_crossed_edge,normal_nearest_shared_edge,normal_nearest_edge\n");
         for &r in &ctx.study.sweep.aspect_ratios {
             for &t in &ctx.study.sweep.orientations_deg {
-                let c = Case { aspect_ratio: r, orientation_deg: t };
-                let tr = case_input(ctx, StageKind::Transform, c, None).ok_or_else(|| missing("transform case"))?;
+                let c = Case {
+                    aspect_ratio: r,
+                    orientation_deg: t,
+                };
+                let tr = case_input(ctx, StageKind::Transform, c, None)
+                    .ok_or_else(|| missing("transform case"))?;
                 let g: Vec<Grain> = ctx.read_json(tr, "grains.json")?;
                 let st: TransformStats = ctx.read_json(tr, "stats.json")?;
-                let asm = case_input(ctx, StageKind::Assemble, c, Some(SpecimenKind::Ucs)).ok_or_else(|| missing("assemble case"))?;
+                let asm = case_input(ctx, StageKind::Assemble, c, Some(SpecimenKind::Ucs))
+                    .ok_or_else(|| missing("assemble case"))?;
                 let a: AssemblyStats = ctx.read_json(asm, "stats.json")?;
                 rows.push_str(&format!(
                     "{r},{t},{},{},{},{},{:e}",
-                    st.shape.aspect_ratio, st.shape.orientation_deg, st.shape.mean_cell_aspect_ratio, st.shape.cells, st.max_area_change
+                    st.shape.aspect_ratio,
+                    st.shape.orientation_deg,
+                    st.shape.mean_cell_aspect_ratio,
+                    st.shape.cells,
+                    st.max_area_change
                 ));
                 for f in &st.ucs_fractions {
                     rows.push_str(&format!(",{f}"));
                 }
                 rows.push_str(&format!(
                     ",{},{},{},{},{},{},{},{}\n",
-                    a.balls, a.flat_joints, a.smooth_joints, a.mean_coordination, a.unassigned_balls,
-                    a.normal_from_crossed_edge, a.normal_from_nearest_shared_edge, a.normal_from_nearest_edge
+                    a.balls,
+                    a.flat_joints,
+                    a.smooth_joints,
+                    a.mean_coordination,
+                    a.unassigned_balls,
+                    a.normal_from_crossed_edge,
+                    a.normal_from_nearest_shared_edge,
+                    a.normal_from_nearest_edge
                 ));
                 grids.push((format!("R = {r}, θ = {t}°"), clip(&g)));
                 let label = c.label();
-                out.insert(format!("grains_{label}.txt"), ctx.read(tr, "ucs_grains.txt")?);
-                out.insert(format!("grains_{label}.dxf"), ctx.read(tr, "ucs_grains.dxf")?);
-                out.insert(format!("specimen_{label}.vtp"), ctx.read(asm, "specimen.vtp")?);
+                out.insert(
+                    format!("grains_{label}.txt"),
+                    ctx.read(tr, "ucs_grains.txt")?,
+                );
+                out.insert(
+                    format!("grains_{label}.dxf"),
+                    ctx.read(tr, "ucs_grains.dxf")?,
+                );
+                out.insert(
+                    format!("specimen_{label}.vtp"),
+                    ctx.read(asm, "specimen.vtp")?,
+                );
             }
         }
         for (label, c) in &grids {
-            fig10.push(Panel { title: label.clone(), window, polygons: polys(c), ..Panel::default() });
+            fig10.push(Panel {
+                title: label.clone(),
+                window,
+                polygons: polys(c),
+                ..Panel::default()
+            });
         }
         let cols = ctx.study.sweep.orientations_deg.len().min(6);
-        out.insert("fig10_grain_maps.svg".into(), figure("Fig 10: grain maps, aspect ratio × orientation", &fig10, cols, &legend)?.into_bytes());
+        out.insert(
+            "fig10_grain_maps.svg".into(),
+            figure(
+                "Fig 10: grain maps, aspect ratio × orientation",
+                &fig10,
+                cols,
+                &legend,
+            )?
+            .into_bytes(),
+        );
         out.insert("table_geometry.csv".into(), rows.into_bytes());
         Ok(out)
     }

@@ -13,11 +13,16 @@ impl Stage for Pack {
     const VERSION: u32 = 1;
 
     fn run(ctx: &Context) -> Result<Outputs> {
-        let kind = ctx.instance.specimen.expect("pack instances have a specimen");
+        let kind = ctx
+            .instance
+            .specimen
+            .expect("pack instances have a specimen");
         let sp = &ctx.study.specimen;
         let (w, h) = match kind {
             crate::pipeline::plan::SpecimenKind::Ucs => (sp.ucs_width, sp.ucs_height),
-            crate::pipeline::plan::SpecimenKind::Brazilian => (sp.brazilian_diameter, sp.brazilian_diameter),
+            crate::pipeline::plan::SpecimenKind::Brazilian => {
+                (sp.brazilian_diameter, sp.brazilian_diameter)
+            }
         };
         let replica = ctx.instance.replica.unwrap_or(0);
         let mut rng = crate::rng::stream(ctx.study.seed, Self::NAME, kind.label(), replica);

@@ -37,19 +37,60 @@ pub struct TessellationStats {
     pub cell_fractions: Vec<f64>,
 }
 
+/// Iterations of the seed-share correction.
+const SHARE_ITERATIONS: usize = 8;
+/// Stop when every cell area fraction is this close to its target [-].
+const SHARE_TOLERANCE: f64 = 0.005;
+
+fn cell_fractions(seeds: &[seeds::Seed], cells: &[voronoi::Cell], n: usize) -> Vec<f64> {
+    let mut a = vec![0.0; n];
+    for (s, c) in seeds.iter().zip(cells) {
+        a[s.mineral as usize] += area(&c.vertices);
+    }
+    let total: f64 = a.iter().sum();
+    a.iter().map(|v| v / total).collect()
+}
+
 impl Stage for Tessellate {
     const NAME: &'static str = "tessellate";
-    const VERSION: u32 = 1;
+    const VERSION: u32 = 2;
 
     fn run(ctx: &Context) -> Result<Outputs> {
         let study = ctx.study;
         let replica = ctx.instance.replica.unwrap_or(0);
         let (hx, hy) = tessellation_domain(study);
         let mut rng = crate::rng::stream(study.seed, Self::NAME, "", replica);
-        let seeds = seeds::generate(&study.minerals, hx, hy, &mut rng)?;
-        let sites: Vec<_> = seeds.iter().map(|s| s.centre).collect();
-        let cells = voronoi::cells(&sites, hx, hy)?;
         let n = study.minerals.len();
+        let targets: Vec<f64> = study.minerals.iter().map(|m| m.area_fraction).collect();
+        // Voronoi cells do not inherit the seed-disc area fractions (small seeds are numerous and
+        // each gets a cell sized by its spacing, not its disc), so the seed-area shares are
+        // corrected until the *cell* area fractions match the targets.
+        let mut shares = targets.clone();
+        let mut best: Option<(f64, Vec<seeds::Seed>, Vec<voronoi::Cell>)> = None;
+        for _ in 0..SHARE_ITERATIONS {
+            let seeds = seeds::generate(&study.minerals, &shares, hx, hy, &mut rng)?;
+            let sites: Vec<_> = seeds.iter().map(|s| s.centre).collect();
+            let cells = voronoi::cells(&sites, hx, hy)?;
+            let fr = cell_fractions(&seeds, &cells, n);
+            let err = fr
+                .iter()
+                .zip(&targets)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            let better = best.as_ref().is_none_or(|b| err < b.0);
+            for ((s, t), f) in shares.iter_mut().zip(&targets).zip(&fr) {
+                *s *= if *f > 0.0 { t / f } else { 2.0 };
+            }
+            let total: f64 = shares.iter().sum();
+            shares.iter_mut().for_each(|s| *s /= total);
+            if better {
+                best = Some((err, seeds, cells));
+            }
+            if err < SHARE_TOLERANCE {
+                break;
+            }
+        }
+        let (_, seeds, cells) = best.expect("at least one iteration");
         let mut seed_area = vec![0.0; n];
         let mut cell_area = vec![0.0; n];
         for (s, c) in seeds.iter().zip(&cells) {
@@ -64,7 +105,12 @@ impl Stage for Tessellate {
             seed_fractions: seed_area.iter().map(|a| a / total_seed).collect(),
             cell_fractions: cell_area.iter().map(|a| a / total_cell).collect(),
         };
-        let t = Tessellation { half_width: hx, half_height: hy, seeds, cells };
+        let t = Tessellation {
+            half_width: hx,
+            half_height: hy,
+            seeds,
+            cells,
+        };
         Ok(Outputs::from([
             ("tessellation.json".to_string(), json(&t)),
             ("stats.json".to_string(), json(&stats)),

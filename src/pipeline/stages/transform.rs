@@ -63,7 +63,8 @@ impl Stage for Transform {
 
     fn run(ctx: &Context) -> Result<Outputs> {
         let case = ctx.instance.case.expect("transform instances have a case");
-        let t: Tessellation = ctx.read_json(ctx.input(StageKind::Tessellate)?, "tessellation.json")?;
+        let t: Tessellation =
+            ctx.read_json(ctx.input(StageKind::Tessellate)?, "tessellation.json")?;
         let map = Mtm::new(case.aspect_ratio, case.orientation_deg.to_radians());
         let minerals: Vec<u8> = t.seeds.iter().map(|s| s.mineral).collect();
         let grains = transform_cells(&t.cells, &minerals, &map);
@@ -92,13 +93,27 @@ impl Stage for Transform {
             brazilian_fractions: fractions(&grains, &braz, n),
             ucs_grains: ucs.len(),
         };
-        let shorts: Vec<&str> = ctx.study.minerals.iter().map(|m| m.short.as_str()).collect();
-        let clipped: Vec<(u8, Vec<[f64; 2]>)> = ucs.iter().map(|(k, p)| (grains[*k].mineral, p.clone())).collect();
+        let shorts: Vec<&str> = ctx
+            .study
+            .minerals
+            .iter()
+            .map(|m| m.short.as_str())
+            .collect();
+        let clipped: Vec<(u8, Vec<[f64; 2]>)> = ucs
+            .iter()
+            .map(|(k, p)| (grains[*k].mineral, p.clone()))
+            .collect();
         Ok(Outputs::from([
             ("grains.json".to_string(), json(&grains)),
             ("stats.json".to_string(), json(&stats)),
-            ("ucs_grains.txt".to_string(), polygon_text::write(&clipped, &shorts).into_bytes()),
-            ("ucs_grains.dxf".to_string(), dxf::write(&clipped, &shorts).into_bytes()),
+            (
+                "ucs_grains.txt".to_string(),
+                polygon_text::write(&clipped, &shorts).into_bytes(),
+            ),
+            (
+                "ucs_grains.dxf".to_string(),
+                dxf::write(&clipped, &shorts).into_bytes(),
+            ),
         ]))
     }
 }

@@ -1,0 +1,253 @@
+//! Pipeline and cache behaviour through the CLI (issue 2).
+
+use super::common::{TINY, computed, gbm2d, ok, project, tree};
+use std::time::Instant;
+
+#[test]
+fn sweep_change_reruns_exactly_the_affected_instances_and_a_noop_rerun_nothing() {
+    let d = project();
+    let first = ok(d.path(), &["run", "tiny.toml"]);
+    assert!(computed(&first).len() > 5, "{first}");
+    let t = Instant::now();
+    let again = ok(d.path(), &["run", "tiny.toml"]);
+    assert!(
+        t.elapsed().as_secs_f64() < 2.0,
+        "no-op rerun took {:?}",
+        t.elapsed()
+    );
+    assert!(computed(&again).is_empty(), "{again}");
+    assert!(again.contains("0 files written"), "{again}");
+
+    std::fs::write(
+        d.path().join("tiny.toml"),
+        TINY.replace("[0.0, 30.0]", "[0.0, 30.0, 75.0]"),
+    )
+    .unwrap();
+    let status = ok(d.path(), &["status", "tiny.toml"]);
+    assert!(
+        status.contains("transform/R2.00-th075/r0: miss: never computed"),
+        "{status}"
+    );
+    assert!(status.contains("figures: pending"), "{status}");
+    let changed = ok(d.path(), &["run", "tiny.toml"]);
+    assert_eq!(
+        computed(&changed),
+        vec![
+            "assemble/ucs-R2.00-th075/r0",
+            "figures",
+            "transform/R2.00-th075/r0"
+        ],
+        "{changed}"
+    );
+    std::fs::write(
+        d.path().join("tiny.toml"),
+        TINY.replace(
+            "installation_gap_ratio = 0.1",
+            "installation_gap_ratio = 0.12",
+        ),
+    )
+    .unwrap();
+    let status = ok(d.path(), &["status", "tiny.toml"]);
+    assert!(
+        status.contains("assemble/ucs-R2.00-th030/r0: miss: installation_gap_ratio 0.1->0.12"),
+        "{status}"
+    );
+}
+
+#[test]
+fn a_damaged_cache_entry_is_detected_discarded_and_recomputed() {
+    let d = project();
+    ok(d.path(), &["--quiet", "run", "tiny.toml"]);
+    let before = tree(&d.path().join("figures"));
+    let cache = d.path().join("pipeline/.cache/pack");
+    let entry = std::fs::read_dir(&cache)
+        .unwrap()
+        .flat_map(|s| std::fs::read_dir(s.unwrap().path()).unwrap())
+        .map(|e| e.unwrap().path())
+        .find(|p| p.join("packing.json").exists())
+        .expect("a pack entry");
+    let file = entry.join("packing.json");
+    let bytes = std::fs::read(&file).unwrap();
+    std::fs::write(&file, &bytes[..bytes.len() / 2]).unwrap();
+    let o = gbm2d(d.path(), &["run", "tiny.toml"]);
+    assert!(o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("discarded damaged cache entry") && err.contains("packing.json"),
+        "{err}"
+    );
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        computed(&out).iter().any(|c| c.starts_with("pack/")),
+        "{out}"
+    );
+    assert_eq!(
+        std::fs::read(&file).unwrap(),
+        bytes,
+        "recomputed entry differs from the original"
+    );
+    assert_eq!(tree(&d.path().join("figures")), before);
+}
+
+#[test]
+fn two_concurrent_runs_on_one_cache_both_succeed_with_identical_outputs() {
+    let d = project();
+    let spawn = |out: &str| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_gbm2d"))
+            .current_dir(d.path())
+            .args(["--quiet", "run", "tiny.toml", "--out-dir", out])
+            .spawn()
+            .unwrap()
+    };
+    std::fs::create_dir_all(d.path().join("a")).unwrap();
+    std::fs::create_dir_all(d.path().join("b")).unwrap();
+    let (mut a, mut b) = (spawn("a"), spawn("b"));
+    assert!(a.wait().unwrap().success());
+    assert!(b.wait().unwrap().success());
+    let (ta, tb) = (tree(&d.path().join("a")), tree(&d.path().join("b")));
+    assert!(!ta.is_empty());
+    assert_eq!(ta, tb);
+}
+
+#[test]
+fn a_run_killed_mid_stage_leaves_nothing_a_later_run_accepts() {
+    let clean = project();
+    ok(clean.path(), &["--quiet", "run", "tiny.toml"]);
+    let reference = tree(&clean.path().join("figures"));
+    let d = project();
+    for delay_ms in [150u64, 600, 1200] {
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_gbm2d"))
+            .current_dir(d.path())
+            .args(["--quiet", "run", "tiny.toml"])
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(delay_ms));
+        child.kill().unwrap(); // SIGKILL
+        child.wait().unwrap();
+    }
+    let o = gbm2d(d.path(), &["run", "tiny.toml"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        !String::from_utf8_lossy(&o.stderr).contains("damaged"),
+        "a killed run left a damaged entry"
+    );
+    assert_eq!(tree(&d.path().join("figures")), reference);
+}
+
+#[test]
+fn keys_do_not_depend_on_the_directory_or_thread_count() {
+    let (a, b) = (project(), project());
+    ok(a.path(), &["--quiet", "--jobs", "1", "run", "tiny.toml"]);
+    ok(b.path(), &["--quiet", "--jobs", "2", "run", "tiny.toml"]);
+    let sa = ok(a.path(), &["status", "tiny.toml", "--json"]);
+    let sb = ok(b.path(), &["status", "tiny.toml", "--json"]);
+    assert_eq!(sa, sb);
+    assert!(sa.contains("\"hit\""));
+    assert_eq!(
+        tree(&a.path().join("figures")),
+        tree(&b.path().join("figures"))
+    );
+    // No absolute path, host name or thread count in any key record.
+    for (path, bytes) in tree(&a.path().join("pipeline/.cache")) {
+        if path.ends_with("manifest.json") {
+            let m: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
+            let rec = m["record"].to_string();
+            assert!(!rec.contains(a.path().to_str().unwrap()), "{rec}");
+            assert!(
+                !rec.contains("thread") && !rec.contains("mtime") && !rec.contains("/tmp"),
+                "{rec}"
+            );
+        }
+    }
+}
+
+#[test]
+fn every_class_of_bad_study_file_gets_exit_2_and_names_the_field() {
+    let d = project();
+    let cases: &[(&str, &str, &str)] = &[
+        ("area_fraction = 0.48", "area_fraction = 0.40", "sum to 1"),
+        (
+            "area_fraction = 0.48",
+            "area_fraction = -0.1",
+            "minerals[0].area_fraction = -0.1",
+        ),
+        (
+            "seed_diameter_max_mm = 4.0",
+            "seed_diameter_max_mm = 2.5",
+            "minerals[0].seed_diameter_max_mm",
+        ),
+        (
+            "[0.0, 30.0]",
+            "[0.0, 200.0]",
+            "sweep.orientations_deg[1] = 200",
+        ),
+        (
+            "aspect_ratios = [2.0]",
+            "aspect_ratios = [0.9]",
+            "sweep.aspect_ratios[0] = 0.9",
+        ),
+        (
+            "porosity = 0.14",
+            "porosity = 0.14\nbogus_key = 1",
+            "bogus_key",
+        ),
+        (
+            "radius_ratio = 1.66",
+            "radius_ratio = 0.5",
+            "particles.radius_ratio = 0.5",
+        ),
+        (
+            "porosity = 0.14",
+            "porosity = \"a lot\"",
+            "particles.porosity",
+        ),
+        ("replicas = 1", "replicas = 0", "replicas = 0"),
+    ];
+    for (from, to, expect) in cases {
+        assert!(TINY.contains(from), "{from}");
+        std::fs::write(d.path().join("bad.toml"), TINY.replacen(from, to, 1)).unwrap();
+        for cmd in ["run", "status"] {
+            let o = gbm2d(d.path(), &[cmd, "bad.toml"]);
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert_eq!(o.status.code(), Some(2), "{cmd} {to}: {err}");
+            assert!(err.contains(expect), "{to}: {err}");
+            assert_eq!(err.trim().lines().count(), 1, "{err}");
+        }
+    }
+    assert!(
+        !d.path().join("pipeline/.cache").exists(),
+        "bad input wrote to the cache"
+    );
+    assert!(
+        !d.path().join("figures").exists(),
+        "bad input wrote outputs"
+    );
+    let o = gbm2d(d.path(), &["run", "tiny.toml", "--force", "nosuchstage"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("unknown stage \"nosuchstage\""));
+    let o = gbm2d(d.path(), &["run", "missing.toml"]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn status_shows_unbuilt_stages_and_nothing_fake_is_written() {
+    let d = project();
+    ok(d.path(), &["--quiet", "run", "tiny.toml"]);
+    let s = ok(d.path(), &["status", "tiny.toml"]);
+    assert!(
+        s.contains("calibrate: not implemented yet (issue 5)"),
+        "{s}"
+    );
+    assert!(s.contains("report: not implemented yet (issue 7)"), "{s}");
+    assert!(
+        s.contains("ucs/R2.00-th030/r0: not implemented yet (issue 5)"),
+        "{s}"
+    );
+    assert!(!d.path().join("paper").exists());
+    let forced = ok(d.path(), &["run", "tiny.toml", "--force", "pack"]);
+    assert_eq!(
+        computed(&forced),
+        vec!["pack/brazilian/r0", "pack/ucs/r0"],
+        "{forced}"
+    );
+}
