@@ -66,6 +66,9 @@ fn record(plan: &Plan, i: usize, digests: &[Option<String>]) -> KeyRecord {
     }
 }
 
+/// What running one instance gave: its status, its entry, and a damaged entry it replaced.
+type Outcome = (Status, Option<Entry>, Option<String>);
+
 fn levels(plan: &Plan) -> Vec<Vec<usize>> {
     let mut depth = vec![0usize; plan.instances.len()];
     for (i, inst) in plan.instances.iter().enumerate() {
@@ -158,7 +161,7 @@ pub fn run(study: &Study, opts: &Options) -> Result<RunReport> {
     let mut statuses: Vec<Option<Status>> = vec![None; n];
     let mut corrupt = Vec::new();
     for level in levels(&plan) {
-        let results: Vec<(usize, Result<(Status, Option<Entry>, Option<String>)>)> = level
+        let results: Vec<(usize, Result<Outcome>)> = level
             .par_iter()
             .map(|&i| {
                 (
@@ -217,7 +220,7 @@ fn run_one(
     dirs: &[Option<PathBuf>],
     opts: &Options,
     progress: &MultiProgress,
-) -> Result<(Status, Option<Entry>, Option<String>)> {
+) -> Result<Outcome> {
     let inst = &plan.instances[i];
     if let Some(issue) = inst.stage.pending() {
         return Ok((
