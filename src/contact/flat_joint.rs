@@ -122,21 +122,13 @@ impl FlatJoint {
         (j0, j1)
     }
 
-    /// Normal force and moment of an element over [a, b]: bonded over all of it, unbonded over the
-    /// part where g(s) < 0.
+    /// The part of [a, b] that carries normal load: all of it when bonded, else where g(s) < 0.
     #[inline]
-    fn element_load(&self, a: f64, b: f64, bonded: bool) -> (f64, f64) {
-        let kt = self.params.kn * THICKNESS;
-        if bonded {
-            let (j0, j1) = self.integrals(a, b);
-            return (kt * j0, kt * j1);
-        }
-        let (lo, hi) = if self.bend == 0.0 {
-            if self.gap < 0.0 {
-                (a, b)
-            } else {
-                return (0.0, 0.0);
-            }
+    fn loaded_interval(&self, a: f64, b: f64, bonded: bool) -> Option<(f64, f64)> {
+        let (lo, hi) = if bonded {
+            (a, b)
+        } else if self.bend == 0.0 {
+            if self.gap < 0.0 { (a, b) } else { return None }
         } else {
             let s_star = self.gap / self.bend;
             if self.bend > 0.0 {
@@ -145,11 +137,20 @@ impl FlatJoint {
                 (a, b.min(s_star))
             }
         };
-        if hi <= lo {
-            return (0.0, 0.0);
+        (hi > lo).then_some((lo, hi))
+    }
+
+    /// Normal force and moment of an element over [a, b] (compression only when unbonded).
+    #[inline]
+    fn element_load(&self, a: f64, b: f64, bonded: bool) -> (f64, f64) {
+        let kt = self.params.kn * THICKNESS;
+        match self.loaded_interval(a, b, bonded) {
+            Some((lo, hi)) => {
+                let (j0, j1) = self.integrals(lo, hi);
+                (kt * if bonded { j0 } else { j0.min(0.0) }, kt * j1)
+            }
+            None => (0.0, 0.0),
         }
-        let (j0, j1) = self.integrals(lo, hi);
-        (kt * j0.min(0.0), kt * j1)
     }
 
     /// Whether any part of the interface is closed (g(s) < 0 somewhere on [−R, R]).
@@ -251,19 +252,7 @@ impl ContactLaw for FlatJoint {
         for el in 0..self.elements as usize {
             let a = -self.half_length + el as f64 * ell;
             let b = a + ell;
-            let (lo, hi) = if self.is_bonded(el) {
-                (a, b)
-            } else if self.bend == 0.0 {
-                if self.gap < 0.0 { (a, b) } else { (0.0, 0.0) }
-            } else {
-                let s_star = self.gap / self.bend;
-                if self.bend > 0.0 {
-                    (a.max(s_star), b)
-                } else {
-                    (a, b.min(s_star))
-                }
-            };
-            if hi > lo {
+            if let Some((lo, hi)) = self.loaded_interval(a, b, self.is_bonded(el)) {
                 e += 0.5 * kt * g2(lo, hi);
             }
             let ks_a = self.params.ks * ell * THICKNESS;
