@@ -32,6 +32,13 @@ struct RawStudy {
     sweep: RawSweep,
     loading: RawLoading,
     calibration: RawCalibration,
+    analysis: RawAnalysis,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawAnalysis {
+    rose_bin_width_deg: f64,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -156,6 +163,15 @@ pub struct Study {
     pub loading: Loading,
     /// Calibration targets (Table 2).
     pub calibration: Calibration,
+    /// Analysis settings.
+    pub analysis: Analysis,
+}
+
+/// Analysis settings.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+pub struct Analysis {
+    /// Rose-diagram bin width; divides 180° [deg].
+    pub rose_bin_width_deg: f64,
 }
 
 /// Specimen dimensions.
@@ -626,7 +642,19 @@ fn validate(r: RawStudy, source: &str) -> Result<Study> {
             k.max_iterations
         },
     };
+    let w = r.analysis.rose_bin_width_deg;
+    if !(w.is_finite() && w > 0.0 && w <= 90.0 && ((180.0 / w) - (180.0 / w).round()).abs() < 1e-9)
+    {
+        return Err(c.fail(
+            "analysis.rose_bin_width_deg",
+            w,
+            "must divide 180 into whole bins (0 < w <= 90)",
+        ));
+    }
     Ok(Study {
+        analysis: Analysis {
+            rose_bin_width_deg: w,
+        },
         name: r.name,
         seed: r.seed,
         replicas: r.replicas,

@@ -27,7 +27,9 @@
 //! * [`pipeline`]: stages, cache, executor.
 //! * [`plot`], [`export`]: figures (SVG), VTK, DXF and polygon files.
 
+pub mod analysis;
 pub mod bench;
+pub mod calibration;
 pub mod config;
 pub mod contact;
 pub mod error;
@@ -37,6 +39,7 @@ pub mod model;
 pub mod packing;
 pub mod pipeline;
 pub mod plot;
+pub mod protocol;
 pub mod record;
 pub mod rng;
 pub mod solver;

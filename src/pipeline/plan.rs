@@ -224,8 +224,18 @@ impl Plan {
             None,
             None,
             calibration,
-            assembled_iso,
+            assembled_iso.clone(),
         );
+        let rate = b.add(
+            StageKind::RateCheck,
+            "rate_check".into(),
+            None,
+            None,
+            None,
+            json!({"loading": study.loading, "density_kg_m3": p.density}),
+            vec![assembled_iso[0], calibrate],
+        );
+        figure_deps.extend([calibrate, rate]);
         let mut fit_deps = Vec::new();
         for (case, r, a) in assembled_cases {
             let ucs = b.add(
@@ -243,10 +253,14 @@ impl Plan {
                 Some(r),
                 Some(case),
                 None,
-                json!({}),
+                json!({"rose_bin_width_deg": study.analysis.rose_bin_width_deg,
+                       "ucs_width_m": sp.ucs_width, "ucs_height_m": sp.ucs_height}),
                 vec![ucs],
             );
             fit_deps.extend([ucs, cl]);
+            if r == 0 {
+                figure_deps.extend([ucs, cl]);
+            }
         }
         let fit = b.add(
             StageKind::Fit,
@@ -257,6 +271,7 @@ impl Plan {
             json!({"aspect_ratios": study.sweep.aspect_ratios, "orientations_deg": study.sweep.orientations_deg}),
             fit_deps,
         );
+        figure_deps.push(fit);
         let figures = b.add(
             StageKind::Figures,
             "figures".into(),

@@ -124,10 +124,11 @@ stages! {
     Transform => transform::Transform, None;
     Pack => pack::Pack, None;
     Assemble => assemble::Assemble, None;
-    Calibrate => pending::Calibrate, Some("issue 5");
-    Ucs => pending::Ucs, Some("issue 5");
-    Classify => pending::Classify, Some("issue 6");
-    Fit => pending::Fit, Some("issue 6");
+    Calibrate => calibrate::Calibrate, None;
+    RateCheck => rate_check::RateCheck, None;
+    Ucs => ucs::Ucs, None;
+    Classify => classify::Classify, None;
+    Fit => fit::Fit, None;
     Figures => figures::Figures, None;
     Report => pending::Report, Some("issue 7");
 }

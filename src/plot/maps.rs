@@ -23,6 +23,8 @@ pub struct Panel<'a> {
     pub discs: Vec<(Point, f64, Option<u8>)>,
     /// Line segments [m] with "is inter-granular" flag.
     pub segments: Vec<(Point, Point, bool)>,
+    /// Shaded cells [m] with an intensity in [0, 1] (white → dark red).
+    pub shaded: Vec<(Vec<Point>, f64)>,
 }
 
 /// A legend entry list for minerals.
@@ -55,9 +57,25 @@ fn draw_panel(area: &DrawingArea<SVGBackend, Shift>, p: &Panel) -> Result<()> {
         .disable_mesh()
         .x_desc("x (mm)")
         .y_desc("y (mm)")
+        .x_labels(5)
+        .y_labels(7)
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| format!("{v:.0}"))
         .label_style((FONT, LABEL_SIZE))
         .draw()
         .map_err(err)?;
+    for (cell, v) in &p.shaded {
+        let v = v.clamp(0.0, 1.0);
+        let colour = RGBColor(
+            255,
+            (255.0 * (1.0 - 0.85 * v)) as u8,
+            (255.0 * (1.0 - v)) as u8,
+        );
+        let pts: Vec<(f64, f64)> = cell.iter().map(|q| (mm(q[0]), mm(q[1]))).collect();
+        chart
+            .draw_series(std::iter::once(Polygon::new(pts, colour.filled())))
+            .map_err(err)?;
+    }
     for (m, poly) in &p.polygons {
         let pts: Vec<(f64, f64)> = poly.iter().map(|q| (mm(q[0]), mm(q[1]))).collect();
         if !p.outline_only {
@@ -133,31 +151,39 @@ pub fn figure(title: &str, panels: &[Panel], cols: usize, legend: &Legend) -> Re
         for (a, p) in areas.iter().zip(panels) {
             draw_panel(a, p)?;
         }
-        let mut x = 10;
-        for (k, name) in legend.minerals.iter().enumerate() {
-            foot.draw(&Rectangle::new(
-                [(x, 8), (x + 14, 22)],
-                mineral_colour(k).filled(),
-            ))
-            .map_err(err)?;
-            foot.draw(&Text::new(name.clone(), (x + 18, 8), (FONT, LABEL_SIZE)))
-                .map_err(err)?;
-            x += 30 + 8 * name.len() as i32;
-        }
+        // Legend entries flow left to right and wrap to a new line at the figure's edge.
+        let (mut x, mut y) = (10, 8);
+        let limit = w as i32 - 10;
+        let mut entries: Vec<(String, Option<RGBColor>, Option<RGBColor>)> = legend
+            .minerals
+            .iter()
+            .enumerate()
+            .map(|(k, n)| (n.clone(), Some(mineral_colour(k)), None))
+            .collect();
         if legend.contacts {
-            for (label, c) in [
-                ("flat joint (intra-granular)", INTRA),
-                ("smooth joint (grain boundary)", INTER),
-            ] {
+            entries.push(("flat joint (intra-granular)".into(), None, Some(INTRA)));
+            entries.push(("smooth joint (grain boundary)".into(), None, Some(INTER)));
+        }
+        for (label, fill, line) in entries {
+            let len = 40 + 8 * label.len() as i32;
+            if x + len > limit && x > 10 {
+                x = 10;
+                y += 22;
+            }
+            if let Some(c) = fill {
+                foot.draw(&Rectangle::new([(x, y), (x + 14, y + 14)], c.filled()))
+                    .map_err(err)?;
+            }
+            if let Some(c) = line {
                 foot.draw(&PathElement::new(
-                    vec![(x, 15), (x + 20, 15)],
+                    vec![(x, y + 7), (x + 20, y + 7)],
                     c.stroke_width(2),
                 ))
                 .map_err(err)?;
-                foot.draw(&Text::new(label, (x + 24, 8), (FONT, LABEL_SIZE)))
-                    .map_err(err)?;
-                x += 40 + 7 * label.len() as i32;
             }
+            foot.draw(&Text::new(label, (x + 24, y), (FONT, LABEL_SIZE)))
+                .map_err(err)?;
+            x += len;
         }
         root.present().map_err(err)?;
     }

@@ -357,6 +357,11 @@ impl Solver {
         }
     }
 
+    /// Force on piece 2 of ball–ball contact `k` from the last force update [N/m].
+    pub fn contact_force(&self, k: usize) -> Point {
+        self.state.out[k].force
+    }
+
     /// Mean unbalanced force over mean contact force (PFC's `ratio-average`).
     pub fn unbalanced_ratio(&self) -> f64 {
         let b = &self.balls;

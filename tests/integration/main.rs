@@ -3,5 +3,6 @@
 
 mod common;
 mod geometry;
+mod lab;
 mod physics;
 mod pipeline;

@@ -34,8 +34,11 @@ fn sweep_change_reruns_exactly_the_affected_instances_and_a_noop_rerun_nothing()
         computed(&changed),
         vec![
             "assemble/ucs-R2.00-th075/r0",
+            "classify/R2.00-th075/r0",
             "figures",
-            "transform/R2.00-th075/r0"
+            "fit",
+            "transform/R2.00-th075/r0",
+            "ucs/R2.00-th075/r0",
         ],
         "{changed}"
     );
@@ -235,14 +238,14 @@ fn status_shows_unbuilt_stages_and_nothing_fake_is_written() {
     ok(d.path(), &["--quiet", "run", "tiny.toml"]);
     let s = ok(d.path(), &["status", "tiny.toml"]);
     assert!(
-        s.contains("calibrate: not implemented yet (issue 5)"),
+        s.contains("calibrate: hit") && s.contains("rate_check: hit"),
+        "{s}"
+    );
+    assert!(
+        s.contains("classify/R2.00-th030/r0: hit") && s.contains("fit: hit"),
         "{s}"
     );
     assert!(s.contains("report: not implemented yet (issue 7)"), "{s}");
-    assert!(
-        s.contains("ucs/R2.00-th030/r0: not implemented yet (issue 5)"),
-        "{s}"
-    );
     assert!(!d.path().join("paper").exists());
     let forced = ok(d.path(), &["run", "tiny.toml", "--force", "pack"]);
     assert_eq!(
@@ -250,4 +253,18 @@ fn status_shows_unbuilt_stages_and_nothing_fake_is_written() {
         vec!["pack/brazilian/r0", "pack/ucs/r0"],
         "{forced}"
     );
+}
+
+#[test]
+fn removing_an_orientation_reruns_only_fit_figures_and_report() {
+    let d = project();
+    std::fs::write(
+        d.path().join("tiny.toml"),
+        TINY.replace("[0.0, 30.0]", "[0.0, 15.0, 30.0]"),
+    )
+    .unwrap();
+    ok(d.path(), &["--quiet", "run", "tiny.toml"]);
+    std::fs::write(d.path().join("tiny.toml"), TINY).unwrap();
+    let out = ok(d.path(), &["run", "tiny.toml"]);
+    assert_eq!(computed(&out), vec!["figures", "fit"], "{out}");
 }

@@ -46,7 +46,7 @@ fn case_input<'a>(
 
 impl Stage for Figures {
     const NAME: &'static str = "figures";
-    const VERSION: u32 = 1;
+    const VERSION: u32 = 2;
 
     fn run(ctx: &Context) -> Result<Outputs> {
         let names: Vec<String> = ctx.study.minerals.iter().map(|m| m.name.clone()).collect();
@@ -362,6 +362,8 @@ impl Stage for Figures {
             .into_bytes(),
         );
         out.insert("table_geometry.csv".into(), rows.into_bytes());
+        super::lab_figures::add(ctx, &mut out)?;
+        super::study_figures::add(ctx, &mut out)?;
         Ok(out)
     }
 }

@@ -1,8 +1,15 @@
 //! One file per stage.
 
 pub mod assemble;
+pub mod calibrate;
+pub mod classify;
 pub mod figures;
+pub mod fit;
+pub mod lab_figures;
 pub mod pack;
 pub mod pending;
+pub mod rate_check;
+pub mod study_figures;
 pub mod tessellate;
 pub mod transform;
+pub mod ucs;

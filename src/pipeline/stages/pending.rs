@@ -20,9 +20,5 @@ macro_rules! pending {
 }
 
 pending! {
-    Calibrate, "calibrate", "issue 5";
-    Ucs, "ucs", "issue 5";
-    Classify, "classify", "issue 6";
-    Fit, "fit", "issue 6";
     Report, "report", "issue 7";
 }

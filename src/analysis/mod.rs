@@ -1,0 +1,5 @@
+//! Analysis of test results: crack classification, rose statistics, fits.
+
+pub mod classify;
+pub mod fit;
+pub mod rose;

@@ -1,0 +1,53 @@
+//! Orientation histograms of cracks (rose diagrams): crack-segment directions folded into
+//! [0°, 180°) from the x axis, binned by hand (fixed bins, no hash maps: deterministic).
+
+use serde::{Deserialize, Serialize};
+
+/// A rose histogram.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Rose {
+    /// Bin width [deg].
+    pub bin_width_deg: f64,
+    /// Counts per bin, bin k covering [k·w, (k+1)·w).
+    pub counts: Vec<u32>,
+}
+
+impl Rose {
+    /// Histogram of axial angles in degrees.
+    pub fn of(angles_deg: impl IntoIterator<Item = f64>, bin_width_deg: f64) -> Rose {
+        let n = (180.0 / bin_width_deg).round().max(1.0) as usize;
+        let mut counts = vec![0u32; n];
+        for a in angles_deg {
+            let a = a.rem_euclid(180.0);
+            let k = ((a / 180.0 * n as f64) as usize).min(n - 1);
+            counts[k] += 1;
+        }
+        Rose {
+            bin_width_deg: 180.0 / n as f64,
+            counts,
+        }
+    }
+
+    /// Centre of the fullest bin (the lowest such bin on ties) [deg]; None when empty.
+    pub fn dominant_deg(&self) -> Option<f64> {
+        let max = *self.counts.iter().max()?;
+        if max == 0 {
+            return None;
+        }
+        let k = self.counts.iter().position(|&c| c == max)?;
+        Some((k as f64 + 0.5) * self.bin_width_deg)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn folds_and_bins_axial_angles() {
+        let r = Rose::of([91.0, 95.0, 271.0, -89.0, 10.0], 10.0);
+        assert_eq!(r.counts.len(), 18);
+        assert_eq!(r.counts[9], 4);
+        assert_eq!(r.dominant_deg(), Some(95.0));
+    }
+}

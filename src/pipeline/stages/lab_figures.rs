@@ -1,0 +1,421 @@
+//! Figures and tables of the laboratory stages: Fig 8 (calibration trace), Fig 9 (specimens and
+//! loading), Fig 11 (stress–strain curves), Table 2 (macro properties) and Table 3
+//! (micro-parameters actually used).
+
+use super::calibrate::Calibrated;
+use crate::error::Result;
+use crate::geometry::Point;
+use crate::geometry::polygon::{disc, rectangle};
+use crate::pipeline::cache::Outputs;
+use crate::pipeline::plan::Case;
+use crate::pipeline::stage::{Context, StageKind};
+use crate::plot::curves::{Chart, Series, figure, palette};
+use crate::plot::maps::{self, Legend, Panel};
+use crate::plot::table::Table;
+use crate::units::{to_gpa, to_mpa};
+
+/// Parse a history CSV written by [`super::calibrate::history_csv`]: (ε_a, ε_l, σ [Pa]) rows.
+pub fn parse_history(bytes: &[u8]) -> Vec<(f64, f64, f64)> {
+    String::from_utf8_lossy(bytes)
+        .lines()
+        .skip(1)
+        .filter_map(|l| {
+            let f: Vec<f64> = l.split(',').filter_map(|x| x.parse().ok()).collect();
+            (f.len() >= 5).then(|| (f[2], f[3], f[4]))
+        })
+        .collect()
+}
+
+fn fmt(v: f64, digits: usize) -> String {
+    format!("{v:.digits$}")
+}
+
+/// Add Figs 8, 9, 11 and Tables 2, 3 to `out`.
+pub fn add(ctx: &Context, out: &mut Outputs) -> Result<()> {
+    let study = ctx.study;
+    let cal_input = ctx.input(StageKind::Calibrate)?;
+    let cal: Calibrated = ctx.read_json(cal_input, "calibrated.json")?;
+    let t = &study.calibration;
+
+    // Fig 8: calibration trace.
+    let it = |f: &dyn Fn(&crate::calibration::Step) -> f64| -> Vec<(f64, f64)> {
+        cal.trace
+            .iter()
+            .map(|s| (s.iteration as f64, f(s)))
+            .collect()
+    };
+    let one = |label: &str, pts: Vec<(f64, f64)>, k: usize| Series::marked(label, pts, palette(k));
+    let band = |v: f64, tol: f64, scale: f64| {
+        Some((
+            (v - tol) * scale,
+            (v + tol) * scale,
+            "Table 2 ± tolerance".to_string(),
+        ))
+    };
+    let charts = vec![
+        Chart {
+            title: "Young's modulus".into(),
+            x_label: "iteration".into(),
+            y_label: "E (GPa)".into(),
+            series: vec![one("model", it(&|s| to_gpa(s.measured.young_modulus)), 0)],
+            band: band(t.young_modulus, t.young_modulus_tolerance, 1e-9),
+        },
+        Chart {
+            title: "Poisson's ratio".into(),
+            x_label: "iteration".into(),
+            y_label: "ν (-)".into(),
+            series: vec![one("model", it(&|s| s.measured.poisson_ratio), 1)],
+            band: band(t.poisson_ratio, t.poisson_ratio_tolerance, 1.0),
+        },
+        Chart {
+            title: "UCS".into(),
+            x_label: "iteration".into(),
+            y_label: "UCS (MPa)".into(),
+            series: vec![one("model", it(&|s| to_mpa(s.measured.ucs)), 2)],
+            band: band(t.ucs, t.ucs_tolerance, 1e-6),
+        },
+        Chart {
+            title: "Brazilian tensile strength".into(),
+            x_label: "iteration".into(),
+            y_label: "σt (MPa)".into(),
+            series: vec![one(
+                "model",
+                it(&|s| to_mpa(s.measured.tensile_strength)),
+                3,
+            )],
+            band: band(t.tensile_strength, t.tensile_strength_tolerance, 1e-6),
+        },
+        Chart {
+            title: "micro-parameter multipliers".into(),
+            x_label: "iteration".into(),
+            y_label: "multiplier of Table 3 (-)".into(),
+            series: vec![
+                one("modulus", it(&|s| s.multipliers.modulus), 0),
+                one("stiffness ratio", it(&|s| s.multipliers.kratio), 1),
+                one("tensile strength", it(&|s| s.multipliers.tensile), 2),
+                one("cohesion", it(&|s| s.multipliers.cohesion), 3),
+            ],
+            band: None,
+        },
+    ];
+    out.insert(
+        "fig08_calibration.svg".into(),
+        figure(
+            "Fig 8: automatic calibration of the isotropic model (R = 1)",
+            &charts,
+            3,
+            420,
+            320,
+        )?
+        .into_bytes(),
+    );
+
+    // Fig 9: specimen geometry and loading.
+    let sp = &study.specimen;
+    let (w, h, d) = (sp.ucs_width, sp.ucs_height, sp.brazilian_diameter);
+    let rect = rectangle(w, h);
+    let circle = disc(0.5 * d, 128);
+    let arrow = |x: f64, y: f64, dy: f64| -> Vec<(Point, Point, bool)> {
+        vec![
+            ([x, y], [x, y + dy], false),
+            ([x, y + dy], [x - 0.03 * dy.abs(), y + 0.7 * dy], false),
+            ([x, y + dy], [x + 0.03 * dy.abs(), y + 0.7 * dy], false),
+        ]
+    };
+    let platens = |half: f64, y: f64| {
+        vec![
+            ([-half, y], [half, y], true),
+            ([-half, -y], [half, -y], true),
+        ]
+    };
+    let mut ucs_segs = platens(0.75 * w, 0.5 * h);
+    ucs_segs.extend(arrow(0.0, 0.5 * h + 0.15 * h, -0.12 * h));
+    ucs_segs.extend(arrow(0.0, -0.5 * h - 0.15 * h, 0.12 * h));
+    let mut br_segs = platens(0.6 * d, 0.5 * d);
+    br_segs.extend(arrow(0.0, 0.5 * d + 0.25 * d, -0.2 * d));
+    br_segs.extend(arrow(0.0, -0.5 * d - 0.25 * d, 0.2 * d));
+    let m = 0.35 * h;
+    let panels = [
+        Panel {
+            title: format!(
+                "(a) UCS {:.0} × {:.0} mm, platens ±{} m/s",
+                w * 1e3,
+                h * 1e3,
+                study.loading.platen_velocity
+            ),
+            window: (-0.5 * h, 0.5 * h, -0.5 * h - m, 0.5 * h + m),
+            polygons: vec![(2, rect.as_slice())],
+            segments: ucs_segs,
+            ..Panel::default()
+        },
+        Panel {
+            title: format!("(b) Brazilian disc D = {:.0} mm", d * 1e3),
+            window: (-0.5 * h, 0.5 * h, -0.5 * h - m, 0.5 * h + m),
+            polygons: vec![(2, circle.as_slice())],
+            segments: br_segs,
+            ..Panel::default()
+        },
+    ];
+    let names: Vec<String> = vec![];
+    out.insert(
+        "fig09_specimens_and_loading.svg".into(),
+        maps::figure(
+            "Fig 9: specimens and loading (frictionless rigid platens, red)",
+            &panels,
+            2,
+            &Legend {
+                minerals: &names,
+                contacts: false,
+            },
+        )?
+        .into_bytes(),
+    );
+
+    // Fig 11: stress–strain curves for the largest aspect ratio, every orientation, plus the
+    // calibrated isotropic model.
+    let rmax = study
+        .sweep
+        .aspect_ratios
+        .iter()
+        .copied()
+        .fold(1.0, f64::max);
+    let mut axial = Vec::new();
+    let mut lateral = Vec::new();
+    let iso = parse_history(&ctx.read(cal_input, "ucs_history.csv")?);
+    let mut push = |label: String, hist: &[(f64, f64, f64)], k: usize| {
+        axial.push(Series::line(
+            label.clone(),
+            hist.iter().map(|p| (100.0 * p.0, to_mpa(p.2))).collect(),
+            palette(k),
+        ));
+        lateral.push(Series::line(
+            label,
+            hist.iter().map(|p| (100.0 * p.1, to_mpa(p.2))).collect(),
+            palette(k),
+        ));
+    };
+    push("R = 1 (calibration)".into(), &iso, 6);
+    for (k, &theta) in study.sweep.orientations_deg.iter().enumerate() {
+        let c = Case {
+            aspect_ratio: rmax,
+            orientation_deg: theta,
+        };
+        if let Some(i) = ctx
+            .inputs_of(StageKind::Ucs)
+            .find(|i| i.id.contains(&c.label()))
+        {
+            push(
+                format!("θ = {theta}°"),
+                &parse_history(&ctx.read(i, "history.csv")?),
+                k,
+            );
+        }
+    }
+    let charts = vec![
+        Chart {
+            title: format!("axial, R = {rmax}"),
+            x_label: "axial strain (%)".into(),
+            y_label: "axial stress (MPa)".into(),
+            series: axial,
+            band: None,
+        },
+        Chart {
+            title: format!("lateral, R = {rmax}"),
+            x_label: "lateral strain (%)".into(),
+            y_label: "axial stress (MPa)".into(),
+            series: lateral,
+            band: None,
+        },
+    ];
+    out.insert(
+        "fig11_stress_strain.svg".into(),
+        figure("Fig 11: stress–strain curves", &charts, 2, 560, 420)?.into_bytes(),
+    );
+
+    // Table 2: macro properties.
+    let (u, b) = (&cal.ucs, &cal.brazilian);
+    let verdict = |v: f64, target: f64, tol: f64| {
+        if (v - target).abs() <= tol {
+            "within ±"
+        } else {
+            "outside ±"
+        }
+    };
+    let table2 = Table {
+        title: format!(
+            "Table 2: macro properties, experiment vs calibrated model (iteration {})",
+            cal.chosen
+        ),
+        header: vec![
+            "property".into(),
+            "experiment (paper)".into(),
+            "PFC model (paper)".into(),
+            "gbm2d".into(),
+            "verdict".into(),
+        ],
+        rows: vec![
+            vec![
+                "Young's modulus E (GPa)".into(),
+                format!(
+                    "{} ± {}",
+                    fmt(to_gpa(t.young_modulus), 1),
+                    fmt(to_gpa(t.young_modulus_tolerance), 1)
+                ),
+                "69.84".into(),
+                fmt(to_gpa(u.young_modulus), 2),
+                verdict(u.young_modulus, t.young_modulus, t.young_modulus_tolerance).into(),
+            ],
+            vec![
+                "Poisson's ratio ν (-)".into(),
+                format!(
+                    "{} ± {}",
+                    fmt(t.poisson_ratio, 2),
+                    fmt(t.poisson_ratio_tolerance, 2)
+                ),
+                "0.25".into(),
+                fmt(u.poisson_ratio, 3),
+                verdict(u.poisson_ratio, t.poisson_ratio, t.poisson_ratio_tolerance).into(),
+            ],
+            vec![
+                "UCS (MPa)".into(),
+                format!(
+                    "{} ± {}",
+                    fmt(to_mpa(t.ucs), 0),
+                    fmt(to_mpa(t.ucs_tolerance), 0)
+                ),
+                "199.08".into(),
+                fmt(to_mpa(u.peak_stress), 1),
+                verdict(u.peak_stress, t.ucs, t.ucs_tolerance).into(),
+            ],
+            vec![
+                "tensile strength σt (MPa)".into(),
+                format!(
+                    "{} ± {}",
+                    fmt(to_mpa(t.tensile_strength), 1),
+                    fmt(to_mpa(t.tensile_strength_tolerance), 2)
+                ),
+                "7.43".into(),
+                fmt(to_mpa(b.tensile_strength), 2),
+                verdict(
+                    b.tensile_strength,
+                    t.tensile_strength,
+                    t.tensile_strength_tolerance,
+                )
+                .into(),
+            ],
+        ],
+    };
+    out.insert(
+        "table2_macro_properties.svg".into(),
+        table2.svg().into_bytes(),
+    );
+    out.insert(
+        "table2_macro_properties.csv".into(),
+        table2.csv().into_bytes(),
+    );
+
+    // Table 3: micro-parameters actually used.
+    let tab = &cal.table;
+    let mut rows = Vec::new();
+    for (k, mi) in study.minerals.iter().enumerate() {
+        let v = &tab.minerals[k];
+        rows.push(vec![
+            format!("{} (FJM)", mi.name),
+            fmt(to_gpa(v.emod), 1),
+            fmt(v.kratio, 2),
+            fmt(v.friction, 2),
+            tab.elements[k].to_string(),
+            fmt(to_mpa(v.cohesion), 1),
+            fmt(v.friction_angle.to_degrees(), 1),
+            fmt(to_mpa(v.tensile), 2),
+        ]);
+    }
+    for (g, (a, bb)) in study.boundary_pairs().into_iter().enumerate() {
+        let v = &tab.boundaries[g];
+        rows.push(vec![
+            format!(
+                "{}–{} (SJM)",
+                study.minerals[a].short, study.minerals[bb].short
+            ),
+            fmt(to_gpa(v.emod), 1),
+            fmt(v.kratio, 2),
+            fmt(v.friction, 2),
+            "–".into(),
+            fmt(to_mpa(v.cohesion), 1),
+            fmt(v.friction_angle.to_degrees(), 1),
+            fmt(to_mpa(v.tensile), 2),
+        ]);
+    }
+    let m = cal.multipliers;
+    let table3 = Table {
+        title: format!(
+            "Table 3: micro-parameters used (Table 3 × modulus {:.3}, kratio {:.3}, tensile {:.3}, cohesion {:.3})",
+            m.modulus, m.kratio, m.tensile, m.cohesion
+        ),
+        header: [
+            "group",
+            "E* (GPa)",
+            "kn/ks (-)",
+            "μ (-)",
+            "N",
+            "c (MPa)",
+            "φ (°)",
+            "σc (MPa)",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect(),
+        rows,
+    };
+    out.insert(
+        "table3_micro_parameters.svg".into(),
+        table3.svg().into_bytes(),
+    );
+    out.insert(
+        "table3_micro_parameters.csv".into(),
+        table3.csv().into_bytes(),
+    );
+
+    // Loading-rate check.
+    let rc: super::rate_check::RateCheckResult =
+        ctx.read_json(ctx.input(StageKind::RateCheck)?, "rate_check.json")?;
+    let row = |v: f64, s: &crate::protocol::uniaxial::UcsSummary| {
+        vec![
+            format!("{v}"),
+            fmt(to_mpa(s.peak_stress), 1),
+            fmt(to_gpa(s.young_modulus), 2),
+            fmt(s.poisson_ratio, 3),
+            fmt(100.0 * s.peak_strain, 3),
+            s.steps.to_string(),
+        ]
+    };
+    let rate = Table {
+        title: format!(
+            "Loading-rate check (calibrated R = 1 model): peak changes by {:+.1} % when the velocity is halved — {}",
+            100.0 * rc.relative_change,
+            if rc.quasi_static {
+                "quasi-static (< 2 %)"
+            } else {
+                "NOT quasi-static (≥ 2 %)"
+            }
+        ),
+        header: [
+            "platen velocity (m/s)",
+            "UCS (MPa)",
+            "E (GPa)",
+            "ν (-)",
+            "peak strain (%)",
+            "steps",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect(),
+        rows: vec![
+            row(rc.velocity, &rc.at_velocity),
+            row(0.5 * rc.velocity, &rc.at_half),
+        ],
+    };
+    out.insert("table_rate_check.svg".into(), rate.svg().into_bytes());
+    out.insert("table_rate_check.csv".into(), rate.csv().into_bytes());
+    Ok(())
+}

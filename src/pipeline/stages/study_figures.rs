@@ -1,0 +1,602 @@
+//! Figures of the orientation study (issue 6): Figs 12–20 and 22–24 from the fit, the UCS
+//! histories, the crack catalogs and the classifications.
+
+use super::classify::Classification;
+use super::fit::FitResult;
+use super::lab_figures::parse_history;
+use crate::error::Result;
+use crate::geometry::Point;
+use crate::geometry::mtm::Grain;
+use crate::geometry::polygon::rectangle;
+use crate::pipeline::cache::Outputs;
+use crate::pipeline::plan::Case;
+use crate::pipeline::stage::{Context, StageKind};
+use crate::plot::curves::{Chart, Series, figure, palette};
+use crate::plot::maps::{self, Legend, Panel};
+use crate::plot::rose::{self, RosePanel};
+use crate::record::BreakEvent;
+use crate::units::to_mpa;
+
+/// Clipped grain polygons with their minerals.
+type MineralPolygons = Vec<(u8, Vec<Point>)>;
+
+/// Orientations of the paper's rose diagrams (Fig 17) [deg].
+pub const ROSE_ORIENTATIONS: [f64; 5] = [0.0, 10.0, 45.0, 60.0, 90.0];
+
+/// Add the study figures to `out`.
+pub fn add(ctx: &Context, out: &mut Outputs) -> Result<()> {
+    let study = ctx.study;
+    let fit: FitResult = ctx.read_json(ctx.input(StageKind::Fit)?, "fit.json")?;
+    out.insert(
+        "table_sweep.csv".into(),
+        ctx.read(ctx.input(StageKind::Fit)?, "sweep.csv")?,
+    );
+    out.insert(
+        "table_sweep.parquet".into(),
+        ctx.read(ctx.input(StageKind::Fit)?, "sweep.parquet")?,
+    );
+    let rmax = study
+        .sweep
+        .aspect_ratios
+        .iter()
+        .copied()
+        .fold(1.0, f64::max);
+
+    // Fig 12: (a) UCS vs θ per R, (b) UCS vs R per θ; error bars ± 1 sd over replicas.
+    let a: Vec<Series> = fit
+        .per_aspect_ratio
+        .iter()
+        .enumerate()
+        .map(|(k, p)| Series {
+            errors: Some(p.ucs_sd.iter().map(|v| to_mpa(*v)).collect()),
+            ..Series::marked(
+                format!("R = {}", p.aspect_ratio),
+                p.orientations_deg
+                    .iter()
+                    .zip(&p.ucs_mean)
+                    .map(|(t, u)| (*t, to_mpa(*u)))
+                    .collect(),
+                palette(k),
+            )
+        })
+        .collect();
+    let mut thetas: Vec<f64> = fit.cases.iter().map(|c| c.orientation_deg).collect();
+    thetas.sort_by(f64::total_cmp);
+    thetas.dedup();
+    let b: Vec<Series> = thetas
+        .iter()
+        .enumerate()
+        .map(|(k, &t)| {
+            let pts: Vec<(f64, f64, f64)> = fit
+                .per_aspect_ratio
+                .iter()
+                .filter_map(|p| {
+                    p.orientations_deg
+                        .iter()
+                        .position(|&x| x == t)
+                        .map(|i| (p.aspect_ratio, to_mpa(p.ucs_mean[i]), to_mpa(p.ucs_sd[i])))
+                })
+                .collect();
+            Series {
+                errors: Some(pts.iter().map(|p| p.2).collect()),
+                ..Series::marked(
+                    format!("θ = {t}°"),
+                    pts.iter().map(|p| (p.0, p.1)).collect(),
+                    palette(k),
+                )
+            }
+        })
+        .collect();
+    let charts = vec![
+        Chart {
+            title: "(a) UCS vs grain orientation".into(),
+            x_label: "θ (°)".into(),
+            y_label: "UCS (MPa)".into(),
+            series: a,
+            band: None,
+        },
+        Chart {
+            title: "(b) UCS vs aspect ratio".into(),
+            x_label: "aspect ratio R (-)".into(),
+            y_label: "UCS (MPa)".into(),
+            series: b,
+            band: None,
+        },
+    ];
+    out.insert(
+        "fig12_ucs_vs_orientation_and_aspect_ratio.svg".into(),
+        figure(
+            "Fig 12: UCS (mean ± 1 sd over replicas)",
+            &charts,
+            2,
+            560,
+            420,
+        )?
+        .into_bytes(),
+    );
+
+    // Fig 13: stress–strain curves, one panel per aspect ratio.
+    let mut panels = Vec::new();
+    for &r in &study.sweep.aspect_ratios {
+        let mut series = Vec::new();
+        for (k, &t) in study.sweep.orientations_deg.iter().enumerate() {
+            let c = Case {
+                aspect_ratio: r,
+                orientation_deg: t,
+            };
+            if let Some(i) = ctx
+                .inputs_of(StageKind::Ucs)
+                .find(|i| i.id.contains(&c.label()))
+            {
+                let h = parse_history(&ctx.read(i, "history.csv")?);
+                series.push(Series::line(
+                    format!("θ = {t}°"),
+                    h.iter().map(|p| (100.0 * p.0, to_mpa(p.2))).collect(),
+                    palette(k),
+                ));
+            }
+        }
+        panels.push(Chart {
+            title: format!("R = {r}"),
+            x_label: "axial strain (%)".into(),
+            y_label: "axial stress (MPa)".into(),
+            series,
+            band: None,
+        });
+    }
+    out.insert(
+        "fig13_stress_strain_per_aspect_ratio.svg".into(),
+        figure(
+            "Fig 13: stress–strain curves for every aspect ratio",
+            &panels,
+            2,
+            520,
+            400,
+        )?
+        .into_bytes(),
+    );
+
+    // Fig 14: UCS vs θ over 0–30° with the critical angle marked.
+    let mut series = Vec::new();
+    for (k, p) in fit.per_aspect_ratio.iter().enumerate() {
+        let pts: Vec<(f64, f64)> = p
+            .orientations_deg
+            .iter()
+            .zip(&p.ucs_mean)
+            .filter(|(t, _)| **t <= 30.0)
+            .map(|(t, u)| (*t, to_mpa(*u)))
+            .collect();
+        let (lo, hi) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
+            (a.0.min(p.1), a.1.max(p.1))
+        });
+        series.push(Series::marked(
+            format!("R = {}", p.aspect_ratio),
+            pts,
+            palette(k),
+        ));
+        if let Some(c) = p.critical_angle_deg.filter(|c| *c <= 30.0) {
+            series.push(Series::line(
+                format!("critical angle {c:.1}° (R = {})", p.aspect_ratio),
+                vec![(c, lo), (c, hi)],
+                palette(k),
+            ));
+        }
+    }
+    out.insert(
+        "fig14_ucs_0_to_30_deg.svg".into(),
+        figure(
+            "Fig 14: UCS for θ in 0–30° and the critical angle",
+            &[Chart {
+                title: "".into(),
+                x_label: "θ (°)".into(),
+                y_label: "UCS (MPa)".into(),
+                series,
+                band: None,
+            }],
+            1,
+            640,
+            440,
+        )?
+        .into_bytes(),
+    );
+
+    // Figs 15 and 16: crack counts and shares vs θ (replica 0, largest R, at the stop).
+    let rows: Vec<(f64, &Classification)> = {
+        let mut v: Vec<(f64, &Classification)> = fit
+            .cases
+            .iter()
+            .filter(|c| c.aspect_ratio == rmax && c.replica == 0)
+            .map(|c| (c.orientation_deg, &c.classification))
+            .collect();
+        v.sort_by(|a, b| a.0.total_cmp(&b.0));
+        v
+    };
+    let pts = |f: &dyn Fn(&Classification) -> f64| {
+        rows.iter().map(|(t, c)| (*t, f(c))).collect::<Vec<_>>()
+    };
+    let counts = Chart {
+        title: format!("R = {rmax}"),
+        x_label: "θ (°)".into(),
+        y_label: "cracks at the stop (-)".into(),
+        band: None,
+        series: vec![
+            Series::marked("tension", pts(&|c| c.at_stop.tension() as f64), palette(0)),
+            Series::marked("shear", pts(&|c| c.at_stop.shear() as f64), palette(1)),
+            Series::marked("total", pts(&|c| c.at_stop.total() as f64), palette(6)),
+        ],
+    };
+    out.insert(
+        "fig15_crack_counts.svg".into(),
+        figure(
+            "Fig 15: crack counts vs grain orientation",
+            &[counts],
+            1,
+            640,
+            440,
+        )?
+        .into_bytes(),
+    );
+    let shares = Chart {
+        title: format!("R = {rmax}"),
+        x_label: "θ (°)".into(),
+        y_label: "share (%)".into(),
+        band: None,
+        series: vec![
+            Series::marked(
+                "intra-granular / all",
+                pts(&|c| 100.0 * c.at_stop.intra_share()),
+                palette(0),
+            ),
+            Series::marked(
+                "inter-granular / all",
+                pts(&|c| 100.0 * (1.0 - c.at_stop.intra_share())),
+                palette(1),
+            ),
+            Series::marked(
+                "intra-granular shear / all shear",
+                pts(&|c| 100.0 * c.at_stop.intra_share_of_shear()),
+                palette(2),
+            ),
+            Series::marked(
+                "intra-granular tension / all tension",
+                pts(&|c| 100.0 * c.at_stop.intra_share_of_tension()),
+                palette(3),
+            ),
+        ],
+    };
+    out.insert(
+        "fig16_intra_inter_shares.svg".into(),
+        figure(
+            "Fig 16: intra- vs inter-granular cracks",
+            &[shares],
+            1,
+            640,
+            440,
+        )?
+        .into_bytes(),
+    );
+
+    // Fig 17: rose diagrams.
+    let mut rose_panels = Vec::new();
+    for (t, c) in rows.iter().filter(|(t, _)| {
+        ROSE_ORIENTATIONS.contains(t) || !rows.iter().any(|(x, _)| ROSE_ORIENTATIONS.contains(x))
+    }) {
+        let dom = c
+            .dominant_deg
+            .map(|d| format!(", dominant {d:.0}°"))
+            .unwrap_or_default();
+        rose_panels.push(RosePanel {
+            title: format!("θ = {t}°{dom}"),
+            roses: vec![
+                ("intra tension", &c.roses.intra_tension, palette(0)),
+                ("intra shear", &c.roses.intra_shear, palette(2)),
+                ("inter tension", &c.roses.inter_tension, palette(1)),
+                ("inter shear", &c.roses.inter_shear, palette(3)),
+            ],
+        });
+    }
+    out.insert("fig17_crack_rose_diagrams.svg".into(), rose::figure(&format!("Fig 17: crack orientation (R = {rmax}, at the stop; 0° = x axis, 90° = loading axis)"), &rose_panels, rose_panels.len().min(5), 320)?.into_bytes());
+
+    // Figs 18–20: failure pattern, crack density and crystal-scale close-ups (replica 0, largest R).
+    let sp = &study.specimen;
+    let window = (
+        -0.5 * sp.ucs_width,
+        0.5 * sp.ucs_width,
+        -0.5 * sp.ucs_height,
+        0.5 * sp.ucs_height,
+    );
+    let names: Vec<String> = study.minerals.iter().map(|m| m.name.clone()).collect();
+    let mut fig18 = Vec::new();
+    let mut fig19 = Vec::new();
+    let mut fig20 = Vec::new();
+    let region = rectangle(sp.ucs_width, sp.ucs_height);
+    let mut grain_sets: Vec<(f64, MineralPolygons)> = Vec::new();
+    for &t in &study.sweep.orientations_deg {
+        let c = Case {
+            aspect_ratio: rmax,
+            orientation_deg: t,
+        };
+        let Some(u) = ctx
+            .inputs_of(StageKind::Ucs)
+            .find(|i| i.id.contains(&c.label()))
+        else {
+            continue;
+        };
+        let cracks: Vec<BreakEvent> = ctx.read_json(u, "cracks.json")?;
+        let segs: Vec<(Point, Point, bool)> = cracks
+            .iter()
+            .map(|k| {
+                let h = 0.5 * k.length;
+                (
+                    [
+                        k.position[0] - h * k.direction[0],
+                        k.position[1] - h * k.direction[1],
+                    ],
+                    [
+                        k.position[0] + h * k.direction[0],
+                        k.position[1] + h * k.direction[1],
+                    ],
+                    k.law == crate::contact::LawKind::SmoothJoint,
+                )
+            })
+            .collect();
+        fig18.push(Panel {
+            title: format!("θ = {t}°: {} cracks", cracks.len()),
+            window,
+            segments: segs.clone(),
+            ..Panel::default()
+        });
+        if let Some(cl) = rows.iter().find(|(x, _)| *x == t).map(|r| r.1) {
+            let (nx, ny, grid) = &cl.density;
+            let max = grid.iter().copied().max().unwrap_or(0).max(1) as f64;
+            let (dx, dy) = (sp.ucs_width / *nx as f64, sp.ucs_height / *ny as f64);
+            let shaded = (0..*ny)
+                .flat_map(|j| (0..*nx).map(move |i| (i, j)))
+                .map(|(i, j)| {
+                    let (x0, y0) = (window.0 + i as f64 * dx, window.2 + j as f64 * dy);
+                    (
+                        vec![[x0, y0], [x0 + dx, y0], [x0 + dx, y0 + dy], [x0, y0 + dy]],
+                        grid[j * nx + i] as f64 / max,
+                    )
+                })
+                .collect();
+            fig19.push(Panel {
+                title: format!("θ = {t}° (max {max:.0} per cell)"),
+                window,
+                shaded,
+                ..Panel::default()
+            });
+        }
+        if t == 30.0 || t == 60.0 {
+            let tr = ctx
+                .inputs_of(StageKind::Transform)
+                .find(|i| i.id.contains(&c.label()));
+            if let Some(tr) = tr {
+                let g: Vec<Grain> = ctx.read_json(tr, "grains.json")?;
+                let clipped = super::transform::clip_all(&g, &region)
+                    .into_iter()
+                    .map(|(k, p)| (g[k].mineral, p))
+                    .collect();
+                grain_sets.push((t, clipped));
+                fig20.push((t, segs));
+            }
+        }
+    }
+    let legend = Legend {
+        minerals: &[],
+        contacts: true,
+    };
+    out.insert(
+        "fig18_failure_patterns.svg".into(),
+        maps::figure(
+            &format!("Fig 18: cracks at the stop (R = {rmax}; black intra-, red inter-granular)"),
+            &fig18,
+            fig18.len().clamp(1, 6),
+            &legend,
+        )?
+        .into_bytes(),
+    );
+    out.insert(
+        "fig19_crack_density.svg".into(),
+        maps::figure(
+            &format!("Fig 19: crack density at the stop (R = {rmax})"),
+            &fig19,
+            fig19.len().clamp(1, 6),
+            &Legend {
+                minerals: &[],
+                contacts: false,
+            },
+        )?
+        .into_bytes(),
+    );
+    let zoom = (
+        -0.2 * sp.ucs_width,
+        0.2 * sp.ucs_width,
+        -0.2 * sp.ucs_width,
+        0.2 * sp.ucs_width,
+    );
+    let fig20_panels: Vec<Panel> = fig20
+        .iter()
+        .zip(&grain_sets)
+        .map(|((t, segs), (_, grains))| Panel {
+            title: format!("θ = {t}°, central {:.0} mm", 0.4 * sp.ucs_width * 1e3),
+            window: zoom,
+            polygons: grains.iter().map(|(m, p)| (*m, p.as_slice())).collect(),
+            segments: segs
+                .iter()
+                .filter(|s| s.0[0].abs() < zoom.1 && s.0[1].abs() < zoom.3)
+                .copied()
+                .collect(),
+            ..Panel::default()
+        })
+        .collect();
+    if !fig20_panels.is_empty() {
+        out.insert(
+            "fig20_crystal_scale_failure.svg".into(),
+            maps::figure(
+                &format!("Fig 20: crystal-scale failure (R = {rmax})"),
+                &fig20_panels,
+                2,
+                &Legend {
+                    minerals: &names,
+                    contacts: true,
+                },
+            )?
+            .into_bytes(),
+        );
+    }
+
+    // Fig 22: Mohr–Coulomb schematic with the failure plane at 45° − φ/2 from σ1.
+    let phi = 45f64.to_radians();
+    let (s1, s3) = (1.0, 0.0);
+    let (c0, r0) = (0.5 * (s1 + s3), 0.5 * (s1 - s3));
+    let circle: Vec<(f64, f64)> = (0..=90)
+        .map(|k| {
+            let a = std::f64::consts::PI * k as f64 / 90.0;
+            (c0 + r0 * a.cos(), r0 * a.sin())
+        })
+        .collect();
+    let tangent = (c0 - r0 * phi.sin(), r0 * phi.cos());
+    let cohesion = tangent.1 - tangent.0 * phi.tan();
+    let envelope = vec![
+        (-0.2, cohesion - 0.2 * phi.tan()),
+        (1.1, cohesion + 1.1 * phi.tan()),
+    ];
+    let mc = Chart {
+        title: "φ = 45° (mid of the 40–50° the paper assumes); plane at 45° − φ/2 = 22.5° from σ1"
+            .into(),
+        x_label: "normal stress σ / σ1 (-)".into(),
+        y_label: "shear stress τ / σ1 (-)".into(),
+        band: None,
+        series: vec![
+            Series::line("Mohr circle, uniaxial compression", circle, palette(0)),
+            Series::line(
+                "Mohr–Coulomb envelope τ = c + σ tan φ",
+                envelope,
+                palette(1),
+            ),
+            Series::marked("failure point: 2α = 90° + φ", vec![tangent], palette(6)),
+        ],
+    };
+    out.insert(
+        "fig22_mohr_coulomb.svg".into(),
+        figure(
+            "Fig 22: Mohr–Coulomb failure plane under uniaxial compression",
+            &[mc],
+            1,
+            720,
+            420,
+        )?
+        .into_bytes(),
+    );
+
+    // Figs 23 and 24: critical angle and UCS extremes vs aspect ratio, with fits.
+    let crit: Vec<(f64, f64)> = fit
+        .per_aspect_ratio
+        .iter()
+        .filter_map(|p| p.critical_angle_deg.map(|c| (p.aspect_ratio, c)))
+        .collect();
+    let mut s23 = vec![Series {
+        errors: Some(
+            fit.per_aspect_ratio
+                .iter()
+                .filter(|p| p.critical_angle_deg.is_some())
+                .map(|p| p.critical_angle_sd_deg.unwrap_or(0.0))
+                .collect(),
+        ),
+        ..Series::marked("critical angle (local quadratic)", crit.clone(), palette(0))
+    }];
+    if let Some(q) = &fit.critical_angle_vs_r {
+        let (lo, hi) = (
+            crit.first().map(|p| p.0).unwrap_or(1.0),
+            crit.last().map(|p| p.0).unwrap_or(2.0),
+        );
+        s23.push(Series::line(
+            format!("quadratic fit, r² = {:.3}", q.r2),
+            (0..=40)
+                .map(|k| {
+                    let x = lo + (hi - lo) * k as f64 / 40.0;
+                    (x, q.eval(x))
+                })
+                .collect(),
+            palette(1),
+        ));
+    }
+    out.insert(
+        "fig23_critical_angle_vs_aspect_ratio.svg".into(),
+        figure(
+            "Fig 23: critical angle vs aspect ratio",
+            &[Chart {
+                title: if fit.critical_angle_vs_r.is_none() {
+                    "(a quadratic fit needs three aspect ratios)".into()
+                } else {
+                    "".into()
+                },
+                x_label: "aspect ratio R (-)".into(),
+                y_label: "critical angle (°)".into(),
+                series: s23,
+                band: Some((20.0, 25.0, "45° − φ/2 for φ = 40–50°".into())),
+            }],
+            1,
+            640,
+            440,
+        )?
+        .into_bytes(),
+    );
+    let ext = |f: &dyn Fn(&super::fit::PerAspectRatio) -> f64| {
+        fit.per_aspect_ratio
+            .iter()
+            .map(|p| (p.aspect_ratio, to_mpa(f(p))))
+            .collect::<Vec<_>>()
+    };
+    let mut s24 = vec![
+        Series::marked("UCS_max", ext(&|p| p.ucs_max.0), palette(0)),
+        Series::marked("UCS_min", ext(&|p| p.ucs_min.0), palette(1)),
+    ];
+    for (label, f, k) in [
+        ("UCS_max", &fit.ucs_max_vs_r, 0),
+        ("UCS_min", &fit.ucs_min_vs_r, 1),
+    ] {
+        if let Some(l) = f {
+            let xs = ext(&|p| p.aspect_ratio);
+            let (lo, hi) = (
+                xs.first().map(|p| p.0).unwrap_or(1.0),
+                xs.last().map(|p| p.0).unwrap_or(2.0),
+            );
+            s24.push(Series::line(
+                format!(
+                    "{label} fit: slope {:.1} MPa per unit R, r² = {:.2}",
+                    to_mpa(l.slope),
+                    l.r2
+                ),
+                vec![
+                    (lo, to_mpa(l.intercept + l.slope * lo)),
+                    (hi, to_mpa(l.intercept + l.slope * hi)),
+                ],
+                palette(k),
+            ));
+        }
+    }
+    out.insert(
+        "fig24_ucs_extremes_vs_aspect_ratio.svg".into(),
+        figure(
+            "Fig 24: UCS_max and UCS_min vs aspect ratio",
+            &[Chart {
+                title: if fit.ucs_max_vs_r.is_none() {
+                    "(a linear fit needs two aspect ratios)".into()
+                } else {
+                    "".into()
+                },
+                x_label: "aspect ratio R (-)".into(),
+                y_label: "UCS (MPa)".into(),
+                series: s24,
+                band: None,
+            }],
+            1,
+            640,
+            440,
+        )?
+        .into_bytes(),
+    );
+    Ok(())
+}

@@ -1,0 +1,133 @@
+//! Rose diagrams drawn as wedges (plotters has no polar charts). Axial data: each bin is drawn at
+//! θ and θ + 180°, radius ∝ count, so the diagram is symmetric like the paper's Fig 17.
+
+use super::style::{FONT, LABEL_SIZE, TITLE_SIZE};
+use crate::analysis::rose::Rose;
+use crate::error::{Error, Result};
+use plotters::prelude::*;
+
+fn err(e: impl std::fmt::Display) -> Error {
+    Error::Output {
+        file: "svg".into(),
+        what: e.to_string(),
+    }
+}
+
+/// One rose panel: overlaid roses (label, rose, colour), normalised to the largest bin of all.
+pub struct RosePanel<'a> {
+    /// Title.
+    pub title: String,
+    /// Roses to overlay.
+    pub roses: Vec<(&'a str, &'a Rose, RGBColor)>,
+}
+
+/// Panels in one row or grid.
+pub fn figure(title: &str, panels: &[RosePanel], cols: usize, size: u32) -> Result<String> {
+    let cols = cols.max(1);
+    let rows = panels.len().div_ceil(cols).max(1);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (size * cols as u32, size * rows as u32 + 70))
+            .into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let (head, rest) = root.split_vertically(40);
+        head.titled(title, (FONT, TITLE_SIZE + 2)).map_err(err)?;
+        let (body, foot) = rest.split_vertically(size * rows as u32);
+        for (area, p) in body.split_evenly((rows, cols)).iter().zip(panels) {
+            let mut chart = ChartBuilder::on(area)
+                .caption(&p.title, (FONT, TITLE_SIZE))
+                .margin(12)
+                .build_cartesian_2d(-1.15f64..1.15, -1.15f64..1.15)
+                .map_err(err)?;
+            for r in [0.25, 0.5, 0.75, 1.0] {
+                let ring: Vec<(f64, f64)> = (0..=72)
+                    .map(|k| {
+                        let a = std::f64::consts::TAU * k as f64 / 72.0;
+                        (r * a.cos(), r * a.sin())
+                    })
+                    .collect();
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        ring,
+                        RGBColor(210, 210, 210),
+                    )))
+                    .map_err(err)?;
+            }
+            for a in [0.0f64, 45.0, 90.0, 135.0] {
+                let (c, s) = (a.to_radians().cos(), a.to_radians().sin());
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        vec![(-c, -s), (c, s)],
+                        RGBColor(210, 210, 210),
+                    )))
+                    .map_err(err)?;
+            }
+            for (t, (x, y)) in [
+                ("0°", (1.02, 0.0)),
+                ("90°", (-0.08, 1.08)),
+                ("45°", (0.74, 0.74)),
+                ("135°", (-0.95, 0.74)),
+            ] {
+                chart
+                    .draw_series(std::iter::once(Text::new(t, (x, y), (FONT, LABEL_SIZE))))
+                    .map_err(err)?;
+            }
+            let max = p
+                .roses
+                .iter()
+                .flat_map(|r| r.1.counts.iter())
+                .copied()
+                .max()
+                .unwrap_or(0)
+                .max(1) as f64;
+            for (_, rose, colour) in &p.roses {
+                let w = rose.bin_width_deg.to_radians();
+                for (k, &c) in rose.counts.iter().enumerate() {
+                    if c == 0 {
+                        continue;
+                    }
+                    let r = (c as f64 / max).sqrt(); // equal-area wedges
+                    for half in [0.0, std::f64::consts::PI] {
+                        let a0 = k as f64 * w + half;
+                        let mut pts = vec![(0.0, 0.0)];
+                        for s in 0..=6 {
+                            let a = a0 + w * s as f64 / 6.0;
+                            pts.push((r * a.cos(), r * a.sin()));
+                        }
+                        chart
+                            .draw_series(std::iter::once(Polygon::new(
+                                pts,
+                                colour.mix(0.55).filled(),
+                            )))
+                            .map_err(err)?;
+                    }
+                }
+            }
+        }
+        let mut x = 10;
+        if let Some(p) = panels.first() {
+            for (label, _, colour) in &p.roses {
+                foot.draw(&Rectangle::new(
+                    [(x, 10), (x + 14, 24)],
+                    colour.mix(0.55).filled(),
+                ))
+                .map_err(err)?;
+                foot.draw(&Text::new(
+                    label.to_string(),
+                    (x + 18, 10),
+                    (FONT, LABEL_SIZE),
+                ))
+                .map_err(err)?;
+                x += 40 + 8 * label.len() as i32;
+            }
+            foot.draw(&Text::new(
+                "wedge radius ∝ √count (equal area)",
+                (x + 10, 10),
+                (FONT, LABEL_SIZE),
+            ))
+            .map_err(err)?;
+        }
+        root.present().map_err(err)?;
+    }
+    Ok(svg)
+}

@@ -1,0 +1,8 @@
+//! Laboratory tests between rigid frictionless platens: uniaxial compression (UCS) and the
+//! Brazilian disc test, with their stop rule and measurements.
+
+pub mod brazilian;
+pub mod platens;
+pub mod uniaxial;
+
+pub use platens::{PlatenRun, Sample, StopReason};

@@ -1,0 +1,115 @@
+//! Laboratory protocols (issue 5): UCS stress from the platens against an independent sum of
+//! contact forces across a cut, the stop rule, and the Brazilian formula's units.
+
+use gbm2d::config::Study;
+use gbm2d::contact::assignment::{MaterialTable, Multipliers};
+use gbm2d::geometry::mtm::{Mtm, transform_cells};
+use gbm2d::geometry::{seeds, voronoi};
+use gbm2d::packing::AssembledSpecimen;
+use gbm2d::packing::assemble::{Outline, assemble};
+use gbm2d::protocol::platens::{self, LateralGauge, StopReason};
+
+fn specimen(w: f64, h: f64, rmin: f64) -> (Study, AssembledSpecimen) {
+    let mut s = Study::quick();
+    s.particles.radius_min = rmin;
+    let mut rng = gbm2d::rng::stream(3, "pack", "lab", 0);
+    let packing = gbm2d::packing::pack::pack(w, h, &s.particles, &mut rng).unwrap();
+    let (hx, hy) = (0.5 * w + 4e-3, 0.5 * h + 4e-3);
+    let shares: Vec<f64> = s.minerals.iter().map(|m| m.area_fraction).collect();
+    let sd = seeds::generate(&s.minerals, &shares, hx, hy, &mut rng).unwrap();
+    let cells = voronoi::cells(&sd.iter().map(|x| x.centre).collect::<Vec<_>>(), hx, hy).unwrap();
+    let grains = transform_cells(
+        &cells,
+        &sd.iter().map(|x| x.mineral).collect::<Vec<_>>(),
+        &Mtm::new(1.0, 0.0),
+    );
+    let spec = assemble(
+        &grains,
+        &packing,
+        Outline::Rectangle(w, h),
+        s.particles.installation_gap_ratio,
+    )
+    .unwrap();
+    (s, spec)
+}
+
+#[test]
+fn platen_stress_equals_the_stress_summed_across_a_horizontal_cut() {
+    let (study, spec) = specimen(20e-3, 40e-3, 0.5e-3);
+    let table = MaterialTable::new(
+        &study,
+        &Multipliers {
+            tensile: 5.0,
+            ..Multipliers::default()
+        },
+    );
+    let mut loading = study.loading;
+    loading.platen_velocity = 0.02;
+    let mut s = gbm2d::protocol::uniaxial::solver(&spec, &table, &loading, 2650.0);
+    let l0 = platens::add_platens(&mut s, 5e-3);
+    // Load slowly to a moderate strain, then hold the platens and let the assembly settle.
+    let mut loading_short = loading;
+    loading_short.max_axial_strain = 5e-4;
+    let run = platens::run(
+        &mut s,
+        &loading_short,
+        l0,
+        None,
+        &indicatif::ProgressBar::hidden(),
+    )
+    .unwrap();
+    assert_eq!(run.stop, StopReason::StrainLimit);
+    for w in &mut s.walls {
+        w.velocity = [0.0, 0.0];
+    }
+    s.run(20_000).unwrap();
+    let platen = 0.5 * (s.walls[1].force[1] - s.walls[0].force[1]) / 20e-3;
+    // Independent measure: the y-force transmitted by contacts whose balls lie on opposite sides
+    // of y = 0 (force on the upper ball, compression +).
+    let mut cut = 0.0;
+    for (k, c) in s.contacts.iter().enumerate() {
+        let (yi, yj) = (s.balls.y[c.i as usize], s.balls.y[c.j as usize]);
+        if (yi < 0.0) != (yj < 0.0) {
+            let f = s.contact_force(k);
+            let on_upper_y = if yj > yi { f[1] } else { -f[1] };
+            cut -= on_upper_y;
+        }
+    }
+    let cut = -cut / 20e-3;
+    assert!(platen > 1e6, "platen stress {platen}");
+    assert!(
+        (cut / platen - 1.0).abs() < 0.03,
+        "platen {platen:.4e} Pa vs cut {cut:.4e} Pa"
+    );
+}
+
+#[test]
+fn the_test_stops_at_the_first_sample_below_70_percent_of_the_peak() {
+    let (study, spec) = specimen(20e-3, 40e-3, 0.8e-3);
+    let table = MaterialTable::new(&study, &Multipliers::default());
+    let mut s = gbm2d::protocol::uniaxial::solver(&spec, &table, &study.loading, 2650.0);
+    let l0 = platens::add_platens(&mut s, 5e-3);
+    let gauge = LateralGauge::new(&s, 2.0 * 1.33e-3);
+    let run = platens::run(
+        &mut s,
+        &study.loading,
+        l0,
+        Some(&gauge),
+        &indicatif::ProgressBar::hidden(),
+    )
+    .unwrap();
+    assert_eq!(run.stop, StopReason::PostPeak);
+    let peak = run.samples[run.peak].force;
+    let n = run.samples.len();
+    assert!(run.samples[n - 1].force < 0.7 * peak);
+    // Every earlier sample after the ramp stays at or above 70 % of the running peak.
+    let mut running = 0.0f64;
+    for x in &run.samples[..n - 1] {
+        running = running.max(x.force);
+        assert!(
+            x.step <= study.loading.ramp_steps || x.force >= 0.7 * running,
+            "{x:?} below 70 % of {running}"
+        );
+    }
+    assert!(run.peak < n - 1);
+}
