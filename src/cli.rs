@@ -52,6 +52,50 @@ pub enum Command {
         #[arg(long)]
         keep_quick: bool,
     },
+    /// Print the verification table of the published trends; exit 1 if a required one fails.
+    Verify {
+        /// Study file.
+        study: Option<PathBuf>,
+    },
+    /// Render the report in memory; with --check, fail if the files on disk differ (stale report).
+    Report {
+        /// Study file.
+        study: Option<PathBuf>,
+        /// Compare with paper/<study>/ instead of writing.
+        #[arg(long)]
+        check: bool,
+        /// Folder holding paper/ (default: current directory).
+        #[arg(long, default_value = ".")]
+        out_dir: PathBuf,
+    },
+    /// Write Slurm array jobs for the cache misses (and a gather job); --submit submits them.
+    Sbatch {
+        /// Study file.
+        study: Option<PathBuf>,
+        /// Slurm partition.
+        #[arg(long)]
+        partition: Option<String>,
+        /// CPUs per array task.
+        #[arg(long, default_value_t = 2)]
+        cpus_per_task: u32,
+        /// At most this many tasks of an array at once.
+        #[arg(long)]
+        throttle: Option<u32>,
+        /// Submit with sbatch --parsable, chained with afterok.
+        #[arg(long)]
+        submit: bool,
+        /// Folder holding figures/ and paper/ for the gather job.
+        #[arg(long, default_value = ".")]
+        out_dir: PathBuf,
+    },
+    /// Compute one planned instance (what a Slurm array task runs).
+    RunOne {
+        /// Study file.
+        study: PathBuf,
+        /// Instance id, e.g. ucs/R2.00-th030/r0.
+        #[arg(long)]
+        instance: String,
+    },
     /// Benchmark the engine on a bonded GBM specimen in uniaxial compression.
     Bench {
         /// Approximate number of balls.

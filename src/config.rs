@@ -33,6 +33,13 @@ struct RawStudy {
     loading: RawLoading,
     calibration: RawCalibration,
     analysis: RawAnalysis,
+    verification: RawVerification,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawVerification {
+    required: Vec<String>,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -165,6 +172,8 @@ pub struct Study {
     pub calibration: Calibration,
     /// Analysis settings.
     pub analysis: Analysis,
+    /// Trends (T1–T14) that `gbm2d verify` requires to be reproduced.
+    pub required_trends: Vec<String>,
 }
 
 /// Analysis settings.
@@ -651,7 +660,21 @@ fn validate(r: RawStudy, source: &str) -> Result<Study> {
             "must divide 180 into whole bins (0 < w <= 90)",
         ));
     }
+    for (i, t) in r.verification.required.iter().enumerate() {
+        let ok = t
+            .strip_prefix('T')
+            .and_then(|n| n.parse::<u32>().ok())
+            .is_some_and(|n| (1..=14).contains(&n));
+        if !ok {
+            return Err(c.fail(
+                &format!("verification.required[{i}]"),
+                t,
+                "must name a trend T1 … T14",
+            ));
+        }
+    }
     Ok(Study {
+        required_trends: r.verification.required.clone(),
         analysis: Analysis {
             rose_bin_width_deg: w,
         },

@@ -35,14 +35,6 @@ pub enum Error {
         /// What failed (missing manifest, digest mismatch, ...).
         why: String,
     },
-    /// A stage exists in the plan but is not built yet.
-    #[error("stage {stage} is not implemented yet ({issue})")]
-    NotImplemented {
-        /// Stage name.
-        stage: &'static str,
-        /// Where it will be built.
-        issue: &'static str,
-    },
     /// The simulation became unphysical (non-finite values, runaway velocity).
     #[error("simulation unstable at step {step}, ball {ball}: {what}")]
     Unstable {

@@ -41,6 +41,7 @@ pub mod pipeline;
 pub mod plot;
 pub mod protocol;
 pub mod record;
+pub mod report;
 pub mod rng;
 pub mod solver;
 pub mod units;

@@ -24,8 +24,6 @@ fn describe(s: &Status) -> String {
             format!("pending: {upstream} runs first (may still hit after early cutoff)")
         }
         Status::Computed { seconds, .. } => format!("computed in {seconds:.2} s"),
-        Status::NotImplemented { issue } => format!("not implemented yet ({issue})"),
-        Status::Blocked { upstream } => format!("blocked: {upstream} is not available"),
     }
 }
 
@@ -71,13 +69,6 @@ fn real_main(cli: cli::Cli) -> anyhow::Result<()> {
                 .iter()
                 .filter(|(_, s)| matches!(s, Status::Hit { .. }))
                 .count();
-            let pending = report
-                .instances
-                .iter()
-                .filter(|(_, s)| {
-                    matches!(s, Status::NotImplemented { .. } | Status::Blocked { .. })
-                })
-                .count();
             if !cli.quiet {
                 for (id, s) in &report.instances {
                     if matches!(s, Status::Computed { .. }) {
@@ -86,7 +77,7 @@ fn real_main(cli: cli::Cli) -> anyhow::Result<()> {
                 }
             }
             println!(
-                "study {}: {computed} computed, {hits} cached, {pending} not yet implemented or blocked; {} files written, {} removed",
+                "study {}: {computed} computed, {hits} cached; {} files written, {} removed",
                 study.name,
                 report.written.len(),
                 report.removed.len()
@@ -132,6 +123,111 @@ fn real_main(cli: cli::Cli) -> anyhow::Result<()> {
             let (entries, tmp) = cache.gc(keep_set.as_ref())?;
             println!("removed {entries} cache entries and {tmp} temporary files or stale locks");
         }
+        cli::Command::Verify { study } => {
+            let study = load(study.as_deref())?;
+            let rows = gbm2d::analysis::trends::from_cache(&study, &Cache::new(&cache_dir))?;
+            let mut failed = Vec::new();
+            for r in &rows {
+                let required = study.required_trends.contains(&r.id);
+                println!(
+                    "{:>4} {:<15} {}{}\n     paper: {}\n     measured: {}\n     measure: {}",
+                    r.id,
+                    r.verdict.label(),
+                    r.claim,
+                    if required { " [required]" } else { "" },
+                    r.paper,
+                    r.measured,
+                    r.tolerance
+                );
+                if required && r.verdict != gbm2d::analysis::trends::Verdict::Reproduced {
+                    failed.push(r.id.clone());
+                }
+            }
+            if !failed.is_empty() {
+                eprintln!(
+                    "error: required trends not reproduced: {}",
+                    failed.join(", ")
+                );
+                return Err(anyhow::anyhow!(Failure));
+            }
+        }
+        cli::Command::Report {
+            study,
+            check,
+            out_dir,
+        } => {
+            let study = load(study.as_deref())?;
+            let outputs =
+                pipeline::compute_in_memory(&study, &Cache::new(&cache_dir), StageKind::Report)?;
+            let dir = out_dir.join("paper").join(&study.name);
+            let mut stale = Vec::new();
+            for name in ["report.md", "report.html"] {
+                let fresh = &outputs[name];
+                let path = dir.join(name);
+                if check {
+                    if std::fs::read(&path).ok().as_deref() != Some(fresh.as_slice()) {
+                        stale.push(path.display().to_string());
+                    }
+                } else {
+                    std::fs::create_dir_all(&dir)?;
+                    std::fs::write(&path, fresh)?;
+                    println!("wrote {}", path.display());
+                }
+            }
+            if !stale.is_empty() {
+                eprintln!(
+                    "error: stale report (differs from the results): {}",
+                    stale.join(", ")
+                );
+                return Err(anyhow::anyhow!(Failure));
+            }
+            if check {
+                println!("report of study {} is current", study.name);
+            }
+        }
+        cli::Command::Sbatch {
+            study,
+            partition,
+            cpus_per_task,
+            throttle,
+            submit,
+            out_dir,
+        } => {
+            let text = match &study {
+                Some(p) => std::fs::read_to_string(p)
+                    .with_context(|| format!("reading {}", p.display()))?,
+                None => gbm2d::config::QUICK_STUDY.to_string(),
+            };
+            let study = load(study.as_deref())?;
+            let opts = pipeline::slurm::SbatchOptions {
+                partition,
+                cpus_per_task: cpus_per_task.max(1),
+                throttle,
+                out_dir,
+                cache_dir,
+            };
+            let scripts = pipeline::slurm::write(&study, &text, &opts, Path::new("."))?;
+            println!(
+                "{}: {}",
+                scripts.dir.display(),
+                pipeline::slurm::describe(&gbm2d::pipeline::Plan::new(&study), &scripts)
+            );
+            if submit {
+                let ids = pipeline::slurm::submit(&scripts)?;
+                println!("submitted jobs {}", ids.join(" "));
+            }
+        }
+        cli::Command::RunOne { study, instance } => {
+            let study = Study::load(&study)?;
+            let opts = Options {
+                cache_dir,
+                out_root: PathBuf::from("."),
+                force: Vec::new(),
+                quiet: cli.quiet,
+            };
+            let s = pipeline::run_instance(&study, &opts, &instance)?;
+            println!("{instance}: {}", describe(&s));
+        }
         cli::Command::Bench {
             balls,
             steps,
@@ -164,10 +260,23 @@ fn real_main(cli: cli::Cli) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// A failure already reported on stderr (exit status 1, no further message).
+#[derive(Debug)]
+struct Failure;
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("failed")
+    }
+}
+
+impl std::error::Error for Failure {}
+
 fn main() -> ExitCode {
     let cli = cli::Cli::parse();
     match real_main(cli) {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.is::<Failure>() => ExitCode::from(1),
         Err(e) => {
             let user = e
                 .downcast_ref::<gbm2d::Error>()

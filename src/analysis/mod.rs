@@ -3,3 +3,4 @@
 pub mod classify;
 pub mod fit;
 pub mod rose;
+pub mod trends;

@@ -69,7 +69,8 @@ fn record(plan: &Plan, i: usize, digests: &[Option<String>]) -> KeyRecord {
 /// What running one instance gave: its status, its entry, and a damaged entry it replaced.
 type Outcome = (Status, Option<Entry>, Option<String>);
 
-fn levels(plan: &Plan) -> Vec<Vec<usize>> {
+/// Instance indices grouped by depth: every instance's upstream lies in earlier groups.
+pub fn levels(plan: &Plan) -> Vec<Vec<usize>> {
     let mut depth = vec![0usize; plan.instances.len()];
     for (i, inst) in plan.instances.iter().enumerate() {
         depth[i] = inst.deps.iter().map(|&d| depth[d] + 1).max().unwrap_or(0);
@@ -82,30 +83,26 @@ fn levels(plan: &Plan) -> Vec<Vec<usize>> {
 
 /// Hit or miss (with reasons) for every instance, without computing anything.
 pub fn status(study: &Study, cache: &Cache) -> Result<Vec<(String, Status)>> {
+    Ok(resolve(study, cache)?.1)
+}
+
+/// The plan, each instance's status, and the entry directory of every hit.
+#[allow(clippy::type_complexity)]
+pub fn resolve(
+    study: &Study,
+    cache: &Cache,
+) -> Result<(Plan, Vec<(String, Status)>, Vec<Option<PathBuf>>)> {
     let plan = Plan::new(study);
     let n = plan.instances.len();
+    let mut dirs: Vec<Option<PathBuf>> = vec![None; n];
     let mut digests: Vec<Option<String>> = vec![None; n];
     let mut out: Vec<Option<Status>> = vec![None; n];
     for level in levels(&plan) {
         for i in level {
             let inst = &plan.instances[i];
-            if let Some(issue) = inst.stage.pending() {
-                out[i] = Some(Status::NotImplemented {
-                    issue: issue.into(),
-                });
-                continue;
-            }
             if let Some(&d) = inst.deps.iter().find(|&&d| digests[d].is_none()) {
-                let up = &plan.instances[d];
-                out[i] = Some(match &out[d] {
-                    Some(Status::NotImplemented { .. } | Status::Blocked { .. }) => {
-                        Status::Blocked {
-                            upstream: up.id.clone(),
-                        }
-                    }
-                    _ => Status::Pending {
-                        upstream: up.id.clone(),
-                    },
+                out[i] = Some(Status::Pending {
+                    upstream: plan.instances[d].id.clone(),
                 });
                 continue;
             }
@@ -114,6 +111,7 @@ pub fn status(study: &Study, cache: &Cache) -> Result<Vec<(String, Status)>> {
             match cache.lookup(inst.stage.name(), &key) {
                 Ok(Some(e)) => {
                     digests[i] = Some(e.manifest.output_digest);
+                    dirs[i] = Some(e.dir);
                     out[i] = Some(Status::Hit { key });
                 }
                 other => {
@@ -131,12 +129,13 @@ pub fn status(study: &Study, cache: &Cache) -> Result<Vec<(String, Status)>> {
             }
         }
     }
-    Ok(plan
+    let statuses = plan
         .instances
         .iter()
         .map(|i| i.id.clone())
         .zip(out.into_iter().map(|s| s.expect("every instance visited")))
-        .collect())
+        .collect();
+    Ok((plan, statuses, dirs))
 }
 
 /// Run a study: compute every cache miss of the implemented stages, then export outputs.
@@ -222,24 +221,6 @@ fn run_one(
     progress: &MultiProgress,
 ) -> Result<Outcome> {
     let inst = &plan.instances[i];
-    if let Some(issue) = inst.stage.pending() {
-        return Ok((
-            Status::NotImplemented {
-                issue: issue.into(),
-            },
-            None,
-            None,
-        ));
-    }
-    if let Some(&d) = inst.deps.iter().find(|&&d| digests[d].is_none()) {
-        return Ok((
-            Status::Blocked {
-                upstream: plan.instances[d].id.clone(),
-            },
-            None,
-            None,
-        ));
-    }
     let rec = record(plan, i, digests);
     let key = rec.key();
     let stage = inst.stage.name();
@@ -354,4 +335,85 @@ fn export(
         removed.push(p);
     }
     Ok(())
+}
+
+/// Compute the single instance of `stage` from cached upstream entries, in memory (nothing is
+/// published). Fails if an upstream instance is not cached yet.
+pub fn compute_in_memory(
+    study: &Study,
+    cache: &Cache,
+    stage: StageKind,
+) -> Result<super::cache::Outputs> {
+    let (plan, statuses, dirs) = resolve(study, cache)?;
+    let i = plan
+        .instances
+        .iter()
+        .position(|x| x.stage == stage)
+        .ok_or_else(|| Error::Usage {
+            what: format!("the study has no {} instance", stage.name()),
+        })?;
+    let inst = &plan.instances[i];
+    let mut inputs = Vec::new();
+    for &d in &inst.deps {
+        let dir = dirs[d].clone().ok_or_else(|| Error::Usage {
+            what: format!(
+                "{} is not in the cache ({}); run `gbm2d run` first",
+                plan.instances[d].id,
+                match &statuses[d].1 {
+                    Status::Miss { reasons, .. } => reasons.join("; "),
+                    Status::Pending { upstream } => format!("waits for {upstream}"),
+                    _ => "not computed".into(),
+                }
+            ),
+        })?;
+        inputs.push(Input {
+            id: plan.instances[d].id.clone(),
+            stage: plan.instances[d].stage,
+            dir,
+        });
+    }
+    let progress = MultiProgress::with_draw_target(ProgressDrawTarget::hidden());
+    let ctx = Context {
+        study,
+        instance: inst,
+        inputs,
+        progress: &progress,
+    };
+    inst.stage.run(&ctx)
+}
+
+/// Compute one instance by id (a Slurm array task): its upstream must be cached; a cached instance
+/// is left alone. Same lock and atomic publish as `run`.
+pub fn run_instance(study: &Study, opts: &Options, id: &str) -> Result<Status> {
+    let cache = Cache::new(&opts.cache_dir);
+    let (plan, statuses, dirs) = resolve(study, &cache)?;
+    let i = plan.find(id).ok_or_else(|| Error::Usage {
+        what: format!("no instance {id:?} in study {}", study.name),
+    })?;
+    let mut digests: Vec<Option<String>> = vec![None; plan.instances.len()];
+    for &d in &plan.instances[i].deps {
+        let dir = dirs[d].as_ref().ok_or_else(|| Error::Usage {
+            what: format!(
+                "{id}: upstream {} is not cached ({:?})",
+                plan.instances[d].id, statuses[d].1
+            ),
+        })?;
+        let m: super::cache::Manifest =
+            serde_json::from_slice(&std::fs::read(dir.join(super::cache::MANIFEST)).at(dir)?)
+                .map_err(|e| Error::CorruptEntry {
+                    path: dir.clone(),
+                    why: e.to_string(),
+                })?;
+        digests[d] = Some(m.output_digest);
+    }
+    let progress = if opts.quiet {
+        MultiProgress::with_draw_target(ProgressDrawTarget::hidden())
+    } else {
+        MultiProgress::new()
+    };
+    let (status, _, damaged) = run_one(study, &plan, i, &cache, &digests, &dirs, opts, &progress)?;
+    if let Some(d) = damaged {
+        eprintln!("warning: discarded damaged cache entry and recomputed it: {d}");
+    }
+    Ok(status)
 }

@@ -39,10 +39,11 @@ pub mod cache;
 pub mod executor;
 pub mod key;
 pub mod plan;
+pub mod slurm;
 pub mod stage;
 pub mod stages;
 
 pub use cache::Cache;
-pub use executor::{Options, RunReport, run, status};
+pub use executor::{Options, RunReport, compute_in_memory, resolve, run, run_instance, status};
 pub use plan::{Instance, Plan};
 pub use stage::{StageKind, Status};

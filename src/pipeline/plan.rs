@@ -288,8 +288,9 @@ impl Plan {
             None,
             None,
             None,
-            json!({"study": study.name}),
-            vec![figures, fit],
+            json!({"study": study.name, "template_sha256": crate::pipeline::key::hex_digest(crate::report::TEMPLATE.as_bytes())}),
+            // Every instance: the provenance appendix lists each one's key.
+            (0..figures + 1).collect(),
         );
         Plan {
             instances: b.instances,

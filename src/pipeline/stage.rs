@@ -83,7 +83,7 @@ pub fn json<T: serde::Serialize>(v: &T) -> Vec<u8> {
 }
 
 macro_rules! stages {
-    ($($kind:ident => $ty:path, $issue:expr;)*) => {
+    ($($kind:ident => $ty:path;)*) => {
         /// The closed set of stages, in pipeline order.
         #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize)]
         pub enum StageKind { $(
@@ -105,11 +105,6 @@ macro_rules! stages {
                 match self { $(StageKind::$kind => <$ty as Stage>::VERSION,)* }
             }
 
-            /// `Some(issue)` while the stage is not built yet.
-            pub fn pending(self) -> Option<&'static str> {
-                match self { $(StageKind::$kind => $issue,)* }
-            }
-
             /// Run the stage.
             pub fn run(self, ctx: &Context) -> Result<Outputs> {
                 match self { $(StageKind::$kind => <$ty as Stage>::run(ctx),)* }
@@ -120,17 +115,17 @@ macro_rules! stages {
 
 use super::stages::*;
 stages! {
-    Tessellate => tessellate::Tessellate, None;
-    Transform => transform::Transform, None;
-    Pack => pack::Pack, None;
-    Assemble => assemble::Assemble, None;
-    Calibrate => calibrate::Calibrate, None;
-    RateCheck => rate_check::RateCheck, None;
-    Ucs => ucs::Ucs, None;
-    Classify => classify::Classify, None;
-    Fit => fit::Fit, None;
-    Figures => figures::Figures, None;
-    Report => pending::Report, Some("issue 7");
+    Tessellate => tessellate::Tessellate;
+    Transform => transform::Transform;
+    Pack => pack::Pack;
+    Assemble => assemble::Assemble;
+    Calibrate => calibrate::Calibrate;
+    RateCheck => rate_check::RateCheck;
+    Ucs => ucs::Ucs;
+    Classify => classify::Classify;
+    Fit => fit::Fit;
+    Figures => figures::Figures;
+    Report => report::Report;
 }
 
 impl StageKind {
@@ -180,15 +175,5 @@ pub enum Status {
         key: String,
         /// Wall time [s].
         seconds: f64,
-    },
-    /// The stage is not built yet.
-    NotImplemented {
-        /// Where it will be built.
-        issue: String,
-    },
-    /// Skipped because an upstream instance is not available.
-    Blocked {
-        /// Which upstream.
-        upstream: String,
     },
 }

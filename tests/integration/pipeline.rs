@@ -37,6 +37,7 @@ fn sweep_change_reruns_exactly_the_affected_instances_and_a_noop_rerun_nothing()
             "classify/R2.00-th075/r0",
             "figures",
             "fit",
+            "report",
             "transform/R2.00-th075/r0",
             "ucs/R2.00-th075/r0",
         ],
@@ -233,7 +234,7 @@ fn every_class_of_bad_study_file_gets_exit_2_and_names_the_field() {
 }
 
 #[test]
-fn status_shows_unbuilt_stages_and_nothing_fake_is_written() {
+fn status_after_a_run_is_all_hits_and_force_recomputes_one_stage() {
     let d = project();
     ok(d.path(), &["--quiet", "run", "tiny.toml"]);
     let s = ok(d.path(), &["status", "tiny.toml"]);
@@ -245,8 +246,8 @@ fn status_shows_unbuilt_stages_and_nothing_fake_is_written() {
         s.contains("classify/R2.00-th030/r0: hit") && s.contains("fit: hit"),
         "{s}"
     );
-    assert!(s.contains("report: not implemented yet (issue 7)"), "{s}");
-    assert!(!d.path().join("paper").exists());
+    assert!(s.lines().all(|l| l.ends_with(": hit")), "{s}");
+    assert!(d.path().join("paper/tiny/report.md").exists());
     let forced = ok(d.path(), &["run", "tiny.toml", "--force", "pack"]);
     assert_eq!(
         computed(&forced),
@@ -266,5 +267,120 @@ fn removing_an_orientation_reruns_only_fit_figures_and_report() {
     ok(d.path(), &["--quiet", "run", "tiny.toml"]);
     std::fs::write(d.path().join("tiny.toml"), TINY).unwrap();
     let out = ok(d.path(), &["run", "tiny.toml"]);
-    assert_eq!(computed(&out), vec!["figures", "fit"], "{out}");
+    assert_eq!(computed(&out), vec!["figures", "fit", "report"], "{out}");
+}
+
+#[test]
+fn verify_exits_1_on_a_required_trend_and_report_check_detects_a_stale_report() {
+    let d = project();
+    ok(d.path(), &["--quiet", "run", "tiny.toml"]);
+    let html = std::fs::read_to_string(d.path().join("paper/tiny/report.html")).unwrap();
+    assert!(
+        html.contains("<figure><svg") && html.contains("T14"),
+        "report.html lacks figures or the verification table"
+    );
+    let table = ok(d.path(), &["verify", "tiny.toml"]);
+    assert!(table.contains("T1 ") && table.contains("T14"), "{table}");
+    // T7 needs biaxial tests, so it is never reproduced yet: requiring it must fail.
+    std::fs::write(
+        d.path().join("strict.toml"),
+        TINY.replace("required = []", "required = [\"T7\"]"),
+    )
+    .unwrap();
+    let o = gbm2d(d.path(), &["verify", "strict.toml"]);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(String::from_utf8_lossy(&o.stderr).contains("required trends not reproduced: T7"));
+    ok(d.path(), &["report", "tiny.toml", "--check"]);
+    let md = d.path().join("paper/tiny/report.md");
+    let text = std::fs::read_to_string(&md).unwrap();
+    std::fs::write(&md, text.replacen("reproduced", "REPRODUCED", 1)).unwrap();
+    let o = gbm2d(d.path(), &["report", "tiny.toml", "--check"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("stale report"));
+}
+
+#[test]
+fn sbatch_writes_one_array_per_level_of_cache_misses_and_none_once_cached() {
+    let d = project();
+    let out = ok(
+        d.path(),
+        &[
+            "sbatch",
+            "tiny.toml",
+            "--cpus-per-task",
+            "2",
+            "--throttle",
+            "3",
+        ],
+    );
+    assert!(out.contains("array job(s)"), "{out}");
+    let dir = d.path().join("pipeline/slurm/tiny");
+    let wave0 = std::fs::read_to_string(dir.join("wave0.sbatch")).unwrap();
+    assert!(wave0.contains("#SBATCH --array=0-2%3"), "{wave0}");
+    assert!(
+        wave0.contains("#SBATCH --cpus-per-task=2")
+            && wave0.contains("RAYON_NUM_THREADS=\"${SLURM_CPUS_PER_TASK:-1}\"")
+    );
+    assert!(wave0.contains("run-one") && wave0.contains("--instance \"$id\""));
+    let list = std::fs::read_to_string(dir.join("wave0.txt")).unwrap();
+    assert_eq!(list, "tessellate/r0\npack/ucs/r0\npack/brazilian/r0\n");
+    assert!(
+        std::fs::read_to_string(dir.join("gather.sbatch"))
+            .unwrap()
+            .contains(" run '")
+    );
+    // An array task's command computes its instance once; a second call finds it cached.
+    let study = dir.join("study.toml");
+    let first = ok(
+        d.path(),
+        &[
+            "run-one",
+            study.to_str().unwrap(),
+            "--instance",
+            "tessellate/r0",
+        ],
+    );
+    assert!(first.contains("computed"), "{first}");
+    let again = ok(
+        d.path(),
+        &[
+            "run-one",
+            study.to_str().unwrap(),
+            "--instance",
+            "tessellate/r0",
+        ],
+    );
+    assert!(again.contains("hit"), "{again}");
+    let o = gbm2d(
+        d.path(),
+        &[
+            "run-one",
+            study.to_str().unwrap(),
+            "--instance",
+            "transform/R2.00-th000/r0",
+        ],
+    );
+    assert!(
+        o.status.success(),
+        "upstream tessellate is cached: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let o = gbm2d(
+        d.path(),
+        &[
+            "run-one",
+            study.to_str().unwrap(),
+            "--instance",
+            "assemble/ucs-R2.00-th000/r0",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(2), "pack is not cached yet");
+    ok(d.path(), &["--quiet", "run", "tiny.toml"]);
+    let out = ok(d.path(), &["sbatch", "tiny.toml"]);
+    assert!(out.contains("in 0 array job(s)"), "{out}");
 }

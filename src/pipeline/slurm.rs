@@ -1,0 +1,176 @@
+//! Slurm job arrays: the plan's cache misses, level by level, as successive array jobs chained
+//! with `--dependency=afterok`, then a gather job that runs `gbm2d run` to produce figures and
+//! report from the filled cache. Each array task runs `gbm2d run-one` on one instance and writes
+//! into the shared cache with the atomic publish of `cache.rs`, so a resubmission after a partial
+//! failure runs only what is still missing, and a task whose entry already exists does nothing.
+
+use super::Cache;
+use super::executor::{levels, resolve};
+use super::plan::Plan;
+use super::stage::{StageKind, Status};
+use crate::config::Study;
+use crate::error::{Error, IoContext, Result};
+use std::path::{Path, PathBuf};
+
+/// How to write the job scripts.
+#[derive(Debug, Clone)]
+pub struct SbatchOptions {
+    /// Slurm partition (`--partition`), if any.
+    pub partition: Option<String>,
+    /// CPUs per array task (`--cpus-per-task`, also `RAYON_NUM_THREADS`).
+    pub cpus_per_task: u32,
+    /// At most this many tasks of an array at once (`--array=…%K`).
+    pub throttle: Option<u32>,
+    /// Folder holding figures/ and paper/ for the gather job.
+    pub out_dir: PathBuf,
+    /// Shared cache directory.
+    pub cache_dir: PathBuf,
+}
+
+/// The written scripts.
+#[derive(Debug, Clone)]
+pub struct Scripts {
+    /// Folder of scripts, lists and logs.
+    pub dir: PathBuf,
+    /// (array script, number of tasks) per wave, in submission order.
+    pub waves: Vec<(PathBuf, usize)>,
+    /// The gather job.
+    pub gather: PathBuf,
+}
+
+fn absolute(p: &Path) -> Result<PathBuf> {
+    std::path::absolute(p).at(p)
+}
+
+/// Write the array and gather scripts for the study's current cache misses.
+pub fn write(
+    study: &Study,
+    study_text: &str,
+    opts: &SbatchOptions,
+    root: &Path,
+) -> Result<Scripts> {
+    let cache = Cache::new(&opts.cache_dir);
+    let (plan, statuses, _) = resolve(study, &cache)?;
+    let dir = absolute(&root.join("pipeline").join("slurm").join(&study.name))?;
+    std::fs::create_dir_all(dir.join("logs")).at(&dir)?;
+    let study_file = dir.join("study.toml");
+    std::fs::write(&study_file, study_text).at(&study_file)?;
+    let exe = std::env::current_exe().map_err(|e| Error::Usage {
+        what: format!("cannot locate the gbm2d binary: {e}"),
+    })?;
+    let cache_dir = absolute(&opts.cache_dir)?;
+    let out_dir = absolute(&opts.out_dir)?;
+    let header = |name: &str, extra: &str| {
+        let mut h = format!(
+            "#!/bin/bash\n#SBATCH --job-name=gbm2d-{}-{name}\n#SBATCH --cpus-per-task={}\n",
+            study.name, opts.cpus_per_task
+        );
+        if let Some(p) = &opts.partition {
+            h.push_str(&format!("#SBATCH --partition={p}\n"));
+        }
+        h.push_str(extra);
+        h.push_str("set -euo pipefail\nexport RAYON_NUM_THREADS=\"${SLURM_CPUS_PER_TASK:-1}\"\n");
+        h
+    };
+    let mut waves = Vec::new();
+    for (k, level) in levels(&plan).iter().enumerate() {
+        let todo: Vec<&str> = level
+            .iter()
+            .filter(|&&i| {
+                !matches!(
+                    plan.instances[i].stage,
+                    StageKind::Figures | StageKind::Report
+                )
+            })
+            .filter(|&&i| !matches!(statuses[i].1, Status::Hit { .. }))
+            .map(|&i| plan.instances[i].id.as_str())
+            .collect();
+        if todo.is_empty() {
+            continue;
+        }
+        let list = dir.join(format!("wave{k}.txt"));
+        std::fs::write(&list, todo.join("\n") + "\n").at(&list)?;
+        let throttle = opts.throttle.map(|t| format!("%{t}")).unwrap_or_default();
+        let mut s = header(
+            &format!("wave{k}"),
+            &format!(
+                "#SBATCH --array=0-{}{throttle}\n#SBATCH --output={}/logs/wave{k}-%A_%a.out\n",
+                todo.len() - 1,
+                dir.display()
+            ),
+        );
+        s.push_str(&format!(
+            "id=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" '{}')\nexec '{}' --quiet --cache-dir '{}' run-one '{}' --instance \"$id\"\n",
+            list.display(),
+            exe.display(),
+            cache_dir.display(),
+            study_file.display()
+        ));
+        let script = dir.join(format!("wave{k}.sbatch"));
+        std::fs::write(&script, s).at(&script)?;
+        waves.push((script, todo.len()));
+    }
+    let mut g = header(
+        "gather",
+        &format!("#SBATCH --output={}/logs/gather-%j.out\n", dir.display()),
+    );
+    g.push_str(&format!(
+        "exec '{}' --quiet --cache-dir '{}' run '{}' --out-dir '{}'\n",
+        exe.display(),
+        cache_dir.display(),
+        study_file.display(),
+        out_dir.display()
+    ));
+    let gather = dir.join("gather.sbatch");
+    std::fs::write(&gather, g).at(&gather)?;
+    Ok(Scripts { dir, waves, gather })
+}
+
+/// Submit the waves and the gather job with `sbatch --parsable`, each after the previous one
+/// (`afterok`). Returns the job ids in order.
+pub fn submit(s: &Scripts) -> Result<Vec<String>> {
+    let mut ids: Vec<String> = Vec::new();
+    for script in s
+        .waves
+        .iter()
+        .map(|w| &w.0)
+        .chain(std::iter::once(&s.gather))
+    {
+        let mut cmd = std::process::Command::new("sbatch");
+        cmd.arg("--parsable");
+        if let Some(prev) = ids.last() {
+            cmd.arg(format!("--dependency=afterok:{prev}"));
+        }
+        let out = cmd.arg(script).output().map_err(|e| Error::Usage {
+            what: format!("cannot run sbatch: {e}"),
+        })?;
+        if !out.status.success() {
+            return Err(Error::Usage {
+                what: format!(
+                    "sbatch {} failed: {}",
+                    script.display(),
+                    String::from_utf8_lossy(&out.stderr).trim()
+                ),
+            });
+        }
+        let id = String::from_utf8_lossy(&out.stdout)
+            .trim()
+            .split(';')
+            .next()
+            .unwrap_or_default()
+            .to_string();
+        ids.push(id);
+    }
+    Ok(ids)
+}
+
+/// The plan's instance count per wave, for messages.
+pub fn describe(plan: &Plan, s: &Scripts) -> String {
+    let total: usize = s.waves.iter().map(|w| w.1).sum();
+    format!(
+        "{} of {} instances to compute in {} array job(s), then a gather job",
+        total,
+        plan.instances.len(),
+        s.waves.len()
+    )
+}

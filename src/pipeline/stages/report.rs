@@ -1,0 +1,127 @@
+//! report: `report.md` and a self-contained `report.html` rendered from this run's results, plus
+//! `timings.csv` (wall times and git revision, kept out of the report so that its bytes depend on
+//! the results only and `gbm2d report --check` can compare them).
+
+use super::calibrate::Calibrated;
+use super::fit::FitResult;
+use super::rate_check::RateCheckResult;
+use crate::analysis::trends::{Evidence, evaluate};
+use crate::error::Result;
+use crate::pipeline::cache::{MANIFEST, Manifest, Outputs};
+use crate::pipeline::key::hex_digest;
+use crate::pipeline::stage::{Context, Stage, StageKind};
+use serde_json::json;
+use std::collections::BTreeMap;
+
+/// The stage.
+pub struct Report;
+
+fn f(v: f64, d: usize) -> String {
+    if v.is_finite() {
+        format!("{v:.d$}")
+    } else {
+        "–".into()
+    }
+}
+
+/// Digest of the study as validated (SI values, canonical JSON).
+pub fn study_digest(study: &crate::config::Study) -> String {
+    hex_digest(
+        &serde_json::to_vec(&serde_json::to_value(study).expect("studies serialize"))
+            .expect("values serialize"),
+    )
+}
+
+impl Stage for Report {
+    const NAME: &'static str = "report";
+    const VERSION: u32 = 2;
+
+    fn run(ctx: &Context) -> Result<Outputs> {
+        let s = ctx.study;
+        let cal: Calibrated = ctx.read_json(ctx.input(StageKind::Calibrate)?, "calibrated.json")?;
+        let rate: RateCheckResult =
+            ctx.read_json(ctx.input(StageKind::RateCheck)?, "rate_check.json")?;
+        let fit: FitResult = ctx.read_json(ctx.input(StageKind::Fit)?, "fit.json")?;
+        let figures = ctx.input(StageKind::Figures)?;
+        let fig_manifest: Manifest = ctx.read_json(figures, MANIFEST)?;
+        let rel = format!("../../figures/{}", s.name);
+        let mut fig_paths = BTreeMap::new();
+        let mut svgs = BTreeMap::new();
+        let mut fig_rows = Vec::new();
+        for (name, digest) in &fig_manifest.outputs {
+            if let Some(stem) = name.strip_suffix(".svg") {
+                fig_paths.insert(stem.to_string(), format!("{rel}/{name}"));
+                svgs.insert(
+                    name.clone(),
+                    String::from_utf8_lossy(&ctx.read(figures, name)?).into_owned(),
+                );
+                fig_rows.push(json!({"name": name, "sha256": digest}));
+            }
+        }
+        let ev = Evidence::of(&cal);
+        let trends: Vec<serde_json::Value> = evaluate(&fit, &ev)
+            .into_iter()
+            .map(|t| json!({"id": t.id, "claim": t.claim, "paper": t.paper, "measured": t.measured, "tolerance": t.tolerance, "verdict": t.verdict.label()}))
+            .collect();
+        let mut instances = Vec::new();
+        let mut timings = String::from("instance,key,wall_seconds,tool_version,git_revision\n");
+        for i in &ctx.inputs {
+            let m: Manifest = ctx.read_json(i, MANIFEST)?;
+            instances.push(json!({"id": i.id, "key": m.key}));
+            timings.push_str(&format!(
+                "{},{},{:.3},{},{}\n",
+                i.id,
+                m.key,
+                m.wall_seconds,
+                m.tool_version,
+                m.git_revision.as_deref().unwrap_or("unknown")
+            ));
+        }
+        let per_r: Vec<serde_json::Value> = fit
+            .per_aspect_ratio
+            .iter()
+            .map(|p| json!({
+                "aspect_ratio": p.aspect_ratio,
+                "ucs_min_mpa": f(p.ucs_min.0 * 1e-6, 1), "ucs_min_deg": p.ucs_min.1,
+                "ucs_max_mpa": f(p.ucs_max.0 * 1e-6, 1), "ucs_max_deg": p.ucs_max.1,
+                "critical_deg": p.critical_angle_deg.map(|c| format!("{c:.1}°")).unwrap_or("–".into()),
+            }))
+            .collect();
+        let m = cal.multipliers;
+        let context = json!({
+            "study": {
+                "name": s.name, "replicas": s.replicas,
+                "ucs_width_mm": f(s.specimen.ucs_width * 1e3, 0), "ucs_height_mm": f(s.specimen.ucs_height * 1e3, 0),
+                "brazilian_diameter_mm": f(s.specimen.brazilian_diameter * 1e3, 0),
+                "minerals": s.minerals.iter().map(|m| format!("{} {:.0} %", m.name, 100.0 * m.area_fraction)).collect::<Vec<_>>().join(", "),
+                "radius_min_mm": f(s.particles.radius_min * 1e3, 3), "radius_max_mm": f(s.particles.radius_max() * 1e3, 3),
+                "porosity": s.particles.porosity, "gap_ratio": s.particles.installation_gap_ratio,
+            },
+            "calibration": {
+                "verdict": if cal.converged { "The calibration reached every Table 2 tolerance.".to_string() } else { format!("The calibration did not reach: {}.", cal.unmet.join("; ")) },
+                "chosen": cal.chosen, "max_iterations": s.calibration.max_iterations,
+                "modulus": f(m.modulus, 3), "kratio": f(m.kratio, 3), "tensile": f(m.tensile, 3), "cohesion": f(m.cohesion, 3),
+                "e_gpa": f(cal.ucs.young_modulus * 1e-9, 2), "nu": f(cal.ucs.poisson_ratio, 3),
+                "ucs_mpa": f(cal.ucs.peak_stress * 1e-6, 1), "st_mpa": f(cal.brazilian.tensile_strength * 1e-6, 2),
+            },
+            "rate": {
+                "velocity": rate.velocity, "change_percent": f(100.0 * rate.relative_change, 1),
+                "verdict": if rate.quasi_static { "quasi-static: below 2 %" } else { "not quasi-static: 2 % or more" },
+            },
+            "results": {"per_r": per_r},
+            "trends": trends,
+            "figures": fig_paths,
+            "provenance": {
+                "tool_version": env!("CARGO_PKG_VERSION"), "study_digest": study_digest(s),
+                "figures": fig_rows, "instances": instances,
+            },
+        });
+        let md = crate::report::markdown(crate::report::TEMPLATE, &context)?;
+        let html = crate::report::html(&format!("gbm2d report: {}", s.name), &md, &svgs);
+        Ok(Outputs::from([
+            ("report.md".to_string(), md.into_bytes()),
+            ("report.html".to_string(), html.into_bytes()),
+            ("timings.csv".to_string(), timings.into_bytes()),
+        ]))
+    }
+}
