@@ -34,6 +34,13 @@ struct RawStudy {
     calibration: RawCalibration,
     analysis: RawAnalysis,
     verification: RawVerification,
+    biaxial: RawBiaxial,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawBiaxial {
+    confining_stresses_mpa: Vec<f64>,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -174,6 +181,8 @@ pub struct Study {
     pub analysis: Analysis,
     /// Trends (T1–T14) that `gbm2d verify` requires to be reproduced.
     pub required_trends: Vec<String>,
+    /// Confining stresses of the biaxial tests that give the model's friction angle [Pa].
+    pub confining_stresses: Vec<f64>,
 }
 
 /// Analysis settings.
@@ -673,7 +682,28 @@ fn validate(r: RawStudy, source: &str) -> Result<Study> {
             ));
         }
     }
+    let mut confining_stresses = Vec::new();
+    for (i, &v) in r.biaxial.confining_stresses_mpa.iter().enumerate() {
+        confining_stresses.push(mpa(
+            c.positive(&format!("biaxial.confining_stresses_mpa[{i}]"), v)?
+        ));
+        if r.biaxial.confining_stresses_mpa[..i].contains(&v) {
+            return Err(c.fail(
+                &format!("biaxial.confining_stresses_mpa[{i}]"),
+                v,
+                "duplicate value",
+            ));
+        }
+    }
+    if confining_stresses.len() < 2 {
+        return Err(c.fail(
+            "biaxial.confining_stresses_mpa",
+            confining_stresses.len(),
+            "needs at least two confining stresses for an envelope",
+        ));
+    }
     Ok(Study {
+        confining_stresses,
         required_trends: r.verification.required.clone(),
         analysis: Analysis {
             rose_bin_width_deg: w,

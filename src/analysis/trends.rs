@@ -308,14 +308,44 @@ pub fn evaluate(fit: &FitResult, ev: &Evidence) -> Vec<TrendRow> {
         verdict,
     ));
 
-    // T7: needs the model's own friction angle (biaxial tests).
+    // T7: against the model's own friction angle (biaxial tests).
+    let (measured, verdict) = match fit.friction_angle_deg {
+        Some(phi) if !crit.is_empty() => {
+            let plane = 45.0 - 0.5 * phi;
+            let close = crit.iter().filter(|c| (c.1 - plane).abs() <= 5.0).count();
+            (
+                format!(
+                    "φ = {phi:.1}°, 45° − φ/2 = {plane:.1}°; θc − that: {}",
+                    crit.iter()
+                        .map(|c| format!("R {}: {:+.1}°", c.0, c.1 - plane))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+                if close == crit.len() {
+                    Verdict::Reproduced
+                } else if close > 0 {
+                    Verdict::Partly
+                } else {
+                    Verdict::NotReproduced
+                },
+            )
+        }
+        Some(phi) => (
+            format!("φ = {phi:.1}°; no critical angle"),
+            Verdict::NotTested,
+        ),
+        None => (
+            "no friction angle: the biaxial envelope has slope ≤ 1 or fewer than two tests".into(),
+            Verdict::NotTested,
+        ),
+    };
     rows.push(row(
         "T7",
         "critical angle within 5° of 45° − φ/2 (Mohr–Coulomb)",
         "deviation < 5°",
-        "the model's φ needs biaxial tests, not built yet".into(),
-        "abs(θc − (45° − φ/2)) ≤ 5° with φ from the model",
-        Verdict::NotTested,
+        measured,
+        "abs(θc − (45° − φ/2)) ≤ 5° with φ from the model's biaxial envelope",
+        verdict,
     ));
 
     // T8–T12 use the largest aspect ratio, replica 0.
@@ -679,17 +709,30 @@ mod tests {
                 ));
             }
         }
+        // Biaxial peaks of a model with φ = 42°: 45° − φ/2 = 24°, within 5° of every critical angle.
+        let phi = 42f64.to_radians();
+        let n = (1.0 + phi.sin()) / (1.0 - phi.sin());
+        let biax = [5e6, 10e6, 20e6]
+            .map(|s3| crate::protocol::biaxial::BiaxialSummary {
+                confining_stress: s3,
+                peak_axial_stress: 180e6 + n * s3,
+                peak_strain: 0.003,
+                stop: StopReason::PostPeak,
+                steps: 1,
+            })
+            .to_vec();
         let v = verdicts(&evaluate(
-            &fit(rows),
+            &fit(rows, biax),
             &Evidence {
                 calibration_converged: true,
                 calibrated: [69e9, 0.26, 200e6, 7.4e6],
             },
         ));
-        for id in ["T1", "T2", "T3", "T4", "T5", "T6", "T8", "T9", "T13", "T14"] {
+        for id in [
+            "T1", "T2", "T3", "T4", "T5", "T6", "T7", "T8", "T9", "T13", "T14",
+        ] {
             assert_eq!(v[id], Verdict::Reproduced, "{id}: {v:?}");
         }
-        assert_eq!(v["T7"], Verdict::NotTested);
     }
 
     #[test]
@@ -703,7 +746,7 @@ mod tests {
             }
         }
         let v = verdicts(&evaluate(
-            &fit(rows),
+            &fit(rows, Vec::new()),
             &Evidence {
                 calibration_converged: false,
                 calibrated: [30e9, 0.5, 60e6, 11e6],
@@ -713,5 +756,10 @@ mod tests {
             assert_eq!(v[id], Verdict::NotReproduced, "{id}: {v:?}");
         }
         assert_ne!(v["T11"], Verdict::Reproduced);
+        assert_eq!(
+            v["T7"],
+            Verdict::NotTested,
+            "no biaxial tests: no friction angle"
+        );
     }
 }

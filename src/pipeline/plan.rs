@@ -236,7 +236,19 @@ impl Plan {
             vec![assembled_iso[0], calibrate],
         );
         figure_deps.extend([calibrate, rate]);
-        let mut fit_deps = Vec::new();
+        let mut biaxials = Vec::new();
+        for &s3 in &study.confining_stresses {
+            biaxials.push(b.add(
+                StageKind::Biaxial,
+                format!("biaxial/s{:.1}MPa", s3 * 1e-6),
+                None,
+                None,
+                None,
+                json!({"confining_stress_pa": s3, "loading": study.loading, "density_kg_m3": p.density}),
+                vec![assembled_iso[0], calibrate],
+            ));
+        }
+        let mut fit_deps = biaxials;
         for (case, r, a) in assembled_cases {
             let ucs = b.add(
                 StageKind::Ucs,

@@ -121,6 +121,7 @@ stages! {
     Assemble => assemble::Assemble;
     Calibrate => calibrate::Calibrate;
     RateCheck => rate_check::RateCheck;
+    Biaxial => biaxial::Biaxial;
     Ucs => ucs::Ucs;
     Classify => classify::Classify;
     Fit => fit::Fit;

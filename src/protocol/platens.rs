@@ -108,6 +108,32 @@ fn snapshot(s: &Solver) -> Snapshot {
     }
 }
 
+/// What acts on or is measured at the specimen's sides during a platen test.
+pub trait Sides {
+    /// Called before every cycle (servo control of side walls).
+    fn control(&mut self, _s: &mut Solver) {}
+    /// Lateral strain, + extension [-].
+    fn lateral_strain(&self, _s: &Solver) -> f64 {
+        0.0
+    }
+    /// Axial force carried by the confining stress; subtracted from the platen force so that the
+    /// recorded force and the stop rule act on the deviator [N/m].
+    fn confining_force(&self, _s: &Solver) -> f64 {
+        0.0
+    }
+}
+
+/// Free sides, nothing measured (Brazilian test).
+pub struct FreeSides;
+
+impl Sides for FreeSides {}
+
+impl Sides for LateralGauge {
+    fn lateral_strain(&self, s: &Solver) -> f64 {
+        self.strain(s)
+    }
+}
+
 /// Lateral-strain gauge: mean x of balls near the left and right sides.
 #[derive(Debug, Clone)]
 pub struct LateralGauge {
@@ -170,7 +196,7 @@ pub fn run(
     s: &mut Solver,
     loading: &Loading,
     length0: f64,
-    gauge: Option<&LateralGauge>,
+    sides: &mut dyn Sides,
     bar: &indicatif::ProgressBar,
 ) -> Result<PlatenRun> {
     let every = (loading.ramp_steps / 20).max(10);
@@ -188,6 +214,7 @@ pub fn run(
         let v = loading.platen_velocity * ramp;
         s.walls[BOTTOM].velocity = [0.0, v];
         s.walls[TOP].velocity = [0.0, -v];
+        sides.control(s);
         s.cycle()?;
         k += 1;
         if !k.is_multiple_of(every) {
@@ -198,8 +225,9 @@ pub fn run(
             step: s.step,
             time: s.time,
             axial_strain: (length0 - length) / length0,
-            force: 0.5 * (s.walls[TOP].force[1] - s.walls[BOTTOM].force[1]),
-            lateral_strain: gauge.map(|g| g.strain(s)).unwrap_or(0.0),
+            force: 0.5 * (s.walls[TOP].force[1] - s.walls[BOTTOM].force[1])
+                - sides.confining_force(s),
+            lateral_strain: sides.lateral_strain(s),
             cracks: s.breaks.len(),
         };
         samples.push(sample);

@@ -130,7 +130,8 @@ pub fn run(
     let rmax = spec.radii.iter().copied().fold(0.0, f64::max);
     let length0 = platens::add_platens(&mut s, 0.25 * spec_width(spec));
     let gauge = LateralGauge::new(&s, 2.0 * rmax);
-    let run = platens::run(&mut s, loading, length0, Some(&gauge), bar)?;
+    let mut gauge = gauge;
+    let run = platens::run(&mut s, loading, length0, &mut gauge, bar)?;
     let summary = summarize(&run, spec_width(spec));
     Ok((run, summary, s))
 }

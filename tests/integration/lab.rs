@@ -54,7 +54,7 @@ fn platen_stress_equals_the_stress_summed_across_a_horizontal_cut() {
         &mut s,
         &loading_short,
         l0,
-        None,
+        &mut platens::FreeSides,
         &indicatif::ProgressBar::hidden(),
     )
     .unwrap();
@@ -89,12 +89,12 @@ fn the_test_stops_at_the_first_sample_below_70_percent_of_the_peak() {
     let table = MaterialTable::new(&study, &Multipliers::default());
     let mut s = gbm2d::protocol::uniaxial::solver(&spec, &table, &study.loading, 2650.0);
     let l0 = platens::add_platens(&mut s, 5e-3);
-    let gauge = LateralGauge::new(&s, 2.0 * 1.33e-3);
+    let mut gauge = LateralGauge::new(&s, 2.0 * 1.33e-3);
     let run = platens::run(
         &mut s,
         &study.loading,
         l0,
-        Some(&gauge),
+        &mut gauge,
         &indicatif::ProgressBar::hidden(),
     )
     .unwrap();

@@ -100,6 +100,7 @@ fn two_concurrent_runs_on_one_cache_both_succeed_with_identical_outputs() {
         std::process::Command::new(env!("CARGO_BIN_EXE_gbm2d"))
             .current_dir(d.path())
             .args(["--quiet", "run", "tiny.toml", "--out-dir", out])
+            .stdout(std::process::Stdio::null())
             .spawn()
             .unwrap()
     };
@@ -123,6 +124,7 @@ fn a_run_killed_mid_stage_leaves_nothing_a_later_run_accepts() {
         let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_gbm2d"))
             .current_dir(d.path())
             .args(["--quiet", "run", "tiny.toml"])
+            .stdout(std::process::Stdio::null())
             .spawn()
             .unwrap();
         std::thread::sleep(std::time::Duration::from_millis(delay_ms));

@@ -46,7 +46,7 @@ fn case_input<'a>(
 
 impl Stage for Figures {
     const NAME: &'static str = "figures";
-    const VERSION: u32 = 2;
+    const VERSION: u32 = 3;
 
     fn run(ctx: &Context) -> Result<Outputs> {
         let names: Vec<String> = ctx.study.minerals.iter().map(|m| m.name.clone()).collect();

@@ -64,6 +64,14 @@ pub struct FitResult {
     pub ucs_min_vs_r: Option<LinearFit>,
     /// Per orientation: UCS (mean over replicas) vs R.
     pub ucs_vs_r: Vec<(f64, Option<LinearFit>)>,
+    /// Biaxial tests of the calibrated isotropic model.
+    pub biaxial: Vec<crate::protocol::biaxial::BiaxialSummary>,
+    /// The model's friction angle from their envelope [deg].
+    pub friction_angle_deg: Option<f64>,
+    /// The model's cohesion from their envelope [Pa].
+    pub cohesion: Option<f64>,
+    /// σ1 vs σ3 fit.
+    pub envelope: Option<LinearFit>,
 }
 
 fn sorted(mut v: Vec<f64>) -> Vec<f64> {
@@ -72,8 +80,12 @@ fn sorted(mut v: Vec<f64>) -> Vec<f64> {
     v
 }
 
-/// Fit a set of case rows.
-pub fn fit(cases: Vec<CaseRow>) -> FitResult {
+/// Fit a set of case rows and biaxial tests.
+pub fn fit(
+    cases: Vec<CaseRow>,
+    biaxial: Vec<crate::protocol::biaxial::BiaxialSummary>,
+) -> FitResult {
+    let env = crate::protocol::biaxial::envelope(&biaxial);
     let rs = sorted(cases.iter().map(|c| c.aspect_ratio).collect());
     let ths = sorted(cases.iter().map(|c| c.orientation_deg).collect());
     let replicas = sorted(cases.iter().map(|c| c.replica as f64).collect());
@@ -167,6 +179,10 @@ pub fn fit(cases: Vec<CaseRow>) -> FitResult {
         ucs_vs_r,
         per_aspect_ratio: per,
         cases,
+        friction_angle_deg: env.map(|e| e.0.to_degrees()),
+        cohesion: env.map(|e| e.1),
+        envelope: env.map(|e| e.2),
+        biaxial,
     }
 }
 
@@ -238,7 +254,7 @@ pub fn sweep_table(cases: &[CaseRow]) -> Result<(Vec<u8>, Vec<u8>)> {
 
 impl Stage for Fit {
     const NAME: &'static str = "fit";
-    const VERSION: u32 = 1;
+    const VERSION: u32 = 2;
 
     fn run(ctx: &Context) -> Result<Outputs> {
         let mut cases = Vec::new();
@@ -272,7 +288,11 @@ impl Stage for Fit {
                 classification,
             });
         }
-        let result = fit(cases);
+        let mut biaxial = Vec::new();
+        for b in ctx.inputs_of(StageKind::Biaxial) {
+            biaxial.push(ctx.read_json(b, "biaxial.json")?);
+        }
+        let result = fit(cases, biaxial);
         let (csv, pq) = sweep_table(&result.cases)?;
         Ok(Outputs::from([
             ("fit.json".to_string(), json(&result)),

@@ -1,6 +1,7 @@
 //! One file per stage.
 
 pub mod assemble;
+pub mod biaxial;
 pub mod calibrate;
 pub mod classify;
 pub mod figures;

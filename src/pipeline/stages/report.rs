@@ -34,7 +34,7 @@ pub fn study_digest(study: &crate::config::Study) -> String {
 
 impl Stage for Report {
     const NAME: &'static str = "report";
-    const VERSION: u32 = 2;
+    const VERSION: u32 = 3;
 
     fn run(ctx: &Context) -> Result<Outputs> {
         let s = ctx.study;
@@ -108,7 +108,19 @@ impl Stage for Report {
                 "velocity": rate.velocity, "change_percent": f(100.0 * rate.relative_change, 1),
                 "verdict": if rate.quasi_static { "quasi-static: below 2 %" } else { "not quasi-static: 2 % or more" },
             },
-            "results": {"per_r": per_r},
+            "results": {
+                "per_r": per_r,
+                "envelope": match (fit.friction_angle_deg, fit.cohesion, &fit.envelope) {
+                    (Some(phi), Some(c), Some(l)) => format!(
+                        "φ = {phi:.1}°, c = {:.1} MPa (σc = {:.1} MPa, N = {:.2}, r² = {:.3}), so 45° − φ/2 = {:.1}°.",
+                        c * 1e-6, l.intercept * 1e-6, l.slope, l.r2, 45.0 - 0.5 * phi
+                    ),
+                    _ => "the envelope gives no friction angle (slope N ≤ 1 or fewer than two tests).".to_string(),
+                },
+                "biaxial": fit.biaxial.iter().map(|b| json!({
+                    "s3": f(b.confining_stress * 1e-6, 1), "s1": f(b.peak_axial_stress * 1e-6, 1), "strain": f(100.0 * b.peak_strain, 3),
+                })).collect::<Vec<_>>(),
+            },
             "trends": trends,
             "figures": fig_paths,
             "provenance": {

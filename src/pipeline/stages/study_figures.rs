@@ -447,7 +447,12 @@ pub fn add(ctx: &Context, out: &mut Outputs) -> Result<()> {
     }
 
     // Fig 22: Mohr–Coulomb schematic with the failure plane at 45° − φ/2 from σ1.
-    let phi = 45f64.to_radians();
+    // The model's own φ from its biaxial envelope; the middle of the paper's 40–50° otherwise.
+    let (phi_deg, source) = match fit.friction_angle_deg {
+        Some(p) => (p, "the model's φ from its biaxial tests"),
+        None => (45.0, "φ = 45°, the middle of the 40–50° the paper assumes"),
+    };
+    let phi = phi_deg.to_radians();
     let (s1, s3) = (1.0, 0.0);
     let (c0, r0) = (0.5 * (s1 + s3), 0.5 * (s1 - s3));
     let circle: Vec<(f64, f64)> = (0..=90)
@@ -463,8 +468,10 @@ pub fn add(ctx: &Context, out: &mut Outputs) -> Result<()> {
         (1.1, cohesion + 1.1 * phi.tan()),
     ];
     let mc = Chart {
-        title: "φ = 45° (mid of the 40–50° the paper assumes); plane at 45° − φ/2 = 22.5° from σ1"
-            .into(),
+        title: format!(
+            "{source}: φ = {phi_deg:.1}°, failure plane at 45° − φ/2 = {:.1}° from σ1",
+            45.0 - 0.5 * phi_deg
+        ),
         x_label: "normal stress σ / σ1 (-)".into(),
         y_label: "shear stress τ / σ1 (-)".into(),
         band: None,
