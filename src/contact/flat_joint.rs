@@ -73,8 +73,6 @@ pub struct FlatJoint {
     pub bonded: u8,
     /// Shear force per element [N/m].
     pub shear: [f64; MAX_ELEMENTS],
-    /// Normal force per element from the last update (+ tension) [N/m].
-    pub normal: [f64; MAX_ELEMENTS],
 }
 
 impl FlatJoint {
@@ -89,7 +87,6 @@ impl FlatJoint {
             bend: 0.0,
             bonded: ((1u16 << n) - 1) as u8,
             shear: [0.0; MAX_ELEMENTS],
-            normal: [0.0; MAX_ELEMENTS],
         }
     }
 
@@ -210,7 +207,6 @@ impl ContactLaw for FlatJoint {
                 };
             }
             self.shear[e] = fs;
-            self.normal[e] = fne;
             fn_sum += fne;
             fs_sum += fs;
             m_sum += me;

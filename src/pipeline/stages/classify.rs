@@ -121,3 +121,58 @@ impl Stage for Classify {
         )]))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn class_counts_add_up_to_the_break_events_and_roses_hold_them_all() {
+        let mk = |law, mode, angle: f64| BreakEvent {
+            step: 0,
+            time: 0.0,
+            ball1: 0,
+            ball2: 1,
+            law,
+            mode,
+            element: 0,
+            position: [0.01, -0.02],
+            direction: [angle.to_radians().cos(), angle.to_radians().sin()],
+            length: 1e-4,
+            joint_normal: [0.0, 1.0],
+            minerals: [0, 1],
+        };
+        let mut cracks = Vec::new();
+        for k in 0..37 {
+            let law = if k % 3 == 0 {
+                LawKind::SmoothJoint
+            } else {
+                LawKind::FlatJoint
+            };
+            let mode = if k % 5 == 0 {
+                Mode::Shear
+            } else {
+                Mode::Tension
+            };
+            cracks.push(mk(law, mode, 7.0 * k as f64));
+        }
+        let c = classify(&cracks, 20, 0.05, 0.1, 10.0);
+        assert_eq!(c.at_stop.total(), cracks.len());
+        assert_eq!(c.at_peak.total(), 20);
+        assert_eq!(
+            c.at_stop.intra() + c.at_stop.inter_tension + c.at_stop.inter_shear,
+            cracks.len()
+        );
+        let r = &c.roses;
+        let sum = |x: &Rose| x.counts.iter().sum::<u32>() as usize;
+        assert_eq!(sum(&r.all), cracks.len());
+        assert_eq!(
+            sum(&r.intra_tension)
+                + sum(&r.intra_shear)
+                + sum(&r.inter_tension)
+                + sum(&r.inter_shear),
+            cracks.len()
+        );
+        assert_eq!(c.density.2.iter().sum::<u32>() as usize, cracks.len());
+    }
+}
