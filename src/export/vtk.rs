@@ -46,23 +46,11 @@ pub fn specimen(s: &AssembledSpecimen) -> String {
         });
     }
     o.push_str("</DataArray>\n</CellData>\n");
-    o.push_str("<Verts><DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n");
-    for k in 0..n {
-        let _ = writeln!(o, "{k}");
-    }
-    o.push_str("</DataArray><DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n");
-    for k in 0..n {
-        let _ = writeln!(o, "{}", k + 1);
-    }
-    o.push_str("</DataArray></Verts>\n<Lines><DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n");
-    for b in &s.bonds {
-        let _ = writeln!(o, "{} {}", b.i, b.j);
-    }
-    o.push_str("</DataArray><DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n");
-    for k in 0..m {
-        let _ = writeln!(o, "{}", 2 * (k + 1));
-    }
-    o.push_str("</DataArray></Lines>\n</Piece>\n</PolyData>\n</VTKFile>\n");
+    topology(
+        &mut o,
+        n,
+        s.bonds.iter().map(|b| (b.i as usize, b.j as usize)),
+    );
     o
 }
 
@@ -135,22 +123,30 @@ pub fn snapshot(
     for c in cracks {
         o.push_str(if c.mode == Mode::Shear { "1\n" } else { "0\n" });
     }
-    o.push_str("</DataArray>\n</CellData>\n<Verts><DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n");
-    for k in 0..n {
+    o.push_str("</DataArray>\n</CellData>\n");
+    topology(&mut o, n, (0..m).map(|k| (n + 2 * k, n + 2 * k + 1)));
+    o
+}
+
+/// Vertex cells for the first `verts` points, line cells for `lines`, and the closing tags.
+fn topology(o: &mut String, verts: usize, lines: impl Iterator<Item = (usize, usize)>) {
+    o.push_str("<Verts><DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n");
+    for k in 0..verts {
         let _ = writeln!(o, "{k}");
     }
     o.push_str("</DataArray><DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n");
-    for k in 0..n {
+    for k in 0..verts {
         let _ = writeln!(o, "{}", k + 1);
     }
     o.push_str("</DataArray></Verts>\n<Lines><DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n");
-    for k in 0..m {
-        let _ = writeln!(o, "{} {}", n + 2 * k, n + 2 * k + 1);
+    let mut count = 0;
+    for (a, b) in lines {
+        let _ = writeln!(o, "{a} {b}");
+        count += 1;
     }
     o.push_str("</DataArray><DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n");
-    for k in 0..m {
+    for k in 0..count {
         let _ = writeln!(o, "{}", 2 * (k + 1));
     }
     o.push_str("</DataArray></Lines>\n</Piece>\n</PolyData>\n</VTKFile>\n");
-    o
 }

@@ -234,76 +234,99 @@ pub fn add(ctx: &Context, out: &mut Outputs) -> Result<()> {
 
     // Table 2: macro properties.
     let (u, b) = (&cal.ucs, &cal.brazilian);
-    let verdict = |v: f64, target: f64, tol: f64| {
-        if (v - target).abs() <= tol {
-            "within ±"
-        } else {
-            "outside ±"
-        }
+    /// One Table 2 row: target ± tolerance (with their digits), the paper's model value, ours.
+    struct Row {
+        name: &'static str,
+        target: f64,
+        tolerance: f64,
+        digits: (usize, usize),
+        paper: &'static str,
+        ours: f64,
+        our_digits: usize,
+    }
+    let row = |name, target, tolerance, digits, paper, ours, our_digits| Row {
+        name,
+        target,
+        tolerance,
+        digits,
+        paper,
+        ours,
+        our_digits,
     };
+    let rows = [
+        row(
+            "Young's modulus E (GPa)",
+            to_gpa(t.young_modulus),
+            to_gpa(t.young_modulus_tolerance),
+            (1, 1),
+            "69.84",
+            to_gpa(u.young_modulus),
+            2,
+        ),
+        row(
+            "Poisson's ratio ν (-)",
+            t.poisson_ratio,
+            t.poisson_ratio_tolerance,
+            (2, 2),
+            "0.25",
+            u.poisson_ratio,
+            3,
+        ),
+        row(
+            "UCS (MPa)",
+            to_mpa(t.ucs),
+            to_mpa(t.ucs_tolerance),
+            (0, 0),
+            "199.08",
+            to_mpa(u.peak_stress),
+            1,
+        ),
+        row(
+            "tensile strength σt (MPa)",
+            to_mpa(t.tensile_strength),
+            to_mpa(t.tensile_strength_tolerance),
+            (1, 2),
+            "7.43",
+            to_mpa(b.tensile_strength),
+            2,
+        ),
+    ];
     let table2 = Table {
         title: format!(
             "Table 2: macro properties, experiment vs calibrated model (iteration {})",
             cal.chosen
         ),
-        header: vec![
-            "property".into(),
-            "experiment (paper)".into(),
-            "PFC model (paper)".into(),
-            "gbm2d".into(),
-            "verdict".into(),
-        ],
-        rows: vec![
-            vec![
-                "Young's modulus E (GPa)".into(),
-                format!(
-                    "{} ± {}",
-                    fmt(to_gpa(t.young_modulus), 1),
-                    fmt(to_gpa(t.young_modulus_tolerance), 1)
-                ),
-                "69.84".into(),
-                fmt(to_gpa(u.young_modulus), 2),
-                verdict(u.young_modulus, t.young_modulus, t.young_modulus_tolerance).into(),
-            ],
-            vec![
-                "Poisson's ratio ν (-)".into(),
-                format!(
-                    "{} ± {}",
-                    fmt(t.poisson_ratio, 2),
-                    fmt(t.poisson_ratio_tolerance, 2)
-                ),
-                "0.25".into(),
-                fmt(u.poisson_ratio, 3),
-                verdict(u.poisson_ratio, t.poisson_ratio, t.poisson_ratio_tolerance).into(),
-            ],
-            vec![
-                "UCS (MPa)".into(),
-                format!(
-                    "{} ± {}",
-                    fmt(to_mpa(t.ucs), 0),
-                    fmt(to_mpa(t.ucs_tolerance), 0)
-                ),
-                "199.08".into(),
-                fmt(to_mpa(u.peak_stress), 1),
-                verdict(u.peak_stress, t.ucs, t.ucs_tolerance).into(),
-            ],
-            vec![
-                "tensile strength σt (MPa)".into(),
-                format!(
-                    "{} ± {}",
-                    fmt(to_mpa(t.tensile_strength), 1),
-                    fmt(to_mpa(t.tensile_strength_tolerance), 2)
-                ),
-                "7.43".into(),
-                fmt(to_mpa(b.tensile_strength), 2),
-                verdict(
-                    b.tensile_strength,
-                    t.tensile_strength,
-                    t.tensile_strength_tolerance,
-                )
-                .into(),
-            ],
-        ],
+        header: [
+            "property",
+            "experiment (paper)",
+            "PFC model (paper)",
+            "gbm2d",
+            "verdict",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect(),
+        rows: rows
+            .iter()
+            .map(|r| {
+                vec![
+                    r.name.to_string(),
+                    format!(
+                        "{} ± {}",
+                        fmt(r.target, r.digits.0),
+                        fmt(r.tolerance, r.digits.1)
+                    ),
+                    r.paper.to_string(),
+                    fmt(r.ours, r.our_digits),
+                    if (r.ours - r.target).abs() <= r.tolerance {
+                        "within ±"
+                    } else {
+                        "outside ±"
+                    }
+                    .to_string(),
+                ]
+            })
+            .collect(),
     };
     out.insert(
         "table2_macro_properties.svg".into(),
