@@ -8,8 +8,8 @@
 //!
 //! ## Stage order
 //!
-//! tessellate → transform → pack → assemble → calibrate → ucs / brazilian → classify → fit →
-//! figures → report. Each stage instance (per case and replica) is a content-addressed cache entry;
+//! tessellate, pack → transform → assemble → calibrate (UCS + Brazilian) → rate_check, biaxial,
+//! ucs → classify → fit → figures → report. Each stage instance (per case and replica) is a content-addressed cache entry;
 //! see [`pipeline`].
 //!
 //! ## Conventions
@@ -24,8 +24,10 @@
 //! * [`packing`]: disc packing, grain assignment, bonded specimen assembly.
 //! * [`model`], [`contact`], [`solver`]: the DEM engine.
 //! * [`record`]: break events.
-//! * [`pipeline`]: stages, cache, executor.
-//! * [`plot`], [`export`]: figures (SVG), VTK, DXF and polygon files.
+//! * [`protocol`]: UCS, Brazilian and biaxial tests; [`calibration`]: automatic calibration.
+//! * [`analysis`]: crack classification, rose histograms, fits, verification of the paper's trends.
+//! * [`pipeline`]: stages, cache, executor, Slurm job arrays.
+//! * [`plot`], [`export`], [`report`]: figures (SVG), VTK, DXF and polygon files, the report.
 
 pub mod analysis;
 pub mod bench;
