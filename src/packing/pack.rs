@@ -141,6 +141,7 @@ pub fn pack(width: f64, height: f64, p: &Particles, rng: &mut ChaCha8Rng) -> Res
         });
     }
     let centres: Vec<Point> = (0..s.balls.len()).map(|i| s.balls.position(i)).collect();
+    let (centres, radii) = spatial_order(centres, radii, 2.0 * rmax);
     let stats = measure(&centres, &radii, width, height, ratio, cycles);
     Ok(Packing {
         width,
@@ -149,6 +150,21 @@ pub fn pack(width: f64, height: f64, p: &Particles, rng: &mut ChaCha8Rng) -> Res
         radii,
         stats,
     })
+}
+
+/// Renumber balls row by row of square cells of side `cell` (alternating direction), so that
+/// neighbours have nearby indices: the engine's per-ball and per-contact sweeps then stay in cache.
+fn spatial_order(centres: Vec<Point>, radii: Vec<f64>, cell: f64) -> (Vec<Point>, Vec<f64>) {
+    let y0 = centres.iter().map(|c| c[1]).fold(f64::INFINITY, f64::min);
+    let x0 = centres.iter().map(|c| c[0]).fold(f64::INFINITY, f64::min);
+    let key = |c: &Point| {
+        let row = ((c[1] - y0) / cell) as i64;
+        let col = ((c[0] - x0) / cell) as i64;
+        (row, if row % 2 == 0 { col } else { -col })
+    };
+    let mut order: Vec<usize> = (0..centres.len()).collect();
+    order.sort_by_key(|&i| (key(&centres[i]), i));
+    (order.iter().map(|&i| centres[i]).collect(), order.iter().map(|&i| radii[i]).collect())
 }
 
 fn measure(centres: &[Point], radii: &[f64], w: f64, h: f64, ratio: f64, cycles: u64) -> PackStats {
