@@ -164,7 +164,10 @@ fn spatial_order(centres: Vec<Point>, radii: Vec<f64>, cell: f64) -> (Vec<Point>
     };
     let mut order: Vec<usize> = (0..centres.len()).collect();
     order.sort_by_key(|&i| (key(&centres[i]), i));
-    (order.iter().map(|&i| centres[i]).collect(), order.iter().map(|&i| radii[i]).collect())
+    (
+        order.iter().map(|&i| centres[i]).collect(),
+        order.iter().map(|&i| radii[i]).collect(),
+    )
 }
 
 fn measure(centres: &[Point], radii: &[f64], w: f64, h: f64, ratio: f64, cycles: u64) -> PackStats {
