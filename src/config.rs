@@ -333,6 +333,13 @@ pub struct Calibration {
     pub max_iterations: u32,
 }
 
+impl Sweep {
+    /// The largest aspect ratio of the sweep, at least 1 (the isotropic calibration case) [-].
+    pub fn largest_aspect_ratio(&self) -> f64 {
+        self.aspect_ratios.iter().copied().fold(1.0, f64::max)
+    }
+}
+
 impl Study {
     /// The embedded quick study.
     pub fn quick() -> Study {

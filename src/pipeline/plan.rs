@@ -91,12 +91,7 @@ pub fn tessellation_domain(study: &Study) -> (f64, f64) {
     let rho = (0.25 * (s.ucs_width * s.ucs_width + s.ucs_height * s.ucs_height))
         .sqrt()
         .max(0.5 * s.brazilian_diameter);
-    let rmax = study
-        .sweep
-        .aspect_ratios
-        .iter()
-        .copied()
-        .fold(1.0, f64::max);
+    let rmax = study.sweep.largest_aspect_ratio();
     (
         rho * rmax.sqrt() + study.domain_margin,
         rho + study.domain_margin,

@@ -55,6 +55,20 @@ impl Context<'_> {
         })
     }
 
+    /// The upstream instance of `stage` for one case (and specimen, where the stage has one).
+    pub fn case_input(
+        &self,
+        stage: StageKind,
+        case: super::plan::Case,
+        kind: Option<super::plan::SpecimenKind>,
+    ) -> Option<&Input> {
+        self.inputs.iter().find(|i| {
+            i.stage == stage
+                && i.id.contains(&case.label())
+                && kind.is_none_or(|k| i.id.contains(&format!("{}-", k.label())))
+        })
+    }
+
     /// Read raw bytes of an upstream output.
     pub fn read(&self, input: &Input, file: &str) -> Result<Vec<u8>> {
         std::fs::read(input.dir.join(file)).map_err(|e| Error::Upstream {

@@ -11,7 +11,7 @@ use crate::packing::assemble::AssemblyStats;
 use crate::packing::{AssembledSpecimen, BondKind, Packing};
 use crate::pipeline::cache::Outputs;
 use crate::pipeline::plan::{Case, SpecimenKind};
-use crate::pipeline::stage::{Context, Input, Stage, StageKind};
+use crate::pipeline::stage::{Context, Stage, StageKind};
 use crate::plot::maps::{Legend, Panel, figure};
 
 /// The stage.
@@ -29,19 +29,6 @@ fn ucs_window(ctx: &Context) -> (f64, f64, f64, f64) {
         -0.5 * s.ucs_height,
         0.5 * s.ucs_height,
     )
-}
-
-fn case_input<'a>(
-    ctx: &'a Context,
-    stage: StageKind,
-    case: Case,
-    kind: Option<SpecimenKind>,
-) -> Option<&'a Input> {
-    ctx.inputs.iter().find(|i| {
-        i.stage == stage
-            && i.id.contains(&case.label())
-            && kind.is_none_or(|k| i.id.contains(&format!("{}-", k.label())))
-    })
 }
 
 impl Stage for Figures {
@@ -84,7 +71,7 @@ impl Stage for Figures {
             }
         }
         let iso_grains: Vec<Grain> = ctx.read_json(
-            case_input(ctx, StageKind::Transform, Case::ISOTROPIC, None)
+            ctx.case_input(StageKind::Transform, Case::ISOTROPIC, None)
                 .ok_or_else(|| missing("transform iso"))?,
             "grains.json",
         )?;
@@ -122,13 +109,7 @@ impl Stage for Figures {
         );
 
         // Fig 5: MTM steps for the largest aspect ratio.
-        let rmax = ctx
-            .study
-            .sweep
-            .aspect_ratios
-            .iter()
-            .copied()
-            .fold(1.0, f64::max);
+        let rmax = ctx.study.sweep.largest_aspect_ratio();
         let theta = ctx
             .study
             .sweep
@@ -156,7 +137,7 @@ impl Stage for Figures {
             (stretched, format!("(b) stretched, R = {rmax}")),
             (rotated, format!("(c) rotated, θ = {theta}°")),
         ] {
-            if let Some(i) = case_input(ctx, StageKind::Transform, c, None) {
+            if let Some(i) = ctx.case_input(StageKind::Transform, c, None) {
                 let g: Vec<Grain> = ctx.read_json(i, "grains.json")?;
                 kept.push((label, clip(&g)));
             }
@@ -188,8 +169,7 @@ impl Stage for Figures {
             "packing.json",
         )?;
         let ucs: AssembledSpecimen = ctx.read_json(
-            case_input(
-                ctx,
+            ctx.case_input(
                 StageKind::Assemble,
                 Case::ISOTROPIC,
                 Some(SpecimenKind::Ucs),
@@ -198,8 +178,7 @@ impl Stage for Figures {
             "specimen.json",
         )?;
         let braz: AssembledSpecimen = ctx.read_json(
-            case_input(
-                ctx,
+            ctx.case_input(
                 StageKind::Assemble,
                 Case::ISOTROPIC,
                 Some(SpecimenKind::Brazilian),
@@ -297,11 +276,13 @@ impl Stage for Figures {
                     aspect_ratio: r,
                     orientation_deg: t,
                 };
-                let tr = case_input(ctx, StageKind::Transform, c, None)
+                let tr = ctx
+                    .case_input(StageKind::Transform, c, None)
                     .ok_or_else(|| missing("transform case"))?;
                 let g: Vec<Grain> = ctx.read_json(tr, "grains.json")?;
                 let st: TransformStats = ctx.read_json(tr, "stats.json")?;
-                let asm = case_input(ctx, StageKind::Assemble, c, Some(SpecimenKind::Ucs))
+                let asm = ctx
+                    .case_input(StageKind::Assemble, c, Some(SpecimenKind::Ucs))
                     .ok_or_else(|| missing("assemble case"))?;
                 let a: AssemblyStats = ctx.read_json(asm, "stats.json")?;
                 rows.push_str(&format!(

@@ -173,12 +173,7 @@ pub fn add(ctx: &Context, out: &mut Outputs) -> Result<()> {
 
     // Fig 11: stress–strain curves for the largest aspect ratio, every orientation, plus the
     // calibrated isotropic model.
-    let rmax = study
-        .sweep
-        .aspect_ratios
-        .iter()
-        .copied()
-        .fold(1.0, f64::max);
+    let rmax = study.sweep.largest_aspect_ratio();
     let mut axial = Vec::new();
     let mut lateral = Vec::new();
     let iso = parse_history(&ctx.read(cal_input, "ucs_history.csv")?);
@@ -200,10 +195,7 @@ pub fn add(ctx: &Context, out: &mut Outputs) -> Result<()> {
             aspect_ratio: rmax,
             orientation_deg: theta,
         };
-        if let Some(i) = ctx
-            .inputs_of(StageKind::Ucs)
-            .find(|i| i.id.contains(&c.label()))
-        {
+        if let Some(i) = ctx.case_input(StageKind::Ucs, c, None) {
             push(
                 format!("θ = {theta}°"),
                 &parse_history(&ctx.read(i, "history.csv")?),

@@ -35,12 +35,7 @@ pub fn add(ctx: &Context, out: &mut Outputs) -> Result<()> {
         "table_sweep.parquet".into(),
         ctx.read(ctx.input(StageKind::Fit)?, "sweep.parquet")?,
     );
-    let rmax = study
-        .sweep
-        .aspect_ratios
-        .iter()
-        .copied()
-        .fold(1.0, f64::max);
+    let rmax = study.sweep.largest_aspect_ratio();
 
     // Fig 12: (a) UCS vs θ per R, (b) UCS vs R per θ; error bars ± 1 sd over replicas.
     let a: Vec<Series> = fit
@@ -124,10 +119,7 @@ pub fn add(ctx: &Context, out: &mut Outputs) -> Result<()> {
                 aspect_ratio: r,
                 orientation_deg: t,
             };
-            if let Some(i) = ctx
-                .inputs_of(StageKind::Ucs)
-                .find(|i| i.id.contains(&c.label()))
-            {
+            if let Some(i) = ctx.case_input(StageKind::Ucs, c, None) {
                 let h = parse_history(&ctx.read(i, "history.csv")?);
                 series.push(Series::line(
                     format!("θ = {t}°"),
@@ -316,10 +308,7 @@ pub fn add(ctx: &Context, out: &mut Outputs) -> Result<()> {
             aspect_ratio: rmax,
             orientation_deg: t,
         };
-        let Some(u) = ctx
-            .inputs_of(StageKind::Ucs)
-            .find(|i| i.id.contains(&c.label()))
-        else {
+        let Some(u) = ctx.case_input(StageKind::Ucs, c, None) else {
             continue;
         };
         let cracks: Vec<BreakEvent> = ctx.read_json(u, "cracks.json")?;
@@ -368,9 +357,7 @@ pub fn add(ctx: &Context, out: &mut Outputs) -> Result<()> {
             });
         }
         if t == 30.0 || t == 60.0 {
-            let tr = ctx
-                .inputs_of(StageKind::Transform)
-                .find(|i| i.id.contains(&c.label()));
+            let tr = ctx.case_input(StageKind::Transform, c, None);
             if let Some(tr) = tr {
                 let g: Vec<Grain> = ctx.read_json(tr, "grains.json")?;
                 let clipped = super::transform::clip_all(&g, &region)
