@@ -1,14 +1,19 @@
 //! `gbm2d bench`: a bonded GBM specimen of about N balls (FJM inside grains, SJM on boundaries, as
-//! the study assembles it) loaded in uniaxial compression; times S steps after a warm-up.
+//! the study assembles it) loaded in uniaxial compression through the peak; times S steps after a
+//! warm-up. The platen velocity is set so that the peak falls inside the timed window, which makes
+//! the loading roughly ten times faster than a study's (the specimen is still many wave transits
+//! from start to peak): the window covers bond breakage at and after the peak, the costly part.
 
 use crate::config::Study;
 use crate::contact::assignment::{MaterialTable, Multipliers};
 use crate::error::Result;
 use crate::geometry::mtm::{Mtm, transform_cells};
 use crate::geometry::{seeds, voronoi};
-use crate::model::Wall;
 use crate::packing::assemble::{Outline, assemble};
-use crate::solver::{NewContacts, Settings, Solver};
+use crate::protocol::platens::{BOTTOM, TOP, add_platens};
+use crate::protocol::uniaxial;
+use crate::solver::{NewContacts, Solver};
+use crate::units::THICKNESS;
 use std::time::Instant;
 
 /// One benchmark measurement.
@@ -16,7 +21,7 @@ use std::time::Instant;
 pub struct BenchResult {
     /// Balls in the specimen.
     pub balls: usize,
-    /// Ball–ball contacts at the end.
+    /// Ball–ball contacts at the end (the rate uses the count of every timed step).
     pub contacts: usize,
     /// Timed steps.
     pub steps: u64,
@@ -32,10 +37,35 @@ pub struct BenchResult {
     pub breaks: usize,
     /// Share of time per phase [-].
     pub phase_share: std::collections::BTreeMap<String, f64>,
+    /// Speed of each platen after the ramp [m/s].
+    pub platen_velocity_m_s: f64,
+    /// Axial strain at the end [-].
+    pub final_axial_strain: f64,
+    /// Peak axial stress [MPa].
+    pub peak_stress_mpa: f64,
+    /// Axial stress at the end [MPa].
+    pub final_stress_mpa: f64,
+    /// Step of the peak counted from the start of the timed window (negative: during warm-up).
+    pub peak_step: i64,
+    /// The peak lies inside the timed window and the stress has dropped below 90 % of it by the end.
+    pub through_peak: bool,
+}
+
+/// How the benchmark loads the specimen.
+#[derive(Debug, Clone, Copy)]
+pub struct Loading {
+    /// Untimed steps, over which the platen velocity is ramped up from 0.
+    pub warmup: u64,
+    /// Timed steps.
+    pub steps: u64,
+    /// Axial strain reached at the end [-]: the platen velocity follows from it. At the default
+    /// 1.5 % over 22k steps the uncalibrated quick-study parameters peak at 0.5–0.8 % (a fast,
+    /// partly dynamic test; the peak strain grows with the specimen), inside the timed window.
+    pub final_axial_strain: f64,
 }
 
 /// Build the specimen (not timed).
-pub fn specimen(study: &Study, balls: usize) -> Result<Solver> {
+pub fn specimen(study: &Study, balls: usize) -> Result<Bench> {
     let p = &study.particles;
     let (a, b) = (p.radius_min, p.radius_max());
     let mean_area = std::f64::consts::PI * (a * a + a * b + b * b) / 3.0;
@@ -62,52 +92,88 @@ pub fn specimen(study: &Study, balls: usize) -> Result<Solver> {
         p.installation_gap_ratio,
     )?;
     let table = MaterialTable::new(study, &Multipliers::default());
-    let rmax = spec.radii.iter().copied().fold(0.0, f64::max);
-    let top = 0.5 * h + rmax;
-    let mut walls = vec![
-        Wall::new([-w, -top], [w, -top]),
-        Wall::new([w, top], [-w, top]),
-    ];
-    let v = study.loading.platen_velocity;
-    walls[0].velocity = [0.0, v];
-    walls[1].velocity = [0.0, -v];
+    let rmin = spec.radii.iter().copied().fold(f64::INFINITY, f64::min);
     let mut s = Solver::new(
         spec.balls(p.density),
-        walls,
+        Vec::new(),
         spec.contacts(&table),
         NewContacts::from_table(&table),
-        Settings {
-            damping: study.loading.local_damping,
-            timestep_safety: study.loading.timestep_safety,
-            skin: 0.2 * p.radius_min,
-            max_speed: 100.0,
-            fixed_timestep: None,
-        },
+        uniaxial::settings(&study.loading, rmin),
     );
-    // Start with the platens touching the specimen.
-    let ymax = (0..s.balls.len())
-        .map(|i| s.balls.y[i] + s.balls.radius[i])
-        .fold(f64::MIN, f64::max);
-    let ymin = (0..s.balls.len())
-        .map(|i| s.balls.y[i] - s.balls.radius[i])
-        .fold(f64::MAX, f64::min);
-    s.walls[0].a[1] = ymin;
-    s.walls[0].b[1] = ymin;
-    s.walls[1].a[1] = ymax;
-    s.walls[1].b[1] = ymax;
-    s.rebuild();
-    s.compute_forces(0.0);
-    Ok(s)
+    let length0 = add_platens(&mut s, 0.25 * w);
+    Ok(Bench {
+        solver: s,
+        length0,
+        width: w,
+    })
 }
 
-/// Time `steps` steps after `warmup` steps.
-pub fn run(s: &mut Solver, warmup: u64, steps: u64) -> Result<BenchResult> {
-    s.run(warmup)?;
+/// What the loading loop watches.
+struct Track {
+    peak: f64,
+    peak_step: i64,
+    contact_steps: u64,
+}
+
+/// A specimen between platens, ready to load.
+pub struct Bench {
+    /// The engine.
+    pub solver: Solver,
+    /// Initial platen separation [m].
+    pub length0: f64,
+    /// Specimen width [m].
+    pub width: f64,
+}
+
+/// Load through the peak: ramp over `warmup` untimed steps, then time `steps` steps at constant
+/// platen velocity.
+pub fn run(b: &mut Bench, loading: &Loading) -> Result<BenchResult> {
+    let e = loading.final_axial_strain;
+    if !(e > 0.0 && e <= 0.05) || loading.steps == 0 {
+        return Err(crate::error::Error::Usage {
+            what: format!(
+                "bench: --final-strain must be in (0, 0.05] and --steps > 0 (got {e} and {})",
+                loading.steps
+            ),
+        });
+    }
+    let s = &mut b.solver;
+    // Platen travel is v·dt·(warmup/2 + steps) each; the timestep barely moves while loading.
+    let travel = 0.5 * loading.final_axial_strain * b.length0;
+    let v = travel / (s.dt * (0.5 * loading.warmup as f64 + loading.steps as f64));
+    let area = b.width * THICKNESS;
+    let stress = |s: &Solver| 0.5 * (s.walls[TOP].force[1] - s.walls[BOTTOM].force[1]) / area;
+    let mut track = Track {
+        peak: f64::MIN,
+        peak_step: 0,
+        contact_steps: 0,
+    };
+    let step = |s: &mut Solver, t: &mut Track, k: i64, ramp: f64| -> Result<()> {
+        s.walls[BOTTOM].velocity = [0.0, v * ramp];
+        s.walls[TOP].velocity = [0.0, -v * ramp];
+        s.cycle()?;
+        t.contact_steps += s.contacts.len() as u64;
+        let x = stress(s);
+        if x > t.peak {
+            (t.peak, t.peak_step) = (x, k);
+        }
+        Ok(())
+    };
+    let warmup = loading.warmup as i64;
+    for k in 0..warmup {
+        step(s, &mut track, k - warmup, (k + 1) as f64 / warmup as f64)?;
+    }
     s.breaks.clear();
     s.times = Default::default();
+    track.contact_steps = 0;
     let t0 = Instant::now();
-    s.run(steps)?;
+    for k in 0..loading.steps as i64 {
+        step(s, &mut track, k, 1.0)?;
+    }
     let wall = t0.elapsed().as_secs_f64();
+    let steps = loading.steps;
+    let length = s.walls[TOP].a[1] - s.walls[BOTTOM].a[1];
+    let last = stress(s);
     let t = s.times;
     let phases = [
         ("motion", t.motion),
@@ -128,11 +194,17 @@ pub fn run(s: &mut Solver, warmup: u64, steps: u64) -> Result<BenchResult> {
         threads: rayon::current_num_threads(),
         wall_s: wall,
         particle_steps_per_s: s.balls.len() as f64 * steps as f64 / wall,
-        contact_steps_per_s: s.contacts.len() as f64 * steps as f64 / wall,
+        contact_steps_per_s: track.contact_steps as f64 / wall,
         breaks: s.breaks.len(),
         phase_share: phases
             .iter()
             .map(|(k, d)| (k.to_string(), d.as_secs_f64() / total))
             .collect(),
+        platen_velocity_m_s: v,
+        final_axial_strain: (b.length0 - length) / b.length0,
+        peak_stress_mpa: track.peak * 1e-6,
+        final_stress_mpa: last * 1e-6,
+        peak_step: track.peak_step,
+        through_peak: track.peak_step >= 0 && last < 0.9 * track.peak,
     })
 }

@@ -102,11 +102,14 @@ pub enum Command {
         #[arg(long, default_value_t = 10_000)]
         balls: usize,
         /// Timed steps.
-        #[arg(long, default_value_t = 2_000)]
+        #[arg(long, default_value_t = 20_000)]
         steps: u64,
-        /// Untimed warm-up steps.
-        #[arg(long, default_value_t = 500)]
+        /// Untimed warm-up steps (the platen velocity ramps up over them).
+        #[arg(long, default_value_t = 2_000)]
         warmup: u64,
+        /// Axial strain at the end of the timed steps; sets the platen velocity [-].
+        #[arg(long, default_value_t = 0.015)]
+        final_strain: f64,
         /// Print one JSON object.
         #[arg(long)]
         json: bool,

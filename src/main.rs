@@ -34,6 +34,12 @@ fn real_main(cli: cli::Cli) -> anyhow::Result<()> {
             .build_global()
             .context("thread pool")?;
     }
+    // Run on a pool worker: a parallel loop started from outside the pool parks and wakes the
+    // calling thread each time, which cost ~10 % of a solver step (five parallel loops per step).
+    rayon::scope(|_| run_command(cli))
+}
+
+fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
     let cache_dir = cli
         .cache_dir
         .clone()
@@ -232,11 +238,24 @@ fn real_main(cli: cli::Cli) -> anyhow::Result<()> {
             balls,
             steps,
             warmup,
+            final_strain,
             json,
         } => {
             let study = Study::quick();
-            let mut s = gbm2d::bench::specimen(&study, balls)?;
-            let r = gbm2d::bench::run(&mut s, warmup, steps)?;
+            let mut b = gbm2d::bench::specimen(&study, balls)?;
+            let loading = gbm2d::bench::Loading {
+                warmup,
+                steps,
+                final_axial_strain: final_strain,
+            };
+            let r = gbm2d::bench::run(&mut b, &loading)?;
+            if !r.through_peak {
+                eprintln!(
+                    "warning: the timed window did not go through the peak (peak at step {}, final/peak stress {:.2}); raise --final-strain",
+                    r.peak_step,
+                    r.final_stress_mpa / r.peak_stress_mpa
+                );
+            }
             if json {
                 println!("{}", serde_json::to_string(&r)?);
             } else {
@@ -250,6 +269,14 @@ fn real_main(cli: cli::Cli) -> anyhow::Result<()> {
                     r.contact_steps_per_s * 1e-6,
                     r.particle_steps_per_s * 1e-6,
                     r.breaks
+                );
+                println!(
+                    "  platens at {:.3} m/s to axial strain {:.2e}: peak {:.1} MPa at timed step {}, final {:.1} MPa",
+                    r.platen_velocity_m_s,
+                    r.final_axial_strain,
+                    r.peak_stress_mpa,
+                    r.peak_step,
+                    r.final_stress_mpa
                 );
                 for (k, v) in &r.phase_share {
                     println!("  {k:>12}: {:5.1} %", v * 100.0);

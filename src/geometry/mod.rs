@@ -1,6 +1,7 @@
 //! Grain geometry: polygons, the Voronoi ("Tyson") tessellation of mineral seeds, the paper's
 //! microstructure transformation method (MTM) and grain shape statistics.
 
+pub mod balance;
 pub mod mtm;
 pub mod polygon;
 pub mod seeds;

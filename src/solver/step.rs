@@ -211,11 +211,13 @@ impl Solver {
     pub fn compute_forces(&mut self, dt: f64) {
         let t0 = Instant::now();
         let balls = &self.balls;
-        self.contacts
+        // Integer count of contacts with an event, so that most steps skip the event scan.
+        let events: usize = self
+            .contacts
             .par_iter_mut()
             .zip(self.state.out.par_iter_mut())
             .with_min_len(MIN_LEN)
-            .for_each(|(c, out)| {
+            .map(|(c, out)| {
                 let (i, j) = (c.i as usize, c.j as usize);
                 let (b1, b2) = (body(balls, i), body(balls, j));
                 let k = kinematics(&b1, &b2, dt);
@@ -229,13 +231,17 @@ impl Solver {
                     in_shear: r.broken_in_shear,
                     expired: r.expired,
                 };
-            });
+                (r.broken != 0 || r.expired) as usize
+            })
+            .sum();
         let t1 = Instant::now();
         self.times.forces += t1 - t0;
         self.accumulate(dt);
         let t2 = Instant::now();
         self.times.accumulation += t2 - t1;
-        self.collect_events();
+        if events > 0 {
+            self.collect_events();
+        }
         self.times.events += Instant::now() - t2;
     }
 
@@ -286,10 +292,19 @@ impl Solver {
 
     /// Break events in contact order; expired flat joints become default contacts.
     fn collect_events(&mut self) {
-        for (idx, o) in self.state.out.iter().enumerate() {
-            if o.broken == 0 && !o.expired {
-                continue;
-            }
+        // A parallel scan (a serial one over every contact costs as much as the motion phase); the
+        // indices come back in contact order.
+        let hits: Vec<usize> = self
+            .state
+            .out
+            .par_iter()
+            .enumerate()
+            .with_min_len(4 * MIN_LEN)
+            .filter(|(_, o)| o.broken != 0 || o.expired)
+            .map(|(idx, _)| idx)
+            .collect();
+        for idx in hits {
+            let o = self.state.out[idx];
             let c = &mut self.contacts[idx];
             let (i, j) = (c.i as usize, c.j as usize);
             if o.broken != 0 {

@@ -70,3 +70,59 @@ fn packing_reaches_porosity_and_equilibrium_and_is_deterministic() {
     let c = pack(1);
     assert_ne!(a.centres, c.centres);
 }
+
+#[test]
+fn mineral_fractions_inside_every_specimen_of_the_quick_study_are_within_3_percent() {
+    use gbm2d::pipeline::stages::transform::TransformStats;
+    use gbm2d::pipeline::{Options, resolve, run_instance};
+    let study = Study::quick();
+    let dir = tempfile::tempdir().unwrap();
+    let opts = Options {
+        cache_dir: dir.path().join("cache"),
+        out_root: dir.path().to_path_buf(),
+        force: vec![],
+        quiet: true,
+    };
+    let cache = gbm2d::pipeline::cache::Cache::new(&opts.cache_dir);
+    let (plan, _, _) = resolve(&study, &cache).unwrap();
+    let ids = |stage: &str| -> Vec<String> {
+        plan.instances
+            .iter()
+            .filter(|i| i.stage.name() == stage)
+            .map(|i| i.id.clone())
+            .collect()
+    };
+    for id in ids("tessellate").iter().chain(&ids("transform")) {
+        run_instance(&study, &opts, id).unwrap();
+    }
+    let (plan, _, dirs) = resolve(&study, &cache).unwrap();
+    let targets: Vec<f64> = study.minerals.iter().map(|m| m.area_fraction).collect();
+    let mut cases = 0;
+    for (inst, dir) in plan.instances.iter().zip(&dirs) {
+        if inst.stage.name() != "transform" {
+            continue;
+        }
+        let st: TransformStats = serde_json::from_slice(
+            &std::fs::read(dir.as_ref().unwrap().join("stats.json")).unwrap(),
+        )
+        .unwrap();
+        for (outline, f) in [
+            ("UCS", &st.ucs_fractions),
+            ("Brazilian", &st.brazilian_fractions),
+        ] {
+            for (k, (&x, &t)) in f.iter().zip(&targets).enumerate() {
+                assert!(
+                    (x / t - 1.0).abs() <= 0.03,
+                    "{}: {outline} mineral {k}: {x} vs {t} ({st:?})",
+                    inst.id
+                );
+            }
+        }
+        // Phase-fraction matching relabels a few grains, not a large share of the specimen's.
+        assert!(st.relabelled_grains * 10 < st.ucs_grains, "{st:?}");
+        cases += 1;
+    }
+    // The sweep plus the isotropic calibration case.
+    let sw = &study.sweep;
+    assert_eq!(cases, sw.aspect_ratios.len() * sw.orientations.len() + 1);
+}

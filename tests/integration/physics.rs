@@ -387,7 +387,7 @@ fn a_breaking_specimen_is_bit_identical_for_1_2_and_4_threads() {
             .build()
             .unwrap()
             .install(|| {
-                let mut s = gbm2d::bench::specimen(&study, 3000).unwrap();
+                let mut s = gbm2d::bench::specimen(&study, 3000).unwrap().solver;
                 // Fast platens so bonds break within the test.
                 s.walls[0].velocity = [0.0, 0.5];
                 s.walls[1].velocity = [0.0, -0.5];

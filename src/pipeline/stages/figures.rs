@@ -33,7 +33,7 @@ fn ucs_window(ctx: &Context) -> (f64, f64, f64, f64) {
 
 impl Stage for Figures {
     const NAME: &'static str = "figures";
-    const VERSION: u32 = 3;
+    const VERSION: u32 = 4;
 
     fn run(ctx: &Context) -> Result<Outputs> {
         let names: Vec<String> = ctx.study.minerals.iter().map(|m| m.name.clone()).collect();
@@ -269,7 +269,10 @@ impl Stage for Figures {
         for m in &ctx.study.minerals {
             rows.push_str(&format!(",fraction_{}", m.short));
         }
-        rows.push_str(",balls,flat_joints,smooth_joints,mean_coordination,unassigned_balls,normal_crossed_edge,normal_nearest_shared_edge,normal_nearest_edge\n");
+        for m in &ctx.study.minerals {
+            rows.push_str(&format!(",fraction_{}_before_balance", m.short));
+        }
+        rows.push_str(",relabelled_grains,balls,flat_joints,smooth_joints,mean_coordination,unassigned_balls,normal_crossed_edge,normal_nearest_shared_edge,normal_nearest_edge\n");
         for &r in &ctx.study.sweep.aspect_ratios {
             for &t in &ctx.study.sweep.orientations_deg {
                 let c = Case {
@@ -293,11 +296,12 @@ impl Stage for Figures {
                     st.shape.cells,
                     st.max_area_change
                 ));
-                for f in &st.ucs_fractions {
+                for f in st.ucs_fractions.iter().chain(&st.unbalanced_fractions[0]) {
                     rows.push_str(&format!(",{f}"));
                 }
                 rows.push_str(&format!(
-                    ",{},{},{},{},{},{},{},{}\n",
+                    ",{},{},{},{},{},{},{},{},{}\n",
+                    st.relabelled_grains,
                     a.balls,
                     a.flat_joints,
                     a.smooth_joints,

@@ -5,6 +5,7 @@
 use super::calibrate::Calibrated;
 use super::fit::FitResult;
 use super::rate_check::RateCheckResult;
+use super::transform::{BALANCE_TOLERANCE, TransformStats};
 use crate::analysis::trends::{Evidence, evaluate};
 use crate::error::Result;
 use crate::pipeline::cache::{MANIFEST, Manifest, Outputs};
@@ -34,7 +35,7 @@ pub fn study_digest(study: &crate::config::Study) -> String {
 
 impl Stage for Report {
     const NAME: &'static str = "report";
-    const VERSION: u32 = 3;
+    const VERSION: u32 = 4;
 
     fn run(ctx: &Context) -> Result<Outputs> {
         let s = ctx.study;
@@ -87,6 +88,33 @@ impl Stage for Report {
                 "critical_deg": p.critical_angle_deg.map(|c| format!("{c:.1}°")).unwrap_or("–".into()),
             }))
             .collect();
+        // Mineral balance over every case: most grains relabelled, worst relative deviation of a
+        // mineral fraction inside either outline before and after.
+        let targets: Vec<f64> = s.minerals.iter().map(|m| m.area_fraction).collect();
+        let worst = |f: &[f64]| {
+            f.iter()
+                .zip(&targets)
+                .map(|(x, t)| (x / t - 1.0).abs())
+                .fold(0.0, f64::max)
+        };
+        let (mut relabelled, mut before, mut after) = (0usize, 0.0f64, 0.0f64);
+        for i in ctx
+            .inputs
+            .iter()
+            .filter(|i| i.stage == StageKind::Transform)
+        {
+            let st: TransformStats = ctx.read_json(i, "stats.json")?;
+            relabelled = relabelled.max(st.relabelled_grains);
+            before = st
+                .unbalanced_fractions
+                .iter()
+                .map(|f| worst(f))
+                .fold(before, f64::max);
+            after = [&st.ucs_fractions, &st.brazilian_fractions]
+                .into_iter()
+                .map(|f| worst(f))
+                .fold(after, f64::max);
+        }
         let m = cal.multipliers;
         let context = json!({
             "study": {
@@ -96,6 +124,10 @@ impl Stage for Report {
                 "minerals": s.minerals.iter().map(|m| format!("{} {:.0} %", m.name, 100.0 * m.area_fraction)).collect::<Vec<_>>().join(", "),
                 "radius_min_mm": f(s.particles.radius_min * 1e3, 3), "radius_max_mm": f(s.particles.radius_max() * 1e3, 3),
                 "porosity": s.particles.porosity, "gap_ratio": s.particles.installation_gap_ratio,
+            },
+            "balance": {
+                "tolerance_percent": f(100.0 * BALANCE_TOLERANCE, 0), "max_relabelled": relabelled,
+                "before_percent": f(100.0 * before, 1), "after_percent": f(100.0 * after, 1),
             },
             "calibration": {
                 "verdict": if cal.converged { "The calibration reached every Table 2 tolerance.".to_string() } else { format!("The calibration did not reach: {}.", cal.unmet.join("; ")) },
@@ -107,6 +139,7 @@ impl Stage for Report {
             "rate": {
                 "velocity": rate.velocity, "change_percent": f(100.0 * rate.relative_change, 1),
                 "verdict": if rate.quasi_static { "quasi-static: below 2 %" } else { "not quasi-static: 2 % or more" },
+                "caveat": if rate.quasi_static { "" } else { " The strengths below therefore include a loading-rate effect: they exceed the quasi-static strengths of this model and compare only with tests run at the same velocity and resolution." },
             },
             "results": {
                 "per_r": per_r,
