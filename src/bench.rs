@@ -1,8 +1,8 @@
 //! `gbm2d bench`: a bonded GBM specimen of about N balls (FJM inside grains, SJM on boundaries, as
 //! the study assembles it) loaded in uniaxial compression through the peak; times S steps after a
 //! warm-up. The platen velocity is set so that the peak falls inside the timed window, which makes
-//! the loading roughly ten times faster than a study's (the specimen is still many wave transits
-//! from start to peak): the window covers bond breakage at and after the peak, the costly part.
+//! the loading 10–30 times faster than the quick study's (the specimen is still several wave
+//! transits from start to peak): the window covers bond breakage at and after the peak.
 
 use crate::config::Study;
 use crate::contact::assignment::{MaterialTable, Multipliers};

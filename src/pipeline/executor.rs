@@ -40,8 +40,15 @@ pub struct RunReport {
     pub removed: Vec<PathBuf>,
 }
 
+/// How cached JSON numbers are read back: exactly (serde_json's `float_roundtrip`; its default
+/// parser is off by one ulp for ~10 % of the numbers in a specimen file).
+const JSON_FLOATS: &str = "serde_json float_roundtrip";
+
 fn environment() -> BTreeMap<String, String> {
-    BTreeMap::from([("rng".to_string(), crate::rng::RNG_CRATES.to_string())])
+    BTreeMap::from([
+        ("rng".to_string(), crate::rng::RNG_CRATES.to_string()),
+        ("json_floats".to_string(), JSON_FLOATS.to_string()),
+    ])
 }
 
 fn record(plan: &Plan, i: usize, digests: &[Option<String>]) -> KeyRecord {

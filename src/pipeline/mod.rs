@@ -15,7 +15,8 @@
 //!   not its key — early cutoff: an upstream rerun that produces identical bytes does not
 //!   invalidate anything downstream;
 //! * `environment`: versions of the crates whose numbers enter the results (the random-number
-//!   crates), because a minor release may change the stream drawn from a seed.
+//!   crates), because a minor release may change the stream drawn from a seed, and how cached JSON
+//!   numbers are parsed (exact round trip), because a stage reads its inputs from those files.
 //!
 //! The key is the sha256 of that record's bytes. Never hashed: modification times, absolute paths,
 //! host names, thread counts, the tool's own version (a stage's `VERSION` says when outputs

@@ -192,3 +192,27 @@ pub enum Status {
         seconds: f64,
     },
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::rng::uniform;
+
+    #[test]
+    fn floats_come_back_from_a_json_output_with_the_same_bits() {
+        // Stages read their inputs from these files, so a lossy parse would make a cached run
+        // differ from an in-memory one (serde_json's default parser is off by one ulp for ~10 %).
+        let mut rng = crate::rng::stream(1, "test", "json", 0);
+        let v: Vec<f64> = (0..10_000)
+            .map(|_| {
+                uniform(&mut rng, 0.0, 1.0) * 10f64.powf(uniform(&mut rng, -12.0, 12.0).floor())
+            })
+            .collect();
+        let back: Vec<f64> = serde_json::from_slice(&super::json(&v)).unwrap();
+        let same = v
+            .iter()
+            .zip(&back)
+            .filter(|(a, b)| a.to_bits() == b.to_bits())
+            .count();
+        assert_eq!(same, v.len());
+    }
+}

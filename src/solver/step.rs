@@ -211,7 +211,7 @@ impl Solver {
     pub fn compute_forces(&mut self, dt: f64) {
         let t0 = Instant::now();
         let balls = &self.balls;
-        // Integer count of contacts with an event, so that most steps skip the event scan.
+        // Integer count of contacts with an event: steps without one skip the event scan.
         let events: usize = self
             .contacts
             .par_iter_mut()
