@@ -35,7 +35,7 @@ fn real_main(cli: cli::Cli) -> anyhow::Result<()> {
             .context("thread pool")?;
     }
     // Run on a pool worker: a parallel loop started from outside the pool parks and wakes the
-    // calling thread each time, which cost ~10 % of a solver step (five parallel loops per step).
+    // calling thread each time, which cost ~10 % of a solver step (three or four loops per step).
     rayon::scope(|_| run_command(cli))
 }
 

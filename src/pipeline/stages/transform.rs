@@ -42,8 +42,8 @@ pub struct TransformStats {
 /// Sides of the polygon standing in for the Brazilian disc when clipping.
 const DISC_SIDES: usize = 512;
 
-/// Relative deviation of a mineral fraction the balance aims at [-]: inside issue 3's ±3 %, with
-/// room for the ball-level sampling of the grains.
+/// Relative deviation of a mineral fraction the balance aims at [-]: inside the ±3 % that the
+/// geometry checks require, with a margin.
 pub const BALANCE_TOLERANCE: f64 = 0.02;
 
 /// Clip every grain to a convex region; returns (grain index, clipped polygon) for non-empty ones.
