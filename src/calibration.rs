@@ -11,8 +11,9 @@
 //! * σ_t rises with σ_c, and UCS with c: log–log secants (default exponent 1), steps capped at ×3.
 //!
 //! It stops when all four values are inside Table 2's ±, or after the iteration limit, and then
-//! reports which targets were not reached. Multipliers stay inside [`BOUNDS`]. The chosen set is the last one inside all tolerances, or
-//! otherwise the one with the smallest tolerance-weighted error.
+//! reports which targets were not reached. Multipliers stay inside [`BOUNDS`]. The chosen set is
+//! the last one inside all tolerances, or otherwise the one meeting the most targets (ties: the
+//! smallest tolerance-weighted error), so that one unreachable target cannot pull the others out.
 
 use crate::config::Calibration as Targets;
 use crate::contact::assignment::Multipliers;
@@ -163,11 +164,18 @@ pub fn next(history: &[Step], t: &Targets) -> Multipliers {
     }
 }
 
-/// The iteration to use: the last one inside every tolerance, else the smallest weighted error.
+/// The iteration to use: the last one inside every tolerance, else the one meeting the most
+/// targets, ties broken by the smallest tolerance-weighted squared error.
 pub fn choose(history: &[Step], t: &Targets) -> usize {
     if let Some(k) = history.iter().rposition(|s| within(&s.measured, t)) {
         return k;
     }
+    let met = |s: &Step| {
+        deviations(&s.measured, t)
+            .iter()
+            .filter(|d| d.is_finite() && d.abs() <= 1.0)
+            .count()
+    };
     let err = |s: &Step| {
         deviations(&s.measured, t)
             .iter()
@@ -175,7 +183,11 @@ pub fn choose(history: &[Step], t: &Targets) -> usize {
             .sum::<f64>()
     };
     (0..history.len())
-        .min_by(|&a, &b| err(&history[a]).total_cmp(&err(&history[b])))
+        .min_by(|&a, &b| {
+            met(&history[b])
+                .cmp(&met(&history[a]))
+                .then(err(&history[a]).total_cmp(&err(&history[b])))
+        })
         .unwrap_or(0)
 }
 
@@ -213,5 +225,27 @@ mod tests {
         let last = history.last().unwrap();
         assert!(within(&last.measured, &t), "{history:#?}");
         assert_eq!(choose(&history, &t), history.len() - 1);
+    }
+
+    #[test]
+    fn an_unreachable_target_does_not_pull_the_others_out() {
+        let t = crate::config::Study::quick().calibration;
+        let step = |iteration, e: f64, ucs: f64| Step {
+            iteration,
+            multipliers: Multipliers::default(),
+            measured: Measured {
+                young_modulus: e,
+                poisson_ratio: t.poisson_ratio,
+                ucs,
+                tensile_strength: t.tensile_strength,
+            },
+        };
+        // Iteration 0 is nearer in UCS (the far-off target dominates the squared error), iteration
+        // 1 meets three targets of four.
+        let history = [
+            step(0, 0.8 * t.young_modulus, 0.5 * t.ucs),
+            step(1, t.young_modulus, 0.3 * t.ucs),
+        ];
+        assert_eq!(choose(&history, &t), 1);
     }
 }

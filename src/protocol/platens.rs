@@ -1,6 +1,8 @@
 //! The shared platen machine: a bottom and a top platen approach each other at ±v (ramped up over
 //! the first steps), the mean platen reaction is recorded, and the test stops when the load falls
-//! below a fraction of its peak after the peak, or at a hard axial-strain limit.
+//! below a fraction of its peak after the peak with bonds broken since the peak, or at a hard
+//! axial-strain limit. The damage condition keeps elastic ringing at small loads (a slow platen
+//! has pushed little by the end of its ramp) from passing for post-peak softening.
 
 use crate::config::Loading;
 use crate::error::Result;
@@ -35,7 +37,8 @@ pub struct Sample {
 /// Why a test stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum StopReason {
-    /// The load fell below the stop fraction of its peak after the peak.
+    /// The load fell below the stop fraction of its peak after the peak, with cracks formed since
+    /// the peak.
     PostPeak,
     /// The hard axial-strain limit was reached without a post-peak drop.
     StrainLimit,
@@ -242,7 +245,10 @@ pub fn run(
             sample.force / samples[peak].force.max(f64::MIN_POSITIVE),
             sample.cracks
         ));
-        if k > loading.ramp_steps && sample.force < loading.stop_fraction * samples[peak].force {
+        if k > loading.ramp_steps
+            && sample.force < loading.stop_fraction * samples[peak].force
+            && sample.cracks > samples[peak].cracks
+        {
             stop = StopReason::PostPeak;
             break;
         }

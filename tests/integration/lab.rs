@@ -84,7 +84,7 @@ fn platen_stress_equals_the_stress_summed_across_a_horizontal_cut() {
 }
 
 #[test]
-fn the_test_stops_at_the_first_sample_below_70_percent_of_the_peak() {
+fn the_test_stops_at_the_first_damaged_sample_below_70_percent_of_the_peak() {
     let (study, spec) = specimen(20e-3, 40e-3, 0.8e-3);
     let table = MaterialTable::new(&study, &Multipliers::default());
     let mut s = gbm2d::protocol::uniaxial::solver(&spec, &table, &study.loading, 2650.0);
@@ -102,14 +102,61 @@ fn the_test_stops_at_the_first_sample_below_70_percent_of_the_peak() {
     let peak = run.samples[run.peak].force;
     let n = run.samples.len();
     assert!(run.samples[n - 1].force < 0.7 * peak);
-    // Every earlier sample after the ramp stays at or above 70 % of the running peak.
-    let mut running = 0.0f64;
+    assert!(run.samples[n - 1].cracks > run.samples[run.peak].cracks);
+    // Every earlier sample after the ramp with cracks formed since its running peak stays at or
+    // above 70 % of that peak.
+    let mut running = run.samples[0];
     for x in &run.samples[..n - 1] {
-        running = running.max(x.force);
+        if x.force > running.force {
+            running = *x;
+        }
         assert!(
-            x.step <= study.loading.ramp_steps || x.force >= 0.7 * running,
-            "{x:?} below 70 % of {running}"
+            x.step <= study.loading.ramp_steps
+                || x.force >= 0.7 * running.force
+                || x.cracks == running.cracks,
+            "{x:?} below 70 % of {running:?}"
         );
     }
     assert!(run.peak < n - 1);
+}
+
+#[test]
+fn elastic_ringing_under_a_slow_platen_is_not_taken_for_a_post_peak_drop() {
+    let (mut study, spec) = specimen(20e-3, 40e-3, 0.8e-3);
+    // A slow platen pushes little by the end of its short ramp, so the load rings about a small
+    // mean; bonds strong enough that nothing breaks within the strain limit.
+    study.loading.platen_velocity = 0.002;
+    study.loading.ramp_steps = 200;
+    study.loading.max_axial_strain = 4e-5;
+    let table = MaterialTable::new(
+        &study,
+        &Multipliers {
+            tensile: 10.0,
+            cohesion: 10.0,
+            ..Multipliers::default()
+        },
+    );
+    let mut s = gbm2d::protocol::uniaxial::solver(&spec, &table, &study.loading, 2650.0);
+    let l0 = platens::add_platens(&mut s, 5e-3);
+    let mut gauge = LateralGauge::new(&s, 2.0 * 1.33e-3);
+    let run = platens::run(
+        &mut s,
+        &study.loading,
+        l0,
+        &mut gauge,
+        &indicatif::ProgressBar::hidden(),
+    )
+    .unwrap();
+    let mut running = 0.0f64;
+    let mut drop = false;
+    for x in &run.samples {
+        running = running.max(x.force);
+        drop |= x.step > study.loading.ramp_steps && x.force < 0.7 * running;
+    }
+    assert!(run.cracks.is_empty(), "{} cracks", run.cracks.len());
+    assert!(
+        drop,
+        "the load never fell below 70 % of its running peak: the case tests nothing"
+    );
+    assert_eq!(run.stop, StopReason::StrainLimit);
 }

@@ -13,7 +13,7 @@ pub struct Biaxial;
 
 impl Stage for Biaxial {
     const NAME: &'static str = "biaxial";
-    const VERSION: u32 = 1;
+    const VERSION: u32 = 2;
 
     fn run(ctx: &Context) -> Result<Outputs> {
         let spec: AssembledSpecimen =

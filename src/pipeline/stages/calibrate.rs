@@ -56,7 +56,7 @@ pub fn history_csv(samples: &[Sample], area: f64) -> Vec<u8> {
 
 impl Stage for Calibrate {
     const NAME: &'static str = "calibrate";
-    const VERSION: u32 = 1;
+    const VERSION: u32 = 2;
 
     fn run(ctx: &Context) -> Result<Outputs> {
         let study = ctx.study;

@@ -32,7 +32,7 @@ pub struct RateCheckResult {
 
 impl Stage for RateCheck {
     const NAME: &'static str = "rate_check";
-    const VERSION: u32 = 1;
+    const VERSION: u32 = 2;
 
     fn run(ctx: &Context) -> Result<Outputs> {
         let spec: AssembledSpecimen =

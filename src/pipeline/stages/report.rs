@@ -25,6 +25,25 @@ fn f(v: f64, d: usize) -> String {
     }
 }
 
+/// "a–b" over the calibration iterations with a finite UCS/σt.
+fn strength_ratio_range(trace: &[crate::calibration::Step]) -> String {
+    let r: Vec<f64> = trace
+        .iter()
+        .map(|s| s.measured.ucs / s.measured.tensile_strength)
+        .filter(|r| r.is_finite())
+        .collect();
+    let (lo, hi) = r
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    if r.is_empty() {
+        "not measured".into()
+    } else {
+        format!("{lo:.1}–{hi:.1}")
+    }
+}
+
 /// Digest of the study as validated (SI values, canonical JSON).
 pub fn study_digest(study: &crate::config::Study) -> String {
     hex_digest(
@@ -35,7 +54,7 @@ pub fn study_digest(study: &crate::config::Study) -> String {
 
 impl Stage for Report {
     const NAME: &'static str = "report";
-    const VERSION: u32 = 4;
+    const VERSION: u32 = 5;
 
     fn run(ctx: &Context) -> Result<Outputs> {
         let s = ctx.study;
@@ -130,14 +149,14 @@ impl Stage for Report {
                 "before_percent": f(100.0 * before, 1), "after_percent": f(100.0 * after, 1),
             },
             "calibration": {
-                "verdict": if cal.converged { "The calibration reached every Table 2 tolerance.".to_string() } else { format!("The calibration did not reach: {}.", cal.unmet.join("; ")) },
+                "verdict": if cal.converged { "The calibration reached every Table 2 tolerance.".to_string() } else { format!("The calibration did not reach: {}. Over its iterations the model's UCS/σt was {}, against {:.1} in Table 2: with these four multipliers UCS and σt move together.", cal.unmet.join("; "), strength_ratio_range(&cal.trace), s.calibration.ucs / s.calibration.tensile_strength) },
                 "chosen": cal.chosen, "max_iterations": s.calibration.max_iterations,
                 "modulus": f(m.modulus, 3), "kratio": f(m.kratio, 3), "tensile": f(m.tensile, 3), "cohesion": f(m.cohesion, 3),
                 "e_gpa": f(cal.ucs.young_modulus * 1e-9, 2), "nu": f(cal.ucs.poisson_ratio, 3),
                 "ucs_mpa": f(cal.ucs.peak_stress * 1e-6, 1), "st_mpa": f(cal.brazilian.tensile_strength * 1e-6, 2),
             },
             "rate": {
-                "velocity": rate.velocity, "change_percent": f(100.0 * rate.relative_change, 1),
+                "velocity": rate.velocity, "damping": s.loading.local_damping, "change_percent": f(100.0 * rate.relative_change, 1),
                 "verdict": if rate.quasi_static { "quasi-static: below 2 %" } else { "not quasi-static: 2 % or more" },
                 "caveat": if rate.quasi_static { "" } else { " The strengths below therefore include a loading-rate effect: they exceed the quasi-static strengths of this model and compare only with tests run at the same velocity and resolution." },
             },

@@ -15,7 +15,7 @@ pub struct Ucs;
 
 impl Stage for Ucs {
     const NAME: &'static str = "ucs";
-    const VERSION: u32 = 1;
+    const VERSION: u32 = 2;
 
     fn run(ctx: &Context) -> Result<Outputs> {
         let spec: AssembledSpecimen =
