@@ -94,6 +94,45 @@ fn range(v: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// The legend corner that covers the fewest data: points along every curve (segments sampled) are
+/// counted inside a box of the legend's rough size at each corner of a plot of `plot` pixels; ties
+/// go to the first of upper right, upper left, lower right, lower left.
+fn legend_corner(c: &Chart, x: (f64, f64), y: (f64, f64), plot: (u32, u32)) -> SeriesLabelPosition {
+    let entries = c.series.len() + usize::from(c.band.is_some());
+    let chars = c
+        .series
+        .iter()
+        .map(|s| s.label.chars().count())
+        .chain(c.band.iter().map(|b| b.2.chars().count()))
+        .max()
+        .unwrap_or(0);
+    // Legend rows are ~18 px and its characters ~7 px at LABEL_SIZE, plus padding and the offset
+    // from the corner.
+    let w = ((50 + 7 * chars) as f64 / plot.0.max(1) as f64).min(1.0);
+    let h = ((30 + 18 * entries) as f64 / plot.1.max(1) as f64).min(1.0);
+    let corners = [
+        (SeriesLabelPosition::UpperRight, 1.0 - w, 1.0 - h),
+        (SeriesLabelPosition::UpperLeft, 0.0, 1.0 - h),
+        (SeriesLabelPosition::LowerRight, 1.0 - w, 0.0),
+        (SeriesLabelPosition::LowerLeft, 0.0, 0.0),
+    ];
+    let mut counts = [0usize; 4];
+    for s in &c.series {
+        for pair in s.points.windows(2) {
+            for k in 0..8 {
+                let t = k as f64 / 8.0;
+                let px = ((pair[0].0 + t * (pair[1].0 - pair[0].0)) - x.0) / (x.1 - x.0);
+                let py = ((pair[0].1 + t * (pair[1].1 - pair[0].1)) - y.0) / (y.1 - y.0);
+                for (n, &(_, cx, cy)) in counts.iter_mut().zip(&corners) {
+                    *n += usize::from(px >= cx && px <= cx + w && py >= cy && py <= cy + h);
+                }
+            }
+        }
+    }
+    let best = (0..4).min_by_key(|&k| (counts[k], k)).unwrap_or(0);
+    corners[best].0.clone()
+}
+
 fn draw(area: &DrawingArea<SVGBackend, Shift>, c: &Chart) -> Result<()> {
     let (x0, x1) = range(c.series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
     let ys = c.series.iter().flat_map(|s| {
@@ -173,12 +212,13 @@ fn draw(area: &DrawingArea<SVGBackend, Shift>, c: &Chart) -> Result<()> {
                 .map_err(err)?;
         }
     }
+    let corner = legend_corner(c, (x0, x1), (y0, y1), chart.plotting_area().dim_in_pixel());
     chart
         .configure_series_labels()
         .background_style(WHITE.mix(0.85))
         .border_style(RGBColor(180, 180, 180))
         .label_font((FONT, LABEL_SIZE))
-        .position(SeriesLabelPosition::UpperRight)
+        .position(corner)
         .draw()
         .map_err(err)?;
     Ok(())
@@ -201,4 +241,27 @@ pub fn figure(title: &str, charts: &[Chart], cols: usize, w: u32, h: u32) -> Res
         root.present().map_err(err)?;
     }
     Ok(svg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_legend_avoids_a_rising_curve() {
+        let chart = Chart {
+            title: String::new(),
+            x_label: String::new(),
+            y_label: String::new(),
+            series: vec![Series::line(
+                "rising",
+                (0..=50).map(|k| (k as f64, k as f64)).collect(),
+                palette(0),
+            )],
+            band: None,
+        };
+        // The diagonal crosses the upper-right corner; the upper-left one is empty.
+        let corner = legend_corner(&chart, (0.0, 50.0), (0.0, 50.0), (400, 300));
+        assert!(matches!(corner, SeriesLabelPosition::UpperLeft));
+    }
 }
