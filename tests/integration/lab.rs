@@ -1,5 +1,6 @@
 //! Laboratory protocols (issue 5): UCS stress from the platens against an independent sum of
-//! contact forces across a cut, the stop rule, and the Brazilian formula's units.
+//! contact forces across a cut, the stop rule, the Brazilian formula's units, and the quick study's
+//! calibration.
 
 use gbm2d::config::Study;
 use gbm2d::contact::assignment::{MaterialTable, Multipliers};
@@ -159,4 +160,69 @@ fn elastic_ringing_under_a_slow_platen_is_not_taken_for_a_post_peak_drop() {
         "the load never fell below 70 % of its running peak: the case tests nothing"
     );
     assert_eq!(run.stop, StopReason::StrainLimit);
+}
+
+#[test]
+fn the_quick_study_calibration_meets_modulus_and_tensile_strength_and_names_what_it_misses() {
+    use gbm2d::calibration::deviations;
+    use gbm2d::pipeline::stages::calibrate::Calibrated;
+    use gbm2d::pipeline::{Options, StageKind, resolve, run_instance};
+    // The calibrate instance of the embedded quick study and everything it depends on (~2 min).
+    let study = Study::quick();
+    let dir = tempfile::tempdir().unwrap();
+    let opts = Options {
+        cache_dir: dir.path().join("cache"),
+        out_root: dir.path().to_path_buf(),
+        force: vec![],
+        quiet: true,
+    };
+    let cache = gbm2d::pipeline::cache::Cache::new(&opts.cache_dir);
+    let (plan, _, _) = resolve(&study, &cache).unwrap();
+    let cal = plan
+        .instances
+        .iter()
+        .position(|i| i.stage == StageKind::Calibrate)
+        .unwrap();
+    let mut needed = vec![false; plan.instances.len()];
+    let mut todo = vec![cal];
+    while let Some(k) = todo.pop() {
+        if !needed[k] {
+            needed[k] = true;
+            todo.extend(&plan.instances[k].deps);
+        }
+    }
+    // Dependencies come before their dependants in the plan.
+    for (inst, _) in plan.instances.iter().zip(&needed).filter(|(_, n)| **n) {
+        run_instance(&study, &opts, &inst.id).unwrap();
+    }
+    let (_, _, dirs) = resolve(&study, &cache).unwrap();
+    let c: Calibrated = serde_json::from_slice(
+        &std::fs::read(dirs[cal].as_ref().unwrap().join("calibrated.json")).unwrap(),
+    )
+    .unwrap();
+    let t = &study.calibration;
+    let chosen = &c.trace[c.chosen as usize].measured;
+    let d = deviations(chosen, t);
+    // E follows E* exactly and σt the tensile strength closely, so both must land inside Table 2.
+    assert!(
+        d[0].abs() <= 1.0,
+        "E {:.3e} Pa ({:?})",
+        chosen.young_modulus,
+        c.trace
+    );
+    assert!(
+        d[3].abs() <= 1.0,
+        "σt {:.3e} Pa ({:?})",
+        chosen.tensile_strength,
+        c.trace
+    );
+    // Every target outside its tolerance is named, and only those.
+    let outside = d
+        .iter()
+        .filter(|x| !(x.is_finite() && x.abs() <= 1.0))
+        .count();
+    assert_eq!(c.unmet.len(), outside, "{:?}", c.unmet);
+    assert_eq!(c.converged, outside == 0);
+    // Without convergence every allowed iteration was spent.
+    assert!(c.converged || c.trace.len() == t.max_iterations as usize);
 }
