@@ -12,6 +12,33 @@ pub fn project() -> tempfile::TempDir {
     d
 }
 
+/// A pipeline cache in a fresh temporary directory, for running stage instances in process.
+pub struct Scratch {
+    /// Keeps the directory alive while the scratch lives.
+    pub _dir: tempfile::TempDir,
+    /// Quiet run options over it.
+    pub opts: gbm2d::pipeline::Options,
+    /// Its cache.
+    pub cache: gbm2d::pipeline::cache::Cache,
+}
+
+/// An empty [`Scratch`].
+pub fn scratch() -> Scratch {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let opts = gbm2d::pipeline::Options {
+        cache_dir: dir.path().join("cache"),
+        out_root: dir.path().to_path_buf(),
+        force: vec![],
+        quiet: true,
+    };
+    let cache = gbm2d::pipeline::cache::Cache::new(&opts.cache_dir);
+    Scratch {
+        _dir: dir,
+        opts,
+        cache,
+    }
+}
+
 /// Run gbm2d with `args` in `dir`.
 pub fn gbm2d(dir: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_gbm2d"))

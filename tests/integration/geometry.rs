@@ -74,17 +74,10 @@ fn packing_reaches_porosity_and_equilibrium_and_is_deterministic() {
 #[test]
 fn mineral_fractions_inside_every_specimen_of_the_quick_study_are_within_3_percent() {
     use gbm2d::pipeline::stages::transform::TransformStats;
-    use gbm2d::pipeline::{Options, resolve, run_instance};
+    use gbm2d::pipeline::{resolve, run_instance};
     let study = Study::quick();
-    let dir = tempfile::tempdir().unwrap();
-    let opts = Options {
-        cache_dir: dir.path().join("cache"),
-        out_root: dir.path().to_path_buf(),
-        force: vec![],
-        quiet: true,
-    };
-    let cache = gbm2d::pipeline::cache::Cache::new(&opts.cache_dir);
-    let (plan, _, _) = resolve(&study, &cache).unwrap();
+    let crate::common::Scratch { opts, cache, .. } = &crate::common::scratch();
+    let (plan, _, _) = resolve(&study, cache).unwrap();
     let ids = |stage: &str| -> Vec<String> {
         plan.instances
             .iter()
@@ -93,9 +86,9 @@ fn mineral_fractions_inside_every_specimen_of_the_quick_study_are_within_3_perce
             .collect()
     };
     for id in ids("tessellate").iter().chain(&ids("transform")) {
-        run_instance(&study, &opts, id).unwrap();
+        run_instance(&study, opts, id).unwrap();
     }
-    let (plan, _, dirs) = resolve(&study, &cache).unwrap();
+    let (plan, _, dirs) = resolve(&study, cache).unwrap();
     let targets: Vec<f64> = study.minerals.iter().map(|m| m.area_fraction).collect();
     let mut cases = 0;
     for (inst, dir) in plan.instances.iter().zip(&dirs) {

@@ -8,7 +8,8 @@ use gbm2d::geometry::mtm::{Mtm, transform_cells};
 use gbm2d::geometry::{seeds, voronoi};
 use gbm2d::packing::AssembledSpecimen;
 use gbm2d::packing::assemble::{Outline, assemble};
-use gbm2d::protocol::platens::{self, LateralGauge, StopReason};
+use gbm2d::protocol::platens::{PlatenRun, StopReason};
+use gbm2d::protocol::uniaxial::UcsSummary;
 
 fn specimen(w: f64, h: f64, rmin: f64) -> (Study, AssembledSpecimen) {
     let mut s = Study::quick();
@@ -34,6 +35,22 @@ fn specimen(w: f64, h: f64, rmin: f64) -> (Study, AssembledSpecimen) {
     (s, spec)
 }
 
+/// A UCS test (platens, lateral gauge) of `spec`; the run, its summary and the final state.
+fn ucs(
+    spec: &AssembledSpecimen,
+    table: &MaterialTable,
+    loading: &gbm2d::config::Loading,
+) -> (PlatenRun, UcsSummary, gbm2d::solver::Solver) {
+    gbm2d::protocol::uniaxial::run(
+        spec,
+        table,
+        loading,
+        2650.0,
+        &indicatif::ProgressBar::hidden(),
+    )
+    .unwrap()
+}
+
 #[test]
 fn platen_stress_equals_the_stress_summed_across_a_horizontal_cut() {
     let (study, spec) = specimen(20e-3, 40e-3, 0.5e-3);
@@ -46,19 +63,9 @@ fn platen_stress_equals_the_stress_summed_across_a_horizontal_cut() {
     );
     let mut loading = study.loading;
     loading.platen_velocity = 0.02;
-    let mut s = gbm2d::protocol::uniaxial::solver(&spec, &table, &loading, 2650.0);
-    let l0 = platens::add_platens(&mut s, 5e-3);
     // Load slowly to a moderate strain, then hold the platens and let the assembly settle.
-    let mut loading_short = loading;
-    loading_short.max_axial_strain = 5e-4;
-    let run = platens::run(
-        &mut s,
-        &loading_short,
-        l0,
-        &mut platens::FreeSides,
-        &indicatif::ProgressBar::hidden(),
-    )
-    .unwrap();
+    loading.max_axial_strain = 5e-4;
+    let (run, _, mut s) = ucs(&spec, &table, &loading);
     assert_eq!(run.stop, StopReason::StrainLimit);
     for w in &mut s.walls {
         w.velocity = [0.0, 0.0];
@@ -88,17 +95,7 @@ fn platen_stress_equals_the_stress_summed_across_a_horizontal_cut() {
 fn the_test_stops_at_the_first_damaged_sample_below_70_percent_of_the_peak() {
     let (study, spec) = specimen(20e-3, 40e-3, 0.8e-3);
     let table = MaterialTable::new(&study, &Multipliers::default());
-    let mut s = gbm2d::protocol::uniaxial::solver(&spec, &table, &study.loading, 2650.0);
-    let l0 = platens::add_platens(&mut s, 5e-3);
-    let mut gauge = LateralGauge::new(&s, 2.0 * 1.33e-3);
-    let run = platens::run(
-        &mut s,
-        &study.loading,
-        l0,
-        &mut gauge,
-        &indicatif::ProgressBar::hidden(),
-    )
-    .unwrap();
+    let (run, _, _) = ucs(&spec, &table, &study.loading);
     assert_eq!(run.stop, StopReason::PostPeak);
     let peak = run.samples[run.peak].force;
     let n = run.samples.len();
@@ -137,17 +134,7 @@ fn elastic_ringing_under_a_slow_platen_is_not_taken_for_a_post_peak_drop() {
             ..Multipliers::default()
         },
     );
-    let mut s = gbm2d::protocol::uniaxial::solver(&spec, &table, &study.loading, 2650.0);
-    let l0 = platens::add_platens(&mut s, 5e-3);
-    let mut gauge = LateralGauge::new(&s, 2.0 * 1.33e-3);
-    let run = platens::run(
-        &mut s,
-        &study.loading,
-        l0,
-        &mut gauge,
-        &indicatif::ProgressBar::hidden(),
-    )
-    .unwrap();
+    let (run, _, _) = ucs(&spec, &table, &study.loading);
     let mut running = 0.0f64;
     let mut drop = false;
     for x in &run.samples {
@@ -166,18 +153,11 @@ fn elastic_ringing_under_a_slow_platen_is_not_taken_for_a_post_peak_drop() {
 fn the_quick_study_calibration_meets_modulus_and_tensile_strength_and_names_what_it_misses() {
     use gbm2d::calibration::deviations;
     use gbm2d::pipeline::stages::calibrate::Calibrated;
-    use gbm2d::pipeline::{Options, StageKind, resolve, run_instance};
+    use gbm2d::pipeline::{StageKind, resolve, run_instance};
     // The calibrate instance of the embedded quick study and everything it depends on (~2 min).
     let study = Study::quick();
-    let dir = tempfile::tempdir().unwrap();
-    let opts = Options {
-        cache_dir: dir.path().join("cache"),
-        out_root: dir.path().to_path_buf(),
-        force: vec![],
-        quiet: true,
-    };
-    let cache = gbm2d::pipeline::cache::Cache::new(&opts.cache_dir);
-    let (plan, _, _) = resolve(&study, &cache).unwrap();
+    let crate::common::Scratch { opts, cache, .. } = &crate::common::scratch();
+    let (plan, _, _) = resolve(&study, cache).unwrap();
     let cal = plan
         .instances
         .iter()
@@ -193,9 +173,9 @@ fn the_quick_study_calibration_meets_modulus_and_tensile_strength_and_names_what
     }
     // Dependencies come before their dependants in the plan.
     for (inst, _) in plan.instances.iter().zip(&needed).filter(|(_, n)| **n) {
-        run_instance(&study, &opts, &inst.id).unwrap();
+        run_instance(&study, opts, &inst.id).unwrap();
     }
-    let (_, _, dirs) = resolve(&study, &cache).unwrap();
+    let (_, _, dirs) = resolve(&study, cache).unwrap();
     let c: Calibrated = serde_json::from_slice(
         &std::fs::read(dirs[cal].as_ref().unwrap().join("calibrated.json")).unwrap(),
     )
