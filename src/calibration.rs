@@ -74,11 +74,14 @@ pub fn deviations(m: &Measured, t: &Targets) -> [f64; 4] {
     ]
 }
 
+/// Whether a deviation from [`deviations`] lies inside its tolerance.
+pub fn inside_tolerance(d: f64) -> bool {
+    d.is_finite() && d.abs() <= 1.0
+}
+
 /// Whether every property lies inside its tolerance.
 pub fn within(m: &Measured, t: &Targets) -> bool {
-    deviations(m, t)
-        .iter()
-        .all(|d| d.is_finite() && d.abs() <= 1.0)
+    deviations(m, t).iter().all(|&d| inside_tolerance(d))
 }
 
 /// Names of the properties outside their tolerance.
@@ -92,7 +95,7 @@ pub fn unmet(m: &Measured, t: &Targets) -> Vec<String> {
     deviations(m, t)
         .iter()
         .zip(names)
-        .filter(|(d, _)| !(d.is_finite() && d.abs() <= 1.0))
+        .filter(|(d, _)| !inside_tolerance(**d))
         .map(|(d, n)| format!("{n} ({d:+.2} tolerances from the target)"))
         .collect()
 }
@@ -173,7 +176,7 @@ pub fn choose(history: &[Step], t: &Targets) -> usize {
     let met = |s: &Step| {
         deviations(&s.measured, t)
             .iter()
-            .filter(|d| d.is_finite() && d.abs() <= 1.0)
+            .filter(|&&d| inside_tolerance(d))
             .count()
     };
     let err = |s: &Step| {

@@ -151,7 +151,7 @@ fn elastic_ringing_under_a_slow_platen_is_not_taken_for_a_post_peak_drop() {
 
 #[test]
 fn the_quick_study_calibration_meets_modulus_and_tensile_strength_and_names_what_it_misses() {
-    use gbm2d::calibration::deviations;
+    use gbm2d::calibration::{deviations, inside_tolerance};
     use gbm2d::pipeline::stages::calibrate::Calibrated;
     use gbm2d::pipeline::{StageKind, resolve, run_instance};
     // The calibrate instance of the embedded quick study and everything it depends on (~2 min).
@@ -185,22 +185,19 @@ fn the_quick_study_calibration_meets_modulus_and_tensile_strength_and_names_what
     let d = deviations(chosen, t);
     // E follows E* exactly and σt the tensile strength closely, so both must land inside Table 2.
     assert!(
-        d[0].abs() <= 1.0,
+        inside_tolerance(d[0]),
         "E {:.3e} Pa ({:?})",
         chosen.young_modulus,
         c.trace
     );
     assert!(
-        d[3].abs() <= 1.0,
+        inside_tolerance(d[3]),
         "σt {:.3e} Pa ({:?})",
         chosen.tensile_strength,
         c.trace
     );
     // Every target outside its tolerance is named, and only those.
-    let outside = d
-        .iter()
-        .filter(|x| !(x.is_finite() && x.abs() <= 1.0))
-        .count();
+    let outside = d.iter().filter(|&&x| !inside_tolerance(x)).count();
     assert_eq!(c.unmet.len(), outside, "{:?}", c.unmet);
     assert_eq!(c.converged, outside == 0);
     // Without convergence every allowed iteration was spent.
