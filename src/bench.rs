@@ -85,11 +85,13 @@ pub fn specimen(study: &Study, balls: usize) -> Result<Bench> {
         &sd.iter().map(|s| s.mineral).collect::<Vec<_>>(),
         &Mtm::new(1.0, 0.0),
     );
+    let mut rng = crate::rng::stream(study.seed, "bench", "assemble", 0);
     let spec = assemble(
         &grains,
         &packing,
         Outline::Rectangle(w, h),
         p.installation_gap_ratio,
+        &mut rng,
     )?;
     let table = MaterialTable::new(study, &Multipliers::default());
     let rmin = spec.radii.iter().copied().fold(f64::INFINITY, f64::min);

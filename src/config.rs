@@ -71,6 +71,8 @@ struct RawParticles {
     porosity: f64,
     density_kg_m3: f64,
     installation_gap_ratio: f64,
+    #[serde(default)]
+    resolution_limited: bool,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -94,6 +96,18 @@ struct RawMineral {
     fj_cohesion_mpa: f64,
     fj_friction_angle_deg: f64,
     fj_tensile_mpa: f64,
+    #[serde(default)]
+    fj_slit_fraction: f64,
+    #[serde(default)]
+    fj_gapped_fraction: f64,
+    #[serde(default)]
+    fj_initial_gap_ratio: f64,
+    #[serde(default = "one")]
+    fj_radius_multiplier: f64,
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -216,6 +230,9 @@ pub struct Particles {
     pub density: f64,
     /// Installation gap g_i as a fraction of min(R1, R2) [-].
     pub installation_gap_ratio: f64,
+    /// The resolution ladder (README) found this R_min too coarse: the report labels the study's
+    /// results resolution-limited.
+    pub resolution_limited: bool,
 }
 
 impl Particles {
@@ -252,6 +269,14 @@ pub struct Mineral {
     pub fj_friction_angle: f64,
     /// Flat-joint tensile strength σ_c [Pa] (starting value; calibrated).
     pub fj_tensile: f64,
+    /// Fraction of flat joints installed slit (unbonded, touching) φ_S [-].
+    pub fj_slit_fraction: f64,
+    /// Fraction installed gapped (unbonded, initial gap g_0) φ_G [-]; bonded φ_B = 1 − φ_S − φ_G.
+    pub fj_gapped_fraction: f64,
+    /// Initial gap of gapped joints as a fraction of min(R1, R2): g_0 = ratio · min(R1, R2) [-].
+    pub fj_initial_gap_ratio: f64,
+    /// Radius multiplier λ: interface half-length λ min(R1, R2) [-].
+    pub fj_radius_multiplier: f64,
 }
 
 /// Smooth-joint values are α × the mean of the two minerals' values.
@@ -412,6 +437,13 @@ impl Checker<'_> {
             Err(self.fail(field, v, "must be in (0, 1)"))
         }
     }
+    fn fraction(&self, field: &str, v: f64) -> Result<f64> {
+        if v.is_finite() && (0.0..=1.0).contains(&v) {
+            Ok(v)
+        } else {
+            Err(self.fail(field, v, "must be in [0, 1]"))
+        }
+    }
     fn unit_right(&self, field: &str, v: f64) -> Result<f64> {
         if v.is_finite() && v > 0.0 && v <= 1.0 {
             Ok(v)
@@ -469,6 +501,7 @@ fn validate(r: RawStudy, source: &str) -> Result<Study> {
         density: c.positive("particles.density_kg_m3", p.density_kg_m3)?,
         installation_gap_ratio: c
             .non_negative("particles.installation_gap_ratio", p.installation_gap_ratio)?,
+        resolution_limited: p.resolution_limited,
     };
     let smallest_side = specimen
         .ucs_width
@@ -530,7 +563,35 @@ fn validate(r: RawStudy, source: &str) -> Result<Study> {
                 90.0,
             )?,
             fj_tensile: mpa(c.non_negative(&f("fj_tensile_mpa"), m.fj_tensile_mpa)?),
+            fj_slit_fraction: c.fraction(&f("fj_slit_fraction"), m.fj_slit_fraction)?,
+            fj_gapped_fraction: c.fraction(&f("fj_gapped_fraction"), m.fj_gapped_fraction)?,
+            fj_initial_gap_ratio: c
+                .non_negative(&f("fj_initial_gap_ratio"), m.fj_initial_gap_ratio)?,
+            fj_radius_multiplier: {
+                let v = m.fj_radius_multiplier;
+                if !(v.is_finite() && v > 0.0 && v <= 2.0) {
+                    return Err(c.fail(&f("fj_radius_multiplier"), v, "must be in (0, 2]"));
+                }
+                v
+            },
         });
+        if m.fj_slit_fraction + m.fj_gapped_fraction > 1.0 {
+            return Err(c.fail(
+                &f("fj_gapped_fraction"),
+                m.fj_gapped_fraction,
+                &format!(
+                    "slit + gapped fractions must be <= 1 (fj_slit_fraction = {})",
+                    m.fj_slit_fraction
+                ),
+            ));
+        }
+        if m.fj_gapped_fraction > 0.0 && m.fj_initial_gap_ratio <= 0.0 {
+            return Err(c.fail(
+                &f("fj_initial_gap_ratio"),
+                m.fj_initial_gap_ratio,
+                "must be > 0 when fj_gapped_fraction > 0 (a gapped joint starts open)",
+            ));
+        }
     }
     if (fraction_sum - 1.0).abs() > 1e-6 {
         return Err(c.fail(
@@ -773,5 +834,20 @@ mod tests {
         );
         let e = bad(|s| s.replace("porosity = 0.14", "porosity = \"high\""));
         assert!(e.contains("particles.porosity"), "{e}");
+        let e = bad(|s| {
+            s.replacen("fj_slit_fraction = 0.0", "fj_slit_fraction = 0.7", 1)
+                .replacen("fj_gapped_fraction = 0.0", "fj_gapped_fraction = 0.5", 1)
+        });
+        assert!(e.contains("minerals[0].fj_gapped_fraction = 0.5"), "{e}");
+        let e = bad(|s| s.replacen("fj_gapped_fraction = 0.0", "fj_gapped_fraction = 0.2", 1));
+        assert!(e.contains("minerals[0].fj_initial_gap_ratio = 0"), "{e}");
+        let e = bad(|s| {
+            s.replacen(
+                "fj_radius_multiplier = 1.0",
+                "fj_radius_multiplier = 0.0",
+                1,
+            )
+        });
+        assert!(e.contains("minerals[0].fj_radius_multiplier = 0"), "{e}");
     }
 }

@@ -2,15 +2,20 @@
 //!
 //! | contact | law | parameters |
 //! |---|---|---|
-//! | ball–ball, same grain, at bonding | flat joint, fully bonded | the mineral's row |
+//! | ball–ball, same grain, at bonding | flat joint: bonded, gapped or slit by the bond's draw | the mineral's row |
 //! | ball–ball, different grains, at bonding | smooth joint, bonded | α × mean of the two minerals |
 //! | ball–ball created later | linear | E* = mean of the two minerals, default κ*, μ |
 //! | ball–platen | linear | μ = 0, E* = area-weighted mean mineral modulus |
 //!
 //! The micro-parameters are Table 3 times the calibration [`Multipliers`], which keep the per-mineral
 //! ratios and the grain-boundary attenuation factors.
+//!
+//! Installation type: each bond carries a uniform draw u ∈ [0, 1) from its specimen's random
+//! stream; a flat joint is gapped when u < φ_G, slit when u ≥ 1 − φ_S, bonded otherwise. With the
+//! draws fixed, raising φ_S turns bonded joints into slit ones and nothing else, so the calibration
+//! sees a smooth response (common random numbers).
 
-use super::flat_joint::FlatJointParams;
+use super::flat_joint::{FlatJointParams, Installation};
 use super::smooth_joint::SmoothJointParams;
 use super::{FlatJoint, Linear, SmoothJoint};
 use crate::config::Study;
@@ -27,6 +32,10 @@ pub struct Multipliers {
     pub tensile: f64,
     /// Multiplies every cohesion [-].
     pub cohesion: f64,
+    /// Added to every mineral's slit fraction φ_S (clamped to [0, 1 − φ_G]) [-].
+    pub slit: f64,
+    /// Multiplies the grain-boundary attenuation factors of strength, α_ten and α_coh [-].
+    pub boundary_strength: f64,
 }
 
 impl Default for Multipliers {
@@ -36,6 +45,34 @@ impl Default for Multipliers {
             kratio: 1.0,
             tensile: 1.0,
             cohesion: 1.0,
+            slit: 0.0,
+            boundary_strength: 1.0,
+        }
+    }
+}
+
+/// How a mineral's flat joints are installed (physics.md §2.3).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct InstallationRule {
+    /// Slit fraction φ_S [-].
+    pub slit_fraction: f64,
+    /// Gapped fraction φ_G [-].
+    pub gapped_fraction: f64,
+    /// Initial gap of gapped joints over min(R1, R2) [-].
+    pub initial_gap_ratio: f64,
+    /// Radius multiplier λ [-].
+    pub radius_multiplier: f64,
+}
+
+impl InstallationRule {
+    /// The type for a bond's draw u ∈ [0, 1) between balls of radii r1, r2 [m].
+    pub fn installation(&self, draw: f64, r1: f64, r2: f64) -> Installation {
+        if draw < self.gapped_fraction {
+            Installation::Gapped(self.initial_gap_ratio * r1.min(r2))
+        } else if draw >= 1.0 - self.slit_fraction {
+            Installation::Slit
+        } else {
+            Installation::Bonded
         }
     }
 }
@@ -64,6 +101,8 @@ pub struct MaterialTable {
     pub minerals: Vec<GroupValues>,
     /// Flat-joint elements per mineral.
     pub elements: Vec<u8>,
+    /// Flat-joint installation per mineral.
+    pub installation: Vec<InstallationRule>,
     /// Inter-granular (smooth-joint) groups, by mineral pair (a ≤ b, row-major).
     pub boundaries: Vec<GroupValues>,
     /// Smooth-joint dilation angle ψ [rad].
@@ -74,6 +113,10 @@ pub struct MaterialTable {
     pub default_friction: f64,
     /// Platen effective modulus [Pa].
     pub platen_emod: f64,
+    /// Ablation only (never set by a study): flat joints with every element broken act as point
+    /// contacts, without the moment of their interface.
+    #[serde(default)]
+    pub point_contacts_when_broken: bool,
 }
 
 /// Index of the unordered mineral pair (a, b) among n(n+1)/2: rows before a hold
@@ -108,8 +151,8 @@ impl MaterialTable {
                 GroupValues {
                     emod: g.alpha_emod * mean(|v| v.emod),
                     kratio: g.alpha_kratio * mean(|v| v.kratio),
-                    tensile: g.alpha_tensile * mean(|v| v.tensile),
-                    cohesion: g.alpha_cohesion * mean(|v| v.cohesion),
+                    tensile: mult.boundary_strength * g.alpha_tensile * mean(|v| v.tensile),
+                    cohesion: mult.boundary_strength * g.alpha_cohesion * mean(|v| v.cohesion),
                     friction_angle: g.alpha_friction_angle * mean(|v| v.friction_angle),
                     friction: g.sj_friction,
                 }
@@ -123,17 +166,29 @@ impl MaterialTable {
             .sum();
         MaterialTable {
             elements: study.minerals.iter().map(|m| m.fj_elements as u8).collect(),
+            installation: study
+                .minerals
+                .iter()
+                .map(|m| InstallationRule {
+                    slit_fraction: (m.fj_slit_fraction + mult.slit)
+                        .clamp(0.0, 1.0 - m.fj_gapped_fraction),
+                    gapped_fraction: m.fj_gapped_fraction,
+                    initial_gap_ratio: m.fj_initial_gap_ratio,
+                    radius_multiplier: m.fj_radius_multiplier,
+                })
+                .collect(),
             minerals,
             boundaries,
             dilation_angle: g.sj_dilation_angle,
             default_kratio: study.default_contact.kratio,
             default_friction: study.default_contact.friction,
             platen_emod,
+            point_contacts_when_broken: false,
         }
     }
 
-    /// A bonded flat joint inside a grain of `mineral`.
-    pub fn flat_joint(&self, mineral: usize, r1: f64, r2: f64) -> FlatJoint {
+    /// A flat joint inside a grain of `mineral`, installed by the bond's draw u ∈ [0, 1).
+    pub fn flat_joint(&self, mineral: usize, r1: f64, r2: f64, draw: f64) -> FlatJoint {
         let v = &self.minerals[mineral];
         let kn = v.emod / (r1 + r2);
         let params = FlatJointParams {
@@ -144,7 +199,17 @@ impl MaterialTable {
             tan_friction_angle: v.friction_angle.tan(),
             friction: v.friction,
         };
-        FlatJoint::bonded(params, r1, r2, self.elements[mineral])
+        let rule = &self.installation[mineral];
+        let mut joint = FlatJoint::new(
+            params,
+            r1,
+            r2,
+            self.elements[mineral],
+            rule.radius_multiplier,
+            rule.installation(draw, r1, r2),
+        );
+        joint.point_when_broken = self.point_contacts_when_broken;
+        joint
     }
 
     /// A bonded smooth joint between minerals `a` and `b` with joint normal `normal`.
@@ -201,5 +266,32 @@ mod tests {
         assert!((v.emod - 40.95e9).abs() < 1e-3);
         assert!((v.cohesion - 124.25e6).abs() < 1e-6);
         assert!((v.kratio - 3.75).abs() < 1e-12);
+    }
+
+    #[test]
+    fn raising_the_slit_fraction_turns_only_bonded_joints_into_slit_ones() {
+        let rule = |slit| InstallationRule {
+            slit_fraction: slit,
+            gapped_fraction: 0.2,
+            initial_gap_ratio: 0.1,
+            radius_multiplier: 1.0,
+        };
+        let (lo, hi) = (rule(0.1), rule(0.3));
+        let mut counts = [0usize; 3];
+        for k in 0..1000 {
+            let u = (k as f64 + 0.5) / 1000.0;
+            let (a, b) = (lo.installation(u, 1.0, 2.0), hi.installation(u, 1.0, 2.0));
+            match (a, b) {
+                (Installation::Gapped(g), Installation::Gapped(h)) => {
+                    assert_eq!((g, h), (0.1, 0.1));
+                    counts[0] += 1;
+                }
+                (Installation::Slit, Installation::Slit) => counts[1] += 1,
+                (Installation::Bonded, Installation::Bonded | Installation::Slit) => counts[2] += 1,
+                other => panic!("draw {u}: {other:?}"),
+            }
+        }
+        // 20 % gapped, 10 % slit in both, 70 % bonded at the lower slit fraction.
+        assert_eq!(counts, [200, 100, 700]);
     }
 }

@@ -6,7 +6,7 @@
 //! keep resisting rotation through compression, which fixes the parallel bond's too-low
 //! compressive-to-tensile strength ratio.
 //!
-//! **Equations.** R = λ min(R1, R2) (λ = 1); element length ℓ = 2R/N, area A_e = ℓt, centroid offset
+//! **Equations.** R = λ min(R1, R2) (radius multiplier λ); element length ℓ = 2R/N, area A_e = ℓt, centroid offset
 //! s_e = −R + (e − ½)ℓ along t̂. Per step g_s += Δδ_n, θ_b += Δθ_b. The gap along the interface is
 //! g(s) = g_s − θ_b s (ẑ×t̂ = −n̂). With J0 = ∫g ds and J1 = ∫g s ds over an interval:
 //! * bonded element: F_n,e = k_n t J0(a_e, b_e) = k_n A_e (g_s − θ_b s_e), M_e = k_n t J1(a_e, b_e);
@@ -21,15 +21,21 @@
 //!
 //! **State.** g_s [m], θ_b [rad], and per element: bonded flag, F_s,e [N/m].
 //!
+//! **Installation** (PFC's three types, drawn per contact): *bonded* — every element bonded,
+//! g_s = 0 (stress-free); *slit* — no element bonded, g_s = 0 (touching: compression and friction
+//! at once, never tension); *gapped* — no element bonded, g_s = g_0 > 0, so nothing is carried
+//! until the gap closes.
+//!
 //! **Breakage** (per bonded element, σ_e = F_n,e/A_e tension +, τ_e = |F_s,e*|/A_e):
 //! tension first — σ_e ≥ σ_c breaks it (tension crack), its normal force is recomputed as unbonded
 //! and F_s,e = 0; otherwise τ_e ≥ τ_c = c − σ_e tan φ breaks it in shear, the normal force is
 //! recomputed as unbonded and the shear trial is capped at μ max(−F_n,e, 0).
 //! Unbonded elements slip at μ max(−F_n,e, 0); an open element carries no shear.
 //!
-//! **Restrictions.** 2D (no twist); bonded installation type only (no gapped or slit elements), g_0 = 0;
-//! no residual cohesion. When no element is bonded and the whole interface is open the contact
-//! expires and the router replaces it by a default linear contact.
+//! **Restrictions.** 2D (no twist); no residual cohesion. A flat joint never turns into another law:
+//! with every element broken it stays a flat joint (compression, friction and rolling resistance
+//! over its closed part) for as long as its pieces stay within detection range; the contact set
+//! deletes it once they move apart beyond it ([`super::Law::persists`]).
 //!
 //! **References.** Potyondy (2012, 2015) flat-joint model; PFC 6/7 `cmflatjoint`; physics.md §2.
 
@@ -73,21 +79,55 @@ pub struct FlatJoint {
     pub bonded: u8,
     /// Shear force per element [N/m].
     pub shear: [f64; MAX_ELEMENTS],
+    /// Ablation only (never set by a study): with every element broken, act as a point contact
+    /// at the interface centre — the normal force from the centre gap g_s alone and no moment,
+    /// i.e. without the rolling resistance of the finite interface.
+    pub point_when_broken: bool,
+}
+
+/// How a flat joint is installed.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum Installation {
+    /// Every element bonded, touching and stress-free.
+    Bonded,
+    /// No element bonded; the notional surfaces start apart by this gap g_0 > 0 [m].
+    Gapped(f64),
+    /// No element bonded, touching (g_0 = 0).
+    Slit,
 }
 
 impl FlatJoint {
-    /// A fully bonded, stress-free joint between balls of radii r1, r2 [m].
-    pub fn bonded(params: FlatJointParams, r1: f64, r2: f64, elements: u8) -> FlatJoint {
+    /// A stress-free joint between balls of radii r1, r2 [m] with interface half-length
+    /// λ min(r1, r2) (λ = `radius_multiplier` [-]).
+    pub fn new(
+        params: FlatJointParams,
+        r1: f64,
+        r2: f64,
+        elements: u8,
+        radius_multiplier: f64,
+        installation: Installation,
+    ) -> FlatJoint {
         let n = elements.clamp(1, MAX_ELEMENTS as u8);
+        let (gap, bonded) = match installation {
+            Installation::Bonded => (0.0, ((1u16 << n) - 1) as u8),
+            Installation::Gapped(g0) => (g0, 0),
+            Installation::Slit => (0.0, 0),
+        };
         FlatJoint {
             params,
-            half_length: r1.min(r2),
+            half_length: radius_multiplier * r1.min(r2),
             elements: n,
-            gap: 0.0,
+            gap,
             bend: 0.0,
-            bonded: ((1u16 << n) - 1) as u8,
+            bonded,
             shear: [0.0; MAX_ELEMENTS],
+            point_when_broken: false,
         }
+    }
+
+    /// A fully bonded joint with λ = 1.
+    pub fn bonded(params: FlatJointParams, r1: f64, r2: f64, elements: u8) -> FlatJoint {
+        FlatJoint::new(params, r1, r2, elements, 1.0, Installation::Bonded)
     }
 
     /// Element length ℓ [m].
@@ -149,18 +189,19 @@ impl FlatJoint {
             None => (0.0, 0.0),
         }
     }
-
-    /// Whether any part of the interface is closed (g(s) < 0 somewhere on [−R, R]).
-    fn any_closed(&self) -> bool {
-        let r = self.half_length;
-        self.gap - self.bend * r < 0.0 || self.gap + self.bend * r < 0.0
-    }
 }
 
 impl ContactLaw for FlatJoint {
     fn respond(&mut self, k: &Kinematics) -> Response {
         self.gap += k.normal_increment();
         self.bend += k.bend_increment;
+        // The point-contact ablation evaluates the interface as if unbent (the gap uniform at
+        // g_s), keeping the accumulated bend for when nothing else reads it.
+        let point = self.point_when_broken && self.bonded == 0;
+        let bend = self.bend;
+        if point {
+            self.bend = 0.0;
+        }
         let ds = k.shear_increment();
         let ell = self.element_length();
         let area = ell * THICKNESS;
@@ -211,7 +252,10 @@ impl ContactLaw for FlatJoint {
             fs_sum += fs;
             m_sum += me;
         }
-        let expired = self.bonded == 0 && !self.any_closed();
+        if point {
+            self.bend = bend;
+            m_sum = 0.0;
+        }
         Response {
             force: [
                 -fn_sum * k.normal[0] + fs_sum * k.tangent[0],
@@ -222,7 +266,6 @@ impl ContactLaw for FlatJoint {
             shear_force: fs_sum,
             broken,
             broken_in_shear: in_shear,
-            expired,
         }
     }
 

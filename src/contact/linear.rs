@@ -2,7 +2,7 @@
 //!
 //! **Summary.** Linear springs in normal and shear with a Coulomb slider; no tension, no moment.
 //!
-//! **Equations.** Surface gap g_s = g_c − g_r (reference gap g_r, 0 unless stated). Active when g_s < 0:
+//! **Equations.** Surface gap g_s = g_c (reference gap g_r = 0, PFC's default). Active when g_s < 0:
 //! F_n = k_n g_s (negative = compression). Shear trial F_s* = F_s − k_s Δδ_s; limit F^μ = −μ F_n;
 //! |F_s*| > F^μ ⇒ F_s = F^μ sign(F_s*) (slip), else F_s = F_s*. Inactive (g_s ≥ 0): F_n = F_s = 0.
 //!
@@ -35,9 +35,6 @@ pub struct Linear {
     pub shear_force: f64,
     /// Last normal force (+ tension) [N/m].
     pub normal_force: f64,
-    /// Reference gap g_r [m]: 0 for contacts made by detection; the overlap at replacement for a
-    /// contact that replaces an expired flat joint, so it starts force-free (see `solver`).
-    pub reference_gap: f64,
 }
 
 impl Linear {
@@ -61,7 +58,6 @@ impl Linear {
             friction,
             shear_force: 0.0,
             normal_force: 0.0,
-            reference_gap: 0.0,
         }
     }
 }
@@ -69,7 +65,7 @@ impl Linear {
 impl ContactLaw for Linear {
     #[inline]
     fn respond(&mut self, k: &Kinematics) -> Response {
-        let gap = k.gap - self.reference_gap;
+        let gap = k.gap;
         if gap >= 0.0 {
             self.shear_force = 0.0;
             self.normal_force = 0.0;

@@ -73,8 +73,6 @@ pub struct Response {
     pub broken: u8,
     /// Bit e set: element e broke in shear (otherwise tension).
     pub broken_in_shear: u8,
-    /// The contact is fully unbonded and open: the router replaces it by a fresh default contact.
-    pub expired: bool,
 }
 
 /// Spring stiffnesses for the critical timestep.
@@ -157,6 +155,26 @@ pub enum LawKind {
 }
 
 impl Law {
+    /// Whether the contact is kept when its pieces leave detection range: bonded flat joints and
+    /// smooth joints (small-strain mode) are; linear contacts and flat joints with no bonded
+    /// element are deleted then (PFC deletes a contact when its pieces separate beyond detection).
+    pub fn persists(&self) -> bool {
+        match self {
+            Law::Linear(_) => false,
+            Law::FlatJoint(l) => l.bonded != 0,
+            Law::SmoothJoint(_) => true,
+        }
+    }
+
+    /// The fixed normal of a law that resolves forces in its own frame (smooth joints), else
+    /// `None`: the law acts along the line of centres.
+    pub fn fixed_normal(&self) -> Option<Point> {
+        match self {
+            Law::SmoothJoint(l) => Some(l.normal),
+            Law::Linear(_) | Law::FlatJoint(_) => None,
+        }
+    }
+
     /// The law's family.
     pub fn kind(&self) -> LawKind {
         match self {

@@ -155,7 +155,6 @@ impl ContactLaw for SmoothJoint {
             shear_force: fs,
             broken,
             broken_in_shear: in_shear,
-            expired: false,
         }
     }
 

@@ -47,6 +47,9 @@ pub struct BondSpec {
     pub j: u32,
     /// Kind.
     pub kind: BondKind,
+    /// Uniform draw u ∈ [0, 1) that picks a flat joint's installation type
+    /// ([`crate::contact::assignment::InstallationRule`]).
+    pub draw: f64,
 }
 
 /// Counts reported for an assembled specimen.
@@ -176,12 +179,13 @@ fn bbox(p: &[Point]) -> (Point, Point) {
     (lo, hi)
 }
 
-/// Build the bonded specimen.
+/// Build the bonded specimen; `rng` gives each bond its installation draw, in bond order.
 pub fn assemble(
     grains: &[Grain],
     packing: &Packing,
     outline: Outline,
     gap_ratio: f64,
+    rng: &mut rand_chacha::ChaCha8Rng,
 ) -> Result<AssembledSpecimen> {
     let index = GrainIndex::new(grains);
     let mut stats = AssemblyStats::default();
@@ -237,6 +241,7 @@ pub fn assemble(
                 i: i as u32,
                 j: j as u32,
                 kind,
+                draw: crate::rng::uniform(rng, 0.0, 1.0),
             });
         }
     }
@@ -333,7 +338,7 @@ impl AssembledSpecimen {
                 let (r1, r2) = (self.radii[i], self.radii[j]);
                 let law = match b.kind {
                     BondKind::FlatJoint => {
-                        Law::FlatJoint(table.flat_joint(self.mineral[i] as usize, r1, r2))
+                        Law::FlatJoint(table.flat_joint(self.mineral[i] as usize, r1, r2, b.draw))
                     }
                     BondKind::SmoothJoint(n) => Law::SmoothJoint(table.smooth_joint(
                         self.mineral[i] as usize,

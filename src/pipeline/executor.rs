@@ -424,3 +424,28 @@ pub fn run_instance(study: &Study, opts: &Options, id: &str) -> Result<Status> {
     }
     Ok(status)
 }
+
+/// Compute one instance by id and, first, every instance it depends on (cached ones are left
+/// alone). Returns the instance's cache directory.
+pub fn run_with_upstream(study: &Study, opts: &Options, id: &str) -> Result<PathBuf> {
+    let plan = Plan::new(study);
+    let target = plan.find(id).ok_or_else(|| Error::Usage {
+        what: format!("no instance {id:?} in study {}", study.name),
+    })?;
+    let mut needed = vec![false; plan.instances.len()];
+    let mut todo = vec![target];
+    while let Some(k) = todo.pop() {
+        if !needed[k] {
+            needed[k] = true;
+            todo.extend(&plan.instances[k].deps);
+        }
+    }
+    // Dependencies come before their dependants in the plan.
+    for (inst, _) in plan.instances.iter().zip(&needed).filter(|(_, n)| **n) {
+        run_instance(study, opts, &inst.id)?;
+    }
+    let (_, _, dirs) = resolve(study, &Cache::new(&opts.cache_dir))?;
+    dirs[target].clone().ok_or_else(|| Error::Usage {
+        what: format!("{id} was computed but is not in the cache"),
+    })
+}

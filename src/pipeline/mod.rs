@@ -45,6 +45,8 @@ pub mod stage;
 pub mod stages;
 
 pub use cache::Cache;
-pub use executor::{Options, RunReport, compute_in_memory, resolve, run, run_instance, status};
+pub use executor::{
+    Options, RunReport, compute_in_memory, resolve, run, run_instance, run_with_upstream, status,
+};
 pub use plan::{Instance, Plan};
 pub use stage::{StageKind, Status};

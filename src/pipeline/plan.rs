@@ -185,7 +185,7 @@ impl Plan {
                         Some(r),
                         Some(case),
                         Some(kind),
-                        json!({"specimen": kind.label(), "installation_gap_ratio": p.installation_gap_ratio,
+                        json!({"specimen": kind.label(), "seed": study.seed, "installation_gap_ratio": p.installation_gap_ratio,
                                "ucs_width_m": sp.ucs_width, "ucs_height_m": sp.ucs_height,
                                "brazilian_diameter_m": sp.brazilian_diameter}),
                         vec![tr, pack],

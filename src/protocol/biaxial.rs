@@ -123,9 +123,12 @@ pub fn run(
         .fold(f64::MIN, f64::max);
     let (y0, y1) = (s.walls[BOTTOM].a[1], s.walls[TOP].a[1]);
     let extra = 0.1 * (y1 - y0);
-    // Platens span exactly the width between the side walls; side walls overhang the platens.
-    s.walls[BOTTOM] = Wall::new([x0, y0], [x1, y0]);
-    s.walls[TOP] = Wall::new([x1, y1], [x0, y1]);
+    // The platens overhang the side walls by a quarter of the width on each side, so they cover
+    // the specimen however far it widens before the strain limit; the side walls overhang the
+    // platens' height range so that corner balls always meet one.
+    let overhang = 0.25 * (x1 - x0);
+    s.walls[BOTTOM] = Wall::new([x0 - overhang, y0], [x1 + overhang, y0]);
+    s.walls[TOP] = Wall::new([x1 + overhang, y1], [x0 - overhang, y1]);
     s.walls.push(Wall::new([x0, y1 + extra], [x0, y0 - extra]));
     s.walls.push(Wall::new([x1, y0 - extra], [x1, y1 + extra]));
     s.rebuild();
@@ -174,10 +177,19 @@ pub fn run(
 }
 
 /// Mohr–Coulomb envelope from biaxial peaks: σ1 = σ_c + N σ3, φ = asin((N − 1)/(N + 1)),
-/// c = σ_c (1 − sin φ)/(2 cos φ). Returns (φ [rad], c [Pa], fit).
+/// c = σ_c (1 − sin φ)/(2 cos φ). Only tests that went post-peak count: one that ended on the
+/// strain limit has no peak, just its largest stress so far. Returns (φ [rad], c [Pa], fit), or
+/// `None` with fewer than two post-peak tests.
 pub fn envelope(tests: &[BiaxialSummary]) -> Option<(f64, f64, crate::analysis::fit::LinearFit)> {
-    let x: Vec<f64> = tests.iter().map(|t| t.confining_stress).collect();
-    let y: Vec<f64> = tests.iter().map(|t| t.peak_axial_stress).collect();
+    let peaked: Vec<&BiaxialSummary> = tests
+        .iter()
+        .filter(|t| t.stop == StopReason::PostPeak)
+        .collect();
+    if peaked.len() < 2 {
+        return None;
+    }
+    let x: Vec<f64> = peaked.iter().map(|t| t.confining_stress).collect();
+    let y: Vec<f64> = peaked.iter().map(|t| t.peak_axial_stress).collect();
     let l = crate::analysis::fit::linear(&x, &y)?;
     let n = l.slope;
     if n <= 1.0 {
@@ -207,6 +219,16 @@ mod tests {
             .collect();
         let (p, c, _) = envelope(&tests).unwrap();
         assert!((p - phi).abs() < 1e-12);
+        // A run that ended on the strain limit is left out, whatever its largest stress.
+        let mut with_unpeaked = tests.clone();
+        with_unpeaked.push(BiaxialSummary {
+            confining_stress: 30e6,
+            peak_axial_stress: 1.0,
+            stop: StopReason::StrainLimit,
+            ..tests[0]
+        });
+        assert_eq!(envelope(&with_unpeaked).unwrap().0, p);
+        assert!(envelope(&with_unpeaked[2..]).is_none());
         // σ_c = 2c cos φ / (1 − sin φ).
         assert!((2.0 * c * phi.cos() / (1.0 - phi.sin()) - 100e6).abs() < 1e-3);
     }

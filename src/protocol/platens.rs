@@ -194,7 +194,94 @@ impl LateralGauge {
     }
 }
 
+/// Running means of the per-step measurements over one sampling window: a sample is the mean over
+/// its window, not one instantaneous value, so a one-step dip or ringing spike neither makes a
+/// peak nor fires the stop rule.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Window {
+    steps: u32,
+    axial_strain: f64,
+    force: f64,
+    lateral_strain: f64,
+}
+
+impl Window {
+    /// Add one step's values.
+    pub fn add(&mut self, axial_strain: f64, force: f64, lateral_strain: f64) {
+        self.steps += 1;
+        self.axial_strain += axial_strain;
+        self.force += force;
+        self.lateral_strain += lateral_strain;
+    }
+
+    /// The window's mean as a sample ending at `step`, `time`, and start a new window.
+    pub fn take(&mut self, step: u64, time: f64, cracks: usize) -> Sample {
+        let n = f64::from(self.steps.max(1));
+        let s = Sample {
+            step,
+            time,
+            axial_strain: self.axial_strain / n,
+            force: self.force / n,
+            lateral_strain: self.lateral_strain / n,
+            cracks,
+        };
+        *self = Window::default();
+        s
+    }
+}
+
+/// The peak and the stop rule over window-mean samples: stop when a sample after the ramp falls
+/// below `stop_fraction` of the peak with cracks formed since the peak, or at the strain limit.
+#[derive(Debug, Clone)]
+pub struct PeakWatch {
+    stop_fraction: f64,
+    max_axial_strain: f64,
+    /// Samples so far.
+    pub samples: Vec<Sample>,
+    /// Index of the peak sample.
+    pub peak: usize,
+}
+
+impl PeakWatch {
+    /// A watch with the loading's stop fraction and strain limit.
+    pub fn new(loading: &Loading) -> PeakWatch {
+        PeakWatch {
+            stop_fraction: loading.stop_fraction,
+            max_axial_strain: loading.max_axial_strain,
+            samples: Vec::new(),
+            peak: 0,
+        }
+    }
+
+    /// Record a sample; `ramped` says the platen ramp is over. Returns whether it is a new peak
+    /// and, if the test must stop, why.
+    pub fn observe(&mut self, sample: Sample, ramped: bool) -> (bool, Option<StopReason>) {
+        self.samples.push(sample);
+        let last = self.samples.len() - 1;
+        let new_peak = last == 0 || sample.force > self.samples[self.peak].force;
+        if new_peak {
+            self.peak = last;
+        }
+        let p = self.samples[self.peak];
+        let stop =
+            if ramped && sample.force < self.stop_fraction * p.force && sample.cracks > p.cracks {
+                Some(StopReason::PostPeak)
+            } else if sample.axial_strain >= self.max_axial_strain {
+                Some(StopReason::StrainLimit)
+            } else {
+                None
+            };
+        (new_peak, stop)
+    }
+}
+
+/// Steps per sampling window: a twentieth of the ramp, at least 10.
+pub fn window_steps(loading: &Loading) -> u64 {
+    (loading.ramp_steps / 20).max(10)
+}
+
 /// Drive the platens until the stop rule fires. `length0` is the initial platen separation [m].
+/// Every step's platen force, axial and lateral strain enter the sampling window's mean.
 pub fn run(
     s: &mut Solver,
     loading: &Loading,
@@ -202,13 +289,12 @@ pub fn run(
     sides: &mut dyn Sides,
     bar: &indicatif::ProgressBar,
 ) -> Result<PlatenRun> {
-    let every = (loading.ramp_steps / 20).max(10);
-    let mut samples = Vec::new();
-    let mut peak = 0usize;
+    let every = window_steps(loading);
+    let mut watch = PeakWatch::new(loading);
+    let mut window = Window::default();
     let mut at_peak = snapshot(s);
-    let stop;
     let mut k: u64 = 0;
-    loop {
+    let stop = loop {
         let ramp = if loading.ramp_steps == 0 {
             1.0
         } else {
@@ -220,50 +306,98 @@ pub fn run(
         sides.control(s);
         s.cycle()?;
         k += 1;
+        let length = s.walls[TOP].a[1] - s.walls[BOTTOM].a[1];
+        window.add(
+            (length0 - length) / length0,
+            0.5 * (s.walls[TOP].force[1] - s.walls[BOTTOM].force[1]) - sides.confining_force(s),
+            sides.lateral_strain(s),
+        );
         if !k.is_multiple_of(every) {
             continue;
         }
-        let length = s.walls[TOP].a[1] - s.walls[BOTTOM].a[1];
-        let sample = Sample {
-            step: s.step,
-            time: s.time,
-            axial_strain: (length0 - length) / length0,
-            force: 0.5 * (s.walls[TOP].force[1] - s.walls[BOTTOM].force[1])
-                - sides.confining_force(s),
-            lateral_strain: sides.lateral_strain(s),
-            cracks: s.breaks.len(),
-        };
-        samples.push(sample);
-        let last = samples.len() - 1;
-        if sample.force > samples[peak].force {
-            peak = last;
+        let sample = window.take(s.step, s.time, s.breaks.len());
+        let (new_peak, stop) = watch.observe(sample, k > loading.ramp_steps);
+        if new_peak {
             at_peak = snapshot(s);
         }
         bar.set_message(format!(
             "ε = {:.3e}, F/F_peak = {:.2}, cracks {}",
             sample.axial_strain,
-            sample.force / samples[peak].force.max(f64::MIN_POSITIVE),
+            sample.force / watch.samples[watch.peak].force.max(f64::MIN_POSITIVE),
             sample.cracks
         ));
-        if k > loading.ramp_steps
-            && sample.force < loading.stop_fraction * samples[peak].force
-            && sample.cracks > samples[peak].cracks
-        {
-            stop = StopReason::PostPeak;
-            break;
+        if let Some(reason) = stop {
+            break reason;
         }
-        if sample.axial_strain >= loading.max_axial_strain {
-            stop = StopReason::StrainLimit;
-            break;
-        }
-    }
+    };
     Ok(PlatenRun {
-        samples,
-        peak,
+        samples: watch.samples,
+        peak: watch.peak,
         stop,
         cracks: std::mem::take(&mut s.breaks),
         at_peak,
         at_stop: snapshot(s),
         timestep: s.dt,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Per-step force history: a linear rise to 100 at step 4000, a plateau, and optionally one
+    /// step at zero force (a ringing dip) or a sustained drop to 50 from step 6000; cracks grow
+    /// by one per step after the peak.
+    fn feed(dip_at: Option<u64>, drop_from: Option<u64>) -> Option<(StopReason, u64)> {
+        let loading = crate::config::Study::quick().loading;
+        let mut watch = PeakWatch::new(&loading);
+        let mut w = Window::default();
+        let every = 400;
+        for step in 1..=10_000u64 {
+            let mut f = (step as f64 / 40.0).min(100.0);
+            if dip_at == Some(step) {
+                f = 0.0;
+            }
+            if drop_from.is_some_and(|d| step >= d) {
+                f = 50.0;
+            }
+            w.add(1e-6 * step as f64, f, 0.0);
+            if step % every == 0 {
+                let cracks = step.saturating_sub(4000) as usize;
+                if let (_, Some(r)) = watch.observe(w.take(step, 0.0, cracks), step > 2000) {
+                    return Some((r, step));
+                }
+            }
+        }
+        None
+    }
+
+    #[test]
+    fn a_drop_without_new_cracks_is_not_taken_for_the_post_peak() {
+        // Elastic ringing at a small load: window means fall far below 70 % of an early peak,
+        // but no bond has broken since it; the test runs on to the strain limit.
+        let loading = crate::config::Study::quick().loading;
+        let mut watch = PeakWatch::new(&loading);
+        let sample = |step: u64, force: f64| Sample {
+            step,
+            time: 0.0,
+            axial_strain: 1e-6 * step as f64,
+            force,
+            lateral_strain: 0.0,
+            cracks: 0,
+        };
+        assert_eq!(watch.observe(sample(400, 1.0), true), (true, None));
+        assert_eq!(watch.observe(sample(800, 0.2), true), (false, None));
+        let (_, stop) = watch.observe(sample(20_000, 0.3), true);
+        assert_eq!(stop, Some(StopReason::StrainLimit));
+    }
+
+    #[test]
+    fn a_one_step_dip_does_not_stop_the_test_but_a_sustained_drop_does() {
+        // One instantaneous sample at 0 would be far below 70 % of the peak; its window's mean is
+        // 99.75 % of it.
+        assert_eq!(feed(Some(7001), None), None);
+        // A drop to 50 % from step 6000 fires at the end of the first window wholly inside it.
+        assert_eq!(feed(None, Some(6000)), Some((StopReason::PostPeak, 6400)));
+    }
 }

@@ -6,9 +6,10 @@ use crate::contact::Law;
 use crate::geometry::polygon::segment_distance;
 use crate::model::{Balls, Wall};
 
-/// Merge candidate pairs (grouped by i, sorted) into `contacts` (sorted by (i, j)). Bonded laws are
-/// kept whatever the distance; a linear contact is kept (with its state) while it is a candidate;
-/// a new candidate gets a fresh default contact.
+/// Merge candidate pairs (grouped by i, sorted) into `contacts` (sorted by (i, j)). Contacts whose
+/// law [persists](Law::persists) are kept whatever the distance; the others (linear contacts, flat
+/// joints with every element broken) are kept with their state while they are candidates and
+/// deleted when they are not; a new candidate gets a fresh default contact.
 pub fn merge(
     contacts: Vec<Contact>,
     candidates: &[Vec<u32>],
@@ -32,7 +33,7 @@ pub fn merge(
                 }
                 (Some(oj), nj) if nj.is_none_or(|nj| oj < nj) => {
                     let c = old.next().expect("peeked");
-                    if !matches!(c.law, Law::Linear(_)) {
+                    if c.law.persists() {
                         out.push(c);
                     }
                 }
@@ -54,7 +55,7 @@ pub fn merge(
                 break;
             }
             let c = old.next().expect("peeked");
-            if !matches!(c.law, Law::Linear(_)) {
+            if c.law.persists() {
                 out.push(c);
             }
         }

@@ -2,7 +2,7 @@
 
 use super::{Solver, contact_set, grid, timestep};
 use crate::contact::{
-    Body, ContactLaw, Kinematics, Law, LawKind, Mode, cross, kinematics, moments_about_centres,
+    Body, ContactLaw, Kinematics, Law, Mode, cross, kinematics, moments_about_centres,
 };
 use crate::error::{Error, Result};
 use crate::geometry::Point;
@@ -26,7 +26,7 @@ pub struct PhaseTimes {
     pub forces: Duration,
     /// Accumulation onto balls and ball–wall contacts.
     pub accumulation: Duration,
-    /// Break events and expired contacts.
+    /// Break events.
     pub events: Duration,
 }
 
@@ -38,7 +38,6 @@ pub(super) struct ContactOut {
     m2: f64,
     broken: u8,
     in_shear: u8,
-    expired: bool,
 }
 
 #[derive(Debug, Clone, Default)]
@@ -229,9 +228,8 @@ impl Solver {
                     m2,
                     broken: r.broken,
                     in_shear: r.broken_in_shear,
-                    expired: r.expired,
                 };
-                (r.broken != 0 || r.expired) as usize
+                (r.broken != 0) as usize
             })
             .sum();
         let t1 = Instant::now();
@@ -290,7 +288,7 @@ impl Solver {
         }
     }
 
-    /// Break events in contact order; expired flat joints become default contacts.
+    /// Break events in contact order.
     fn collect_events(&mut self) {
         // A parallel scan (a serial one over every contact costs as much as the motion phase); the
         // indices come back in contact order.
@@ -300,74 +298,63 @@ impl Solver {
             .par_iter()
             .enumerate()
             .with_min_len(4 * MIN_LEN)
-            .filter(|(_, o)| o.broken != 0 || o.expired)
+            .filter(|(_, o)| o.broken != 0)
             .map(|(idx, _)| idx)
             .collect();
         for idx in hits {
             let o = self.state.out[idx];
-            let c = &mut self.contacts[idx];
+            let c = &self.contacts[idx];
             let (i, j) = (c.i as usize, c.j as usize);
-            if o.broken != 0 {
-                let k = kinematics(&body(&self.balls, i), &body(&self.balls, j), 0.0);
-                let minerals = [self.balls.mineral[i], self.balls.mineral[j]];
-                let base = BreakEvent {
-                    step: self.step,
-                    time: self.time,
-                    ball1: c.i,
-                    ball2: c.j,
-                    law: c.law.kind(),
-                    mode: Mode::Tension,
-                    element: 0,
-                    position: k.point,
-                    direction: k.tangent,
-                    length: 0.0,
-                    joint_normal: [0.0, 0.0],
-                    minerals,
-                };
-                match &c.law {
-                    Law::FlatJoint(fj) => {
-                        for e in 0..fj.elements as usize {
-                            if o.broken & (1 << e) == 0 {
-                                continue;
-                            }
-                            let s = fj.element_offset(e);
-                            self.breaks.push(BreakEvent {
-                                mode: if o.in_shear & (1 << e) != 0 {
-                                    Mode::Shear
-                                } else {
-                                    Mode::Tension
-                                },
-                                element: e as u8,
-                                position: [
-                                    k.point[0] + s * k.tangent[0],
-                                    k.point[1] + s * k.tangent[1],
-                                ],
-                                length: fj.element_length(),
-                                ..base
-                            });
+            let k = kinematics(&body(&self.balls, i), &body(&self.balls, j), 0.0);
+            let minerals = [self.balls.mineral[i], self.balls.mineral[j]];
+            let base = BreakEvent {
+                step: self.step,
+                time: self.time,
+                ball1: c.i,
+                ball2: c.j,
+                law: c.law.kind(),
+                mode: Mode::Tension,
+                element: 0,
+                position: k.point,
+                direction: k.tangent,
+                length: 0.0,
+                joint_normal: [0.0, 0.0],
+                minerals,
+            };
+            match &c.law {
+                Law::FlatJoint(fj) => {
+                    for e in 0..fj.elements as usize {
+                        if o.broken & (1 << e) == 0 {
+                            continue;
                         }
+                        let s = fj.element_offset(e);
+                        self.breaks.push(BreakEvent {
+                            mode: if o.in_shear & (1 << e) != 0 {
+                                Mode::Shear
+                            } else {
+                                Mode::Tension
+                            },
+                            element: e as u8,
+                            position: [
+                                k.point[0] + s * k.tangent[0],
+                                k.point[1] + s * k.tangent[1],
+                            ],
+                            length: fj.element_length(),
+                            ..base
+                        });
                     }
-                    Law::SmoothJoint(sj) => self.breaks.push(BreakEvent {
-                        mode: if o.in_shear != 0 {
-                            Mode::Shear
-                        } else {
-                            Mode::Tension
-                        },
-                        length: sj.area / crate::units::THICKNESS,
-                        joint_normal: sj.normal,
-                        ..base
-                    }),
-                    Law::Linear(_) => {}
                 }
-            }
-            if o.expired && c.law.kind() == LawKind::FlatJoint {
-                // Flat joints are installed stress-free on overlapping balls, so an expired joint's
-                // balls may still overlap geometrically; the replacing contact takes that overlap
-                // as its reference gap instead of firing an impulsive force.
-                let mut l = self.new_contacts.ball_ball(&self.balls, i, j);
-                let k = kinematics(&body(&self.balls, i), &body(&self.balls, j), 0.0);
-                l.reference_gap = k.gap.min(0.0);
-                c.law = Law::Linear(l);
+                Law::SmoothJoint(sj) => self.breaks.push(BreakEvent {
+                    mode: if o.in_shear != 0 {
+                        Mode::Shear
+                    } else {
+                        Mode::Tension
+                    },
+                    length: sj.area / crate::units::THICKNESS,
+                    joint_normal: sj.normal,
+                    ..base
+                }),
+                Law::Linear(_) => {}
             }
         }
     }

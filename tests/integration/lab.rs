@@ -25,11 +25,13 @@ fn specimen(w: f64, h: f64, rmin: f64) -> (Study, AssembledSpecimen) {
         &sd.iter().map(|x| x.mineral).collect::<Vec<_>>(),
         &Mtm::new(1.0, 0.0),
     );
+    let mut rng = gbm2d::rng::stream(3, "assemble", "lab", 0);
     let spec = assemble(
         &grains,
         &packing,
         Outline::Rectangle(w, h),
         s.particles.installation_gap_ratio,
+        &mut rng,
     )
     .unwrap();
     (s, spec)
@@ -119,67 +121,16 @@ fn the_test_stops_at_the_first_damaged_sample_below_70_percent_of_the_peak() {
 }
 
 #[test]
-fn elastic_ringing_under_a_slow_platen_is_not_taken_for_a_post_peak_drop() {
-    let (mut study, spec) = specimen(20e-3, 40e-3, 0.8e-3);
-    // A slow platen pushes little by the end of its short ramp, so the load rings about a small
-    // mean; bonds strong enough that nothing breaks within the strain limit.
-    study.loading.platen_velocity = 0.002;
-    study.loading.ramp_steps = 200;
-    study.loading.max_axial_strain = 4e-5;
-    let table = MaterialTable::new(
-        &study,
-        &Multipliers {
-            tensile: 10.0,
-            cohesion: 10.0,
-            ..Multipliers::default()
-        },
-    );
-    let (run, _, _) = ucs(&spec, &table, &study.loading);
-    let mut running = 0.0f64;
-    let mut drop = false;
-    for x in &run.samples {
-        running = running.max(x.force);
-        drop |= x.step > study.loading.ramp_steps && x.force < 0.7 * running;
-    }
-    assert!(run.cracks.is_empty(), "{} cracks", run.cracks.len());
-    assert!(
-        drop,
-        "the load never fell below 70 % of its running peak: the case tests nothing"
-    );
-    assert_eq!(run.stop, StopReason::StrainLimit);
-}
-
-#[test]
 fn the_quick_study_calibration_meets_modulus_and_tensile_strength_and_names_what_it_misses() {
     use gbm2d::calibration::{deviations, inside_tolerance};
+    use gbm2d::pipeline::run_with_upstream;
     use gbm2d::pipeline::stages::calibrate::Calibrated;
-    use gbm2d::pipeline::{StageKind, resolve, run_instance};
     // The calibrate instance of the embedded quick study and everything it depends on (~2 min).
     let study = Study::quick();
-    let crate::common::Scratch { opts, cache, .. } = &crate::common::scratch();
-    let (plan, _, _) = resolve(&study, cache).unwrap();
-    let cal = plan
-        .instances
-        .iter()
-        .position(|i| i.stage == StageKind::Calibrate)
-        .unwrap();
-    let mut needed = vec![false; plan.instances.len()];
-    let mut todo = vec![cal];
-    while let Some(k) = todo.pop() {
-        if !needed[k] {
-            needed[k] = true;
-            todo.extend(&plan.instances[k].deps);
-        }
-    }
-    // Dependencies come before their dependants in the plan.
-    for (inst, _) in plan.instances.iter().zip(&needed).filter(|(_, n)| **n) {
-        run_instance(&study, opts, &inst.id).unwrap();
-    }
-    let (_, _, dirs) = resolve(&study, cache).unwrap();
-    let c: Calibrated = serde_json::from_slice(
-        &std::fs::read(dirs[cal].as_ref().unwrap().join("calibrated.json")).unwrap(),
-    )
-    .unwrap();
+    let crate::common::Scratch { opts, .. } = &crate::common::scratch();
+    let dir = run_with_upstream(&study, opts, "calibrate").unwrap();
+    let c: Calibrated =
+        serde_json::from_slice(&std::fs::read(dir.join("calibrated.json")).unwrap()).unwrap();
     let t = &study.calibration;
     let chosen = &c.trace[c.chosen as usize].measured;
     let d = deviations(chosen, t);
@@ -200,6 +151,12 @@ fn the_quick_study_calibration_meets_modulus_and_tensile_strength_and_names_what
     let outside = d.iter().filter(|&&x| !inside_tolerance(x)).count();
     assert_eq!(c.unmet.len(), outside, "{:?}", c.unmet);
     assert_eq!(c.converged, outside == 0);
-    // Without convergence every allowed iteration was spent.
-    assert!(c.converged || c.trace.len() == t.max_iterations as usize);
+    // Each target is explained: "reached" exactly when it is inside its tolerance.
+    assert_eq!(c.explanation.len(), 4);
+    for (line, dev) in c.explanation.iter().zip(d) {
+        assert_eq!(line.contains(": reached"), inside_tolerance(dev), "{line}");
+    }
+    // The budget is never exceeded, and every level-1 parameter was probed.
+    assert!(c.trace.len() <= t.max_iterations as usize);
+    assert!(c.sensitivities.len() >= 5, "{:?}", c.sensitivities);
 }

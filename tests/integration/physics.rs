@@ -1,7 +1,7 @@
 //! Physics checks of the contact laws and the engine (issue 4). Tolerances come from the equations:
 //! forces are linear in the displacements, so exact comparisons hold to rounding (1e-9 relative).
 
-use gbm2d::contact::flat_joint::FlatJointParams;
+use gbm2d::contact::flat_joint::{FlatJointParams, Installation};
 use gbm2d::contact::smooth_joint::SmoothJointParams;
 use gbm2d::contact::{Body, ContactLaw, FlatJoint, Law, Linear, SmoothJoint, kinematics, single};
 use gbm2d::model::Balls;
@@ -135,6 +135,166 @@ fn a_flat_joint_with_a_broken_element_still_carries_compression_and_bending() {
     );
 }
 
+#[test]
+fn a_slit_flat_joint_carries_compression_and_friction_but_never_tension() {
+    let p = fj_params();
+    let mut fj = FlatJoint::new(p, R, R, 4, 1.0, Installation::Slit);
+    let (b1, mut b2) = (body(0.0, 0.0), body(2.0 * R, 0.0));
+    // Open by 1e-6 m: a bonded joint would carry k_n A · 1e-6 of tension; a slit one nothing.
+    b2.velocity = [1.0, 0.0];
+    let r = fj.respond(&kinematics(&b1, &b2, 1e-6));
+    assert_eq!((r.normal_force, r.shear_force, r.broken), (0.0, 0.0, 0));
+    // Close to a 1e-7 m overlap: compression k_n A g over the whole interface.
+    b2.velocity = [-1.0, 0.0];
+    let r = fj.respond(&kinematics(&b1, &b2, 1.1e-6));
+    let expected = p.kn * 2.0 * R * -1e-7;
+    assert!((r.normal_force - expected).abs() < 1e-9 * expected.abs());
+    // Shear far beyond the strength of a bond: slip at μ|F_n|, and no element ever breaks.
+    b2.velocity = [0.0, 1.0];
+    for _ in 0..1000 {
+        let r = fj.respond(&kinematics(&b1, &b2, 1e-9));
+        assert_eq!(r.broken, 0);
+    }
+    let total: f64 = fj.shear.iter().sum();
+    assert!((total.abs() - p.friction * expected.abs()).abs() < 1e-6 * expected.abs());
+}
+
+#[test]
+fn a_gapped_flat_joint_carries_nothing_until_its_gap_closes() {
+    let p = fj_params();
+    let g0 = 2e-6;
+    let mut fj = FlatJoint::new(p, R, R, 4, 1.0, Installation::Gapped(g0));
+    let (b1, mut b2) = (body(0.0, 0.0), body(2.0 * R, 0.0));
+    b2.velocity = [-1.0, 0.0];
+    // Approach by 1.9e-6 m (< g0) in steps: no force at any step.
+    for _ in 0..19 {
+        let r = fj.respond(&kinematics(&b1, &b2, 1e-7));
+        assert_eq!((r.normal_force, r.moment), (0.0, 0.0));
+    }
+    // Another 0.6e-6 m: 0.5e-6 m past closure.
+    let r = fj.respond(&kinematics(&b1, &b2, 6e-7));
+    let expected = p.kn * 2.0 * R * -5e-7;
+    assert!((r.normal_force - expected).abs() < 1e-6 * expected.abs());
+}
+
+/// A solver without walls; `settings` = (local damping, timestep safety, Verlet skin [m]).
+fn solver(balls: Balls, contacts: Vec<Contact>, settings: (f64, f64, f64)) -> Solver {
+    let new = NewContacts {
+        emod: vec![60e9],
+        kratio: 1.5,
+        friction: 0.5,
+        wall_emod: 60e9,
+        wall_friction: 0.0,
+    };
+    let (damping, timestep_safety, skin) = settings;
+    let settings = Settings {
+        damping,
+        timestep_safety,
+        skin,
+        max_speed: 1e3,
+        fixed_timestep: None,
+    };
+    Solver::new(balls, Vec::new(), contacts, new, settings)
+}
+
+/// Two balls joined by a flat joint with every element broken, compressed by `overlap` [m].
+fn broken_pair(overlap: f64) -> Solver {
+    let balls = Balls::new(&[[0.0, 0.0], [2.0 * R, 0.0]], &[R, R], 2650.0);
+    let mut fj = FlatJoint::new(fj_params(), R, R, 4, 1.0, Installation::Slit);
+    fj.gap = -overlap;
+    let contacts = vec![Contact {
+        i: 0,
+        j: 1,
+        law: Law::FlatJoint(fj),
+    }];
+    solver(balls, contacts, (0.0, 0.8, 0.2 * R))
+}
+
+/// The moment M_c of contact 0 of `s` (a copy of it) when ball 2 turns by 1e-4 rad.
+fn moment_under_rotation(s: &Solver) -> f64 {
+    let mut law = s.contacts[0].law.clone();
+    let b1 = body(s.balls.x[0], s.balls.y[0]);
+    let mut b2 = body(s.balls.x[1], s.balls.y[1]);
+    b2.spin = 1.0;
+    single(&mut law, &b1, &b2, 1e-4).0.moment
+}
+
+#[test]
+fn a_fully_broken_flat_joint_resists_rotation_while_its_pieces_stay_within_detection_range() {
+    let mut s = broken_pair(2e-6);
+    // The whole interface stays closed (2e-6 m ≫ θ R = 1e-7 m): M_c = −k_n I θ_b exactly.
+    let Law::FlatJoint(fj) = &s.contacts[0].law else {
+        unreachable!()
+    };
+    let expected = -fj.params.kn * fj.bending_inertia() * 1e-4;
+    let m0 = moment_under_rotation(&s);
+    assert!(
+        (m0 - expected).abs() < 1e-9 * expected.abs(),
+        "{m0} vs {expected}"
+    );
+    // Slide ball 2 along the interface by a quarter of the skin (friction caps the shear): still a
+    // flat joint after detection, still closed, still resisting rotation as before.
+    s.balls.vy[1] = 0.05 * R / 1e-3;
+    s.compute_forces(1e-3);
+    s.balls.y[1] += 0.05 * R;
+    s.balls.vy[1] = 0.0;
+    s.rebuild();
+    assert!(
+        matches!(s.contacts[0].law, Law::FlatJoint(_)),
+        "{:?}",
+        s.contacts
+    );
+    let m1 = moment_under_rotation(&s);
+    assert!(
+        (m1 - expected).abs() < 1e-9 * expected.abs(),
+        "{m1} vs {expected}"
+    );
+    // Beyond the detection range the contact is deleted (a later touch gets a linear contact).
+    s.balls.x[1] += 0.5 * R;
+    s.rebuild();
+    assert!(s.contacts.is_empty(), "{:?}", s.contacts);
+}
+
+#[test]
+fn the_timestep_counts_a_tilted_smooth_joint_normal_spring_against_rotation() {
+    // Joint normal 80° off the line of centres: its normal spring acts almost tangentially.
+    let beta = 80f64.to_radians();
+    let joint = sj([beta.cos(), beta.sin()]);
+    let (kn, ks) = (joint.params.kn * joint.area, joint.params.ks * joint.area);
+    let balls = Balls::new(&[[0.0, 0.0], [2.0 * R, 0.0]], &[R, R], 2650.0);
+    let (m, inertia) = (balls.mass[0], balls.inertia[0]);
+    let contacts = vec![Contact {
+        i: 0,
+        j: 1,
+        law: Law::SmoothJoint(joint),
+    }];
+    let mut s = solver(balls, contacts, (0.0, 0.8, 0.2 * R));
+    let kr = (kn * beta.sin().powi(2) + ks * beta.cos().powi(2)) * R * R;
+    let expected = 0.8 * (m / (kn + ks)).sqrt().min((inertia / kr).sqrt());
+    assert!(
+        (s.dt - expected).abs() < 1e-12 * expected,
+        "{} vs {expected}",
+        s.dt
+    );
+    // At that step the pair's (shadow) energy stays within 1 % (no damping; the rest is the
+    // contact point moving with the rotation); at twice that step the rocking mode the tilted
+    // normal spring stiffens (ω ≈ √2·√(K_r/I), so ωΔt ≈ 2.3 > 2) blows up.
+    let run = |s: &mut Solver| {
+        s.balls.spin[1] = 100.0;
+        let e0 = energy_step(s);
+        (0..20_000)
+            .map(|_| (energy_step(s) / e0 - 1.0).abs())
+            .fold(0.0f64, f64::max)
+    };
+    let mut stable = s.clone();
+    let drift = run(&mut stable);
+    assert!(drift < 1e-2, "{drift}");
+    s.settings.fixed_timestep = Some(2.0 * expected);
+    s.rebuild();
+    let growth = run(&mut s);
+    assert!(growth > 1.0, "{growth}");
+}
+
 fn sj(normal: [f64; 2]) -> SmoothJoint {
     let kn = 40e9 / (2.0 * R);
     let p = SmoothJointParams {
@@ -237,21 +397,7 @@ fn lattice(nx: usize, ny: usize, damping: f64, safety: f64) -> Solver {
             }
         }
     }
-    let new = NewContacts {
-        emod: vec![60e9],
-        kratio: 1.5,
-        friction: 0.5,
-        wall_emod: 60e9,
-        wall_friction: 0.0,
-    };
-    let settings = Settings {
-        damping,
-        timestep_safety: safety,
-        skin: 0.1 * R,
-        max_speed: 1e3,
-        fixed_timestep: None,
-    };
-    Solver::new(balls, Vec::new(), contacts, new, settings)
+    solver(balls, contacts, (damping, safety, 0.1 * R))
 }
 
 fn kick(s: &mut Solver, amplitude: f64) {

@@ -14,7 +14,7 @@ pub struct Assemble;
 
 impl Stage for Assemble {
     const NAME: &'static str = "assemble";
-    const VERSION: u32 = 1;
+    const VERSION: u32 = 2;
 
     fn run(ctx: &Context) -> Result<Outputs> {
         let grains: Vec<Grain> = ctx.read_json(ctx.input(StageKind::Transform)?, "grains.json")?;
@@ -28,11 +28,24 @@ impl Stage for Assemble {
             SpecimenKind::Ucs => Outline::Rectangle(sp.ucs_width, sp.ucs_height),
             SpecimenKind::Brazilian => Outline::Disc(sp.brazilian_diameter),
         };
+        let inst = ctx.instance;
+        let label = format!(
+            "{}-{}",
+            inst.specimen.map_or("", |k| k.label()),
+            inst.case.map(|c| c.label()).unwrap_or_default()
+        );
+        let mut rng = crate::rng::stream(
+            ctx.study.seed,
+            Self::NAME,
+            &label,
+            inst.replica.unwrap_or(0),
+        );
         let s = assemble(
             &grains,
             &packing,
             outline,
             ctx.study.particles.installation_gap_ratio,
+            &mut rng,
         )?;
         Ok(Outputs::from([
             ("stats.json".to_string(), json(&s.stats)),

@@ -1,8 +1,9 @@
 //! calibrate: the isotropic model (R = 1, θ = 0, replica 0) adjusted to Table 2 (see
 //! [`crate::calibration`]). Outputs the calibrated multipliers used by every later stage, the
-//! iteration trace, and the histories of the chosen iteration's UCS and Brazilian tests.
+//! evaluation trace, the measured sensitivity matrix, and the histories of the chosen evaluation's
+//! UCS and Brazilian tests.
 
-use crate::calibration::{Measured, Step, choose, next, unmet, within};
+use crate::calibration::{self, Measured, Outcome, Role, Sensitivity, Step, unmet, within};
 use crate::contact::assignment::{MaterialTable, Multipliers};
 use crate::error::Result;
 use crate::packing::AssembledSpecimen;
@@ -23,17 +24,21 @@ pub struct Calibrated {
     pub multipliers: Multipliers,
     /// The micro-parameters they give.
     pub table: MaterialTable,
-    /// Iteration chosen.
+    /// Evaluation chosen.
     pub chosen: u32,
     /// All targets inside their tolerance.
     pub converged: bool,
     /// Targets not reached, with how far off they are.
     pub unmet: Vec<String>,
-    /// The chosen iteration's UCS test.
+    /// Per target: reached, or why not (from the sensitivities).
+    pub explanation: Vec<String>,
+    /// Measured sensitivity of every probed parameter.
+    pub sensitivities: Vec<Sensitivity>,
+    /// The chosen evaluation's UCS test.
     pub ucs: UcsSummary,
-    /// The chosen iteration's Brazilian test.
+    /// The chosen evaluation's Brazilian test.
     pub brazilian: BrazilianSummary,
-    /// Every iteration.
+    /// Every evaluation.
     pub trace: Vec<Step>,
 }
 
@@ -56,7 +61,7 @@ pub fn history_csv(samples: &[Sample], area: f64) -> Vec<u8> {
 
 impl Stage for Calibrate {
     const NAME: &'static str = "calibrate";
-    const VERSION: u32 = 2;
+    const VERSION: u32 = 3;
 
     fn run(ctx: &Context) -> Result<Outputs> {
         let study = ctx.study;
@@ -73,81 +78,98 @@ impl Stage for Calibrate {
         let braz_spec: AssembledSpecimen =
             ctx.read_json(find("assemble/brazilian-")?, "specimen.json")?;
         let targets = &study.calibration;
-        let mut trace = Vec::new();
         let mut runs: Vec<(PlatenRun, UcsSummary, PlatenRun, BrazilianSummary)> = Vec::new();
-        let mut m = Multipliers::default();
         let bar = ctx.progress.add(indicatif::ProgressBar::new_spinner());
-        for k in 0..targets.max_iterations {
-            let table = MaterialTable::new(study, &m);
-            bar.set_prefix(format!("calibrate {k}: UCS"));
-            let (ucs_run, ucs, _) = uniaxial::run(
-                &ucs_spec,
-                &table,
-                &study.loading,
-                study.particles.density,
-                &bar,
-            )?;
-            bar.set_prefix(format!("calibrate {k}: Brazilian"));
-            let (braz_run, braz) = brazilian::run(
-                &braz_spec,
-                &table,
-                &study.loading,
-                study.particles.density,
-                &bar,
-            )?;
-            let measured = Measured {
-                young_modulus: ucs.young_modulus,
-                poisson_ratio: ucs.poisson_ratio,
-                ucs: ucs.peak_stress,
-                tensile_strength: braz.tensile_strength,
-            };
-            trace.push(Step {
-                iteration: k,
-                multipliers: m,
-                measured,
-            });
-            runs.push((ucs_run, ucs, braz_run, braz));
-            if within(&measured, targets) {
-                break;
-            }
-            m = next(&trace, targets);
-        }
+        let outcome: Outcome =
+            calibration::calibrate(targets, Multipliers::default(), |m, role| {
+                let k = runs.len();
+                let what = match role {
+                    Role::Start => "start".to_string(),
+                    Role::Probe(p) => format!("probe {}", p.name()),
+                    Role::Step(level) => format!("level-{level} step"),
+                };
+                let table = MaterialTable::new(study, m);
+                bar.set_prefix(format!("calibrate {k} ({what}): UCS"));
+                let (ucs_run, ucs, _) = uniaxial::run(
+                    &ucs_spec,
+                    &table,
+                    &study.loading,
+                    study.particles.density,
+                    &bar,
+                )?;
+                bar.set_prefix(format!("calibrate {k} ({what}): Brazilian"));
+                let (braz_run, braz) = brazilian::run(
+                    &braz_spec,
+                    &table,
+                    &study.loading,
+                    study.particles.density,
+                    &bar,
+                )?;
+                let measured = Measured {
+                    young_modulus: ucs.young_modulus,
+                    poisson_ratio: ucs.poisson_ratio,
+                    ucs: ucs.peak_stress,
+                    tensile_strength: braz.tensile_strength,
+                };
+                runs.push((ucs_run, ucs, braz_run, braz));
+                Ok(measured)
+            })?;
         bar.finish_and_clear();
-        let c = choose(&trace, targets);
+        let c = outcome.chosen;
         let (ucs_run, ucs, braz_run, braz) = runs.swap_remove(c);
-        let chosen = trace[c];
+        let chosen = outcome.trace[c];
         let out = Calibrated {
             multipliers: chosen.multipliers,
             table: MaterialTable::new(study, &chosen.multipliers),
             chosen: chosen.iteration,
             converged: within(&chosen.measured, targets),
             unmet: unmet(&chosen.measured, targets),
+            explanation: calibration::explain(&outcome, targets),
+            sensitivities: outcome.sensitivities,
             ucs,
             brazilian: braz,
-            trace,
+            trace: outcome.trace,
         };
         let width = uniaxial::spec_width(&ucs_spec);
         let mut trace_csv = String::from(
-            "iteration,modulus,kratio,tensile,cohesion,young_modulus_pa,poisson_ratio,ucs_pa,tensile_strength_pa\n",
+            "iteration,role,modulus,kratio,tensile,cohesion,slit,boundary_strength,young_modulus_pa,poisson_ratio,ucs_pa,tensile_strength_pa\n",
         );
         for s in &out.trace {
             let (p, v) = (s.multipliers, s.measured);
+            let role = match s.role {
+                Role::Start => "start".to_string(),
+                Role::Probe(p) => format!("probe {:?}", p),
+                Role::Step(level) => format!("step level {level}"),
+            };
             trace_csv.push_str(&format!(
-                "{},{},{},{},{},{:e},{},{:e},{:e}\n",
+                "{},{},{},{},{},{},{},{},{:e},{},{:e},{:e}\n",
                 s.iteration,
+                role,
                 p.modulus,
                 p.kratio,
                 p.tensile,
                 p.cohesion,
+                p.slit,
+                p.boundary_strength,
                 v.young_modulus,
                 v.poisson_ratio,
                 v.ucs,
                 v.tensile_strength
             ));
         }
+        let mut sens_csv = String::from(
+            "parameter,probe,d_ln_young_modulus,d_poisson_ratio,d_ln_ucs,d_ln_tensile_strength,frozen\n",
+        );
+        for s in &out.sensitivities {
+            sens_csv.push_str(&format!(
+                "{:?},{},{},{},{},{},{}\n",
+                s.parameter, s.probe, s.effect[0], s.effect[1], s.effect[2], s.effect[3], s.frozen
+            ));
+        }
         Ok(Outputs::from([
             ("calibrated.json".to_string(), json(&out)),
             ("trace.csv".to_string(), trace_csv.into_bytes()),
+            ("sensitivity.csv".to_string(), sens_csv.into_bytes()),
             (
                 "ucs_history.csv".to_string(),
                 history_csv(&ucs_run.samples, width),

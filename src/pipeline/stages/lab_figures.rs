@@ -3,6 +3,7 @@
 //! (micro-parameters actually used).
 
 use super::calibrate::Calibrated;
+use crate::calibration::Parameter;
 use crate::error::Result;
 use crate::geometry::Point;
 use crate::geometry::polygon::{disc, rectangle};
@@ -86,15 +87,14 @@ pub fn add(ctx: &Context, out: &mut Outputs) -> Result<()> {
             band: band(t.tensile_strength, t.tensile_strength_tolerance, 1e-6),
         },
         Chart {
-            title: "micro-parameter multipliers".into(),
+            title: "micro-parameters (level 1: grains, level 2: boundaries)".into(),
             x_label: "iteration".into(),
-            y_label: "multiplier of Table 3 (-)".into(),
-            series: vec![
-                one("modulus", it(&|s| s.multipliers.modulus), 0),
-                one("stiffness ratio", it(&|s| s.multipliers.kratio), 1),
-                one("tensile strength", it(&|s| s.multipliers.tensile), 2),
-                one("cohesion", it(&|s| s.multipliers.cohesion), 3),
-            ],
+            y_label: "multiplier of Table 3, or slit fraction (-)".into(),
+            series: Parameter::ALL
+                .iter()
+                .enumerate()
+                .map(|(k, p)| one(p.name(), it(&|s| p.value(&s.multipliers)), k))
+                .collect(),
             band: None,
         },
     ];
@@ -108,6 +108,55 @@ pub fn add(ctx: &Context, out: &mut Outputs) -> Result<()> {
             320,
         )?
         .into_bytes(),
+    );
+
+    // Fig 8b: the measured sensitivity matrix.
+    let sensitivity = Table {
+        title: "Fig 8b: measured sensitivity, one probe per parameter".into(),
+        header: [
+            "parameter",
+            "level",
+            "probe",
+            "ΔE (%)",
+            "Δν (-)",
+            "ΔUCS (%)",
+            "Δσt (%)",
+            "Δ(UCS/σt) (%)",
+            "frozen",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect(),
+        rows: cal
+            .sensitivities
+            .iter()
+            .map(|x| {
+                let pct = |v: f64| format!("{:+.1}", 100.0 * v.exp_m1());
+                vec![
+                    x.parameter.name().to_string(),
+                    x.parameter.level().to_string(),
+                    if x.parameter == Parameter::Slit {
+                        format!("{:+.2}", x.probe)
+                    } else {
+                        format!("×{:.2}", x.probe.exp())
+                    },
+                    pct(x.effect[0]),
+                    format!("{:+.3}", x.effect[1]),
+                    pct(x.effect[2]),
+                    pct(x.effect[3]),
+                    pct(x.effect[2] - x.effect[3]),
+                    if x.frozen { "yes" } else { "no" }.to_string(),
+                ]
+            })
+            .collect(),
+    };
+    out.insert(
+        "fig08b_sensitivity.svg".into(),
+        sensitivity.svg().into_bytes(),
+    );
+    out.insert(
+        "fig08b_sensitivity.csv".into(),
+        sensitivity.csv().into_bytes(),
     );
 
     // Fig 9: specimen geometry and loading.
@@ -343,6 +392,16 @@ pub fn add(ctx: &Context, out: &mut Outputs) -> Result<()> {
             fmt(to_mpa(v.cohesion), 1),
             fmt(v.friction_angle.to_degrees(), 1),
             fmt(to_mpa(v.tensile), 2),
+            {
+                let i = &tab.installation[k];
+                format!(
+                    "{:.2} / {:.2} / {:.2}",
+                    1.0 - i.slit_fraction - i.gapped_fraction,
+                    i.gapped_fraction,
+                    i.slit_fraction
+                )
+            },
+            fmt(tab.installation[k].radius_multiplier, 2),
         ]);
     }
     for (g, (a, bb)) in study.boundary_pairs().into_iter().enumerate() {
@@ -359,13 +418,15 @@ pub fn add(ctx: &Context, out: &mut Outputs) -> Result<()> {
             fmt(to_mpa(v.cohesion), 1),
             fmt(v.friction_angle.to_degrees(), 1),
             fmt(to_mpa(v.tensile), 2),
+            "–".into(),
+            "1".into(),
         ]);
     }
     let m = cal.multipliers;
     let table3 = Table {
         title: format!(
-            "Table 3: micro-parameters used (Table 3 × modulus {:.3}, kratio {:.3}, tensile {:.3}, cohesion {:.3})",
-            m.modulus, m.kratio, m.tensile, m.cohesion
+            "Table 3: micro-parameters used (Table 3 × modulus {:.3}, kratio {:.3}, tensile {:.3}, cohesion {:.3}; slit {:+.3}; α_ten, α_coh × {:.3})",
+            m.modulus, m.kratio, m.tensile, m.cohesion, m.slit, m.boundary_strength
         ),
         header: [
             "group",
@@ -376,6 +437,8 @@ pub fn add(ctx: &Context, out: &mut Outputs) -> Result<()> {
             "c (MPa)",
             "φ (°)",
             "σc (MPa)",
+            "bonded / gapped / slit",
+            "λ (-)",
         ]
         .iter()
         .map(|s| s.to_string())

@@ -10,7 +10,7 @@ pub struct Pack;
 
 impl Stage for Pack {
     const NAME: &'static str = "pack";
-    const VERSION: u32 = 2;
+    const VERSION: u32 = 3;
 
     fn run(ctx: &Context) -> Result<Outputs> {
         let kind = ctx

@@ -44,6 +44,24 @@ fn strength_ratio_range(trace: &[crate::calibration::Step]) -> String {
     }
 }
 
+/// Which probed parameters the calibration froze, as a sentence.
+fn frozen_text(cal: &Calibrated) -> String {
+    let frozen: Vec<&str> = cal
+        .sensitivities
+        .iter()
+        .filter(|x| x.frozen)
+        .map(|x| x.parameter.name())
+        .collect();
+    if frozen.is_empty() {
+        "No probed parameter was frozen.".to_string()
+    } else {
+        format!(
+            "Frozen (no measured effect beyond twice the scatter): {}.",
+            frozen.join(", ")
+        )
+    }
+}
+
 /// Digest of the study as validated (SI values, canonical JSON).
 pub fn study_digest(study: &crate::config::Study) -> String {
     hex_digest(
@@ -54,7 +72,7 @@ pub fn study_digest(study: &crate::config::Study) -> String {
 
 impl Stage for Report {
     const NAME: &'static str = "report";
-    const VERSION: u32 = 5;
+    const VERSION: u32 = 6;
 
     fn run(ctx: &Context) -> Result<Outputs> {
         let s = ctx.study;
@@ -134,6 +152,23 @@ impl Stage for Report {
                 .map(|f| worst(f))
                 .fold(after, f64::max);
         }
+        // Resolution of the calibration specimen: balls per grain and the flat-joint share of bonds.
+        let iso: crate::packing::AssembledSpecimen = ctx.read_json(
+            ctx.inputs_of(StageKind::Assemble)
+                .find(|i| i.id == "assemble/ucs-R1.00-th000/r0")
+                .ok_or_else(|| crate::Error::Upstream {
+                    stage: Self::NAME,
+                    file: "assemble/ucs-R1.00-th000/r0".into(),
+                    what: "missing".into(),
+                })?,
+            "specimen.json",
+        )?;
+        let grains = iso
+            .grain
+            .iter()
+            .collect::<std::collections::BTreeSet<_>>()
+            .len();
+        let bonds = iso.stats.flat_joints + iso.stats.smooth_joints;
         let m = cal.multipliers;
         let context = json!({
             "study": {
@@ -143,15 +178,26 @@ impl Stage for Report {
                 "minerals": s.minerals.iter().map(|m| format!("{} {:.0} %", m.name, 100.0 * m.area_fraction)).collect::<Vec<_>>().join(", "),
                 "radius_min_mm": f(s.particles.radius_min * 1e3, 3), "radius_max_mm": f(s.particles.radius_max() * 1e3, 3),
                 "porosity": s.particles.porosity, "gap_ratio": s.particles.installation_gap_ratio,
+                "window_steps": crate::protocol::platens::window_steps(&s.loading),
+                "balls": iso.stats.balls, "grains": grains,
+                "balls_per_grain": f(iso.stats.balls as f64 / grains.max(1) as f64, 1),
+                "flat_joint_percent": f(100.0 * iso.stats.flat_joints as f64 / bonds.max(1) as f64, 0),
+                "resolution_limited": s.particles.resolution_limited,
             },
             "balance": {
                 "tolerance_percent": f(100.0 * BALANCE_TOLERANCE, 0), "max_relabelled": relabelled,
                 "before_percent": f(100.0 * before, 1), "after_percent": f(100.0 * after, 1),
             },
             "calibration": {
-                "verdict": if cal.converged { "The calibration reached every Table 2 tolerance.".to_string() } else { format!("The calibration did not reach: {}. Over its iterations the model's UCS/σt was {}, against {:.1} in Table 2: with these four multipliers UCS and σt move together.", cal.unmet.join("; "), strength_ratio_range(&cal.trace), s.calibration.ucs / s.calibration.tensile_strength) },
-                "chosen": cal.chosen, "max_iterations": s.calibration.max_iterations,
+                "verdict": if cal.converged { "The calibration reached every Table 2 tolerance.".to_string() } else { format!("The calibration did not reach: {}.", cal.unmet.join("; ")) },
+                "chosen": cal.chosen, "max_iterations": s.calibration.max_iterations, "evaluations": cal.trace.len(),
                 "modulus": f(m.modulus, 3), "kratio": f(m.kratio, 3), "tensile": f(m.tensile, 3), "cohesion": f(m.cohesion, 3),
+                "slit": f(m.slit, 3), "boundary_strength": f(m.boundary_strength, 3),
+                "frozen": frozen_text(&cal),
+                "explanation": cal.explanation,
+                "ratio_range": strength_ratio_range(&cal.trace),
+                "ratio_target": f(s.calibration.ucs / s.calibration.tensile_strength, 1),
+                "ratio": f(cal.ucs.peak_stress / cal.brazilian.tensile_strength, 1),
                 "e_gpa": f(cal.ucs.young_modulus * 1e-9, 2), "nu": f(cal.ucs.poisson_ratio, 3),
                 "ucs_mpa": f(cal.ucs.peak_stress * 1e-6, 1), "st_mpa": f(cal.brazilian.tensile_strength * 1e-6, 2),
             },
@@ -167,11 +213,16 @@ impl Stage for Report {
                         "φ = {phi:.1}°, c = {:.1} MPa (σc = {:.1} MPa, N = {:.2}, r² = {:.3}), so 45° − φ/2 = {:.1}°.",
                         c * 1e-6, l.intercept * 1e-6, l.slope, l.r2, 45.0 - 0.5 * phi
                     ),
-                    _ => "the envelope gives no friction angle (slope N ≤ 1 or fewer than two tests).".to_string(),
+                    _ => "the envelope gives no friction angle (slope N ≤ 1, or fewer than two tests went past their peak).".to_string(),
                 },
-                "biaxial": fit.biaxial.iter().map(|b| json!({
-                    "s3": f(b.confining_stress * 1e-6, 1), "s1": f(b.peak_axial_stress * 1e-6, 1), "strain": f(100.0 * b.peak_strain, 3),
-                })).collect::<Vec<_>>(),
+                "biaxial": fit.biaxial.iter().map(|b| {
+                    let peaked = b.stop == crate::protocol::StopReason::PostPeak;
+                    json!({
+                        "s3": f(b.confining_stress * 1e-6, 1), "s1": f(b.peak_axial_stress * 1e-6, 1), "strain": f(100.0 * b.peak_strain, 3),
+                        "stop": if peaked { "past the peak" } else { "on the strain limit (no peak)" },
+                        "fitted": if peaked { "yes" } else { "no" },
+                    })
+                }).collect::<Vec<_>>(),
             },
             "trends": trends,
             "figures": fig_paths,
