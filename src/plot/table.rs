@@ -36,7 +36,8 @@ impl Table {
         s
     }
 
-    /// SVG text: fixed row height, column widths from the longest cell (≈ 0.6 em per character).
+    /// SVG text: fixed row height, column widths from the longest cell (≈ 0.6 em per character),
+    /// the whole at least as wide as the title.
     pub fn svg(&self) -> String {
         let char_w = 0.62 * LABEL_SIZE as f64;
         let ncol = self.header.len();
@@ -52,7 +53,9 @@ impl Table {
             })
             .collect();
         let row_h = LABEL_SIZE as f64 * 1.8;
-        let width = widths.iter().sum::<f64>() + 20.0;
+        // Wide enough for the title too (≈ 0.62 em per character, as for the cells).
+        let title_w = self.title.chars().count() as f64 * 0.62 * TITLE_SIZE as f64 + 20.0;
+        let width = (widths.iter().sum::<f64>() + 20.0).max(title_w);
         let height = row_h * (self.rows.len() + 1) as f64 + 50.0;
         let mut s = format!(
             "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width:.0}\" height=\"{height:.0}\" viewBox=\"0 0 {width:.0} {height:.0}\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"

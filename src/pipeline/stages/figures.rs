@@ -33,7 +33,7 @@ fn ucs_window(ctx: &Context) -> (f64, f64, f64, f64) {
 
 impl Stage for Figures {
     const NAME: &'static str = "figures";
-    const VERSION: u32 = 7;
+    const VERSION: u32 = 9;
 
     fn run(ctx: &Context) -> Result<Outputs> {
         let names: Vec<String> = ctx.study.minerals.iter().map(|m| m.name.clone()).collect();

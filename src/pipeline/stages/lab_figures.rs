@@ -436,7 +436,7 @@ pub fn add(ctx: &Context, out: &mut Outputs) -> Result<()> {
             "N",
             "c (MPa)",
             "φ (°)",
-            "σc (MPa)",
+            "tensile strength (MPa)",
             "bonded / gapped / slit",
             "λ (-)",
         ]
