@@ -7,8 +7,8 @@
 //! `cargo run --release --example ablation -- CACHE_DIR [STUDY_FILE] [REPLICAS] [ROW ...]`
 //!
 //! Prints one CSV line per (row, replica), then a Markdown table of means ± sd over replicas
-//! (sample sd, n − 1), and writes both plus a figure (UCS/σt against the shear-crack share, one
-//! marker per row with ± 1 sd bars) to `ablation.csv`, `ablation.md` and `ablation.svg` in the
+//! (sample sd, n − 1), and writes both plus a figure (per row: UCS/σt and the shear-crack share,
+//! bars with ± 1 sd whiskers) to `ablation.csv`, `ablation.md` and `ablation.svg` in the
 //! folder named by `GBM2D_ABLATION_OUT` (default: the working directory). With
 //! `GBM2D_ABLATION_BIAXIAL=1` each row also runs the study's biaxial tests on replica 0 and reports
 //! the friction angle of their envelope (post-peak tests only). With `GBM2D_ABLATION_RESUME=FILE`
@@ -22,7 +22,6 @@ use gbm2d::contact::{LawKind, Mode};
 use gbm2d::packing::AssembledSpecimen;
 use gbm2d::pipeline::stages::calibrate::Calibrated;
 use gbm2d::pipeline::{Options, run_with_upstream};
-use gbm2d::plot::curves::{Chart, Series, figure, palette};
 use gbm2d::protocol::{biaxial, brazilian, uniaxial};
 
 /// One ingredient changed from the calibrated state.
@@ -161,6 +160,77 @@ fn friction_angle(
         ),
         None => format!("none ({peaked} of {} tests post-peak)", tests.len()),
     })
+}
+
+/// Two horizontal bar panels sharing the row labels: per row a bar at the mean, a ± sd whisker,
+/// and a dashed reference line.
+fn bars(title: &str, panels: [(&str, &[(String, (f64, f64))], Option<f64>); 2]) -> String {
+    let esc = |t: &str| t.replace('&', "&amp;").replace('<', "&lt;");
+    let rows = panels[0].1.len();
+    let (label_w, panel_w, row_h, top) = (300.0, 330.0, 24.0, 70.0);
+    let width = label_w + 2.0 * (panel_w + 40.0);
+    let bottom = top + row_h * rows as f64;
+    let mut s = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width:.0}\" height=\"{:.0}\" font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"10\" y=\"24\" font-size=\"15\">{}</text>\n",
+        bottom + 40.0,
+        esc(title)
+    );
+    for (k, (name, _)) in panels[0].1.iter().enumerate() {
+        s.push_str(&format!(
+            "<text x=\"{:.0}\" y=\"{:.1}\" font-size=\"12\" text-anchor=\"end\">{}</text>\n",
+            label_w - 8.0,
+            top + row_h * (k as f64 + 0.7),
+            esc(name)
+        ));
+    }
+    for (p, (axis, data, reference)) in panels.iter().enumerate() {
+        let x0 = label_w + p as f64 * (panel_w + 40.0);
+        let max = data
+            .iter()
+            .map(|(_, (m, sd))| m + sd)
+            .chain(*reference)
+            .fold(1e-9, f64::max)
+            * 1.05;
+        let x = |v: f64| x0 + panel_w * (v / max).clamp(0.0, 1.0);
+        s.push_str(&format!(
+            "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"12\" text-anchor=\"middle\">{}</text>\n<line x1=\"{x0:.1}\" y1=\"{:.1}\" x2=\"{x0:.1}\" y2=\"{bottom:.1}\" stroke=\"black\"/>\n",
+            x0 + 0.5 * panel_w,
+            top - 14.0,
+            esc(axis),
+            top - 4.0
+        ));
+        for (k, (_, (mean, sd))) in data.iter().enumerate() {
+            let y = top + row_h * k as f64;
+            let mid = y + 0.5 * row_h;
+            s.push_str(&format!(
+                "<rect x=\"{x0:.1}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"#0072b2\" opacity=\"0.75\"/>\n<line x1=\"{:.1}\" y1=\"{mid:.1}\" x2=\"{:.1}\" y2=\"{mid:.1}\" stroke=\"black\"/>\n<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"11\">{mean:.1}</text>\n",
+                y + 4.0,
+                x(*mean) - x0,
+                row_h - 8.0,
+                x(mean - sd),
+                x(mean + sd),
+                x(mean + sd) + 4.0,
+                y + 0.7 * row_h
+            ));
+        }
+        for t in 0..=5 {
+            let v = max * f64::from(t) / 5.0;
+            s.push_str(&format!(
+                "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"10\" text-anchor=\"middle\">{v:.0}</text>\n",
+                x(v),
+                bottom + 16.0
+            ));
+        }
+        if let Some(r) = reference {
+            s.push_str(&format!(
+                "<line x1=\"{0:.1}\" y1=\"{1:.1}\" x2=\"{0:.1}\" y2=\"{bottom:.1}\" stroke=\"#d55e00\" stroke-dasharray=\"5,4\"/>\n",
+                x(*r),
+                top - 4.0
+            ));
+        }
+    }
+    s.push_str("</svg>\n");
+    s
 }
 
 /// A `Measured` back from one CSV line of an earlier run.
@@ -339,8 +409,8 @@ fn main() -> anyhow::Result<()> {
     let mut md = String::from(
         "| ingredient changed | UCS (MPa) | σt (MPa) | UCS/σt | E (GPa) | ν | shear cracks (%) | intra-granular (%) | FJ bonds (%) | balls per grain | wall (s) | biaxial φ (replica 0) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
-    let mut series = Vec::new();
-    for (k, (name, rs, phi)) in summary.iter().enumerate() {
+    let (mut ratio_bars, mut shear_bars) = (Vec::new(), Vec::new());
+    for (name, rs, phi) in &summary {
         let stat = |f: &dyn Fn(&Measured) -> f64| {
             let v: Vec<f64> = rs.iter().map(f).collect();
             let n = v.len() as f64;
@@ -366,30 +436,24 @@ fn main() -> anyhow::Result<()> {
             cell(&|m| m.balls_per_grain, 1),
             cell(&|m| m.wall, 0),
         ));
-        let (x, _) = stat(&|m| 100.0 * m.shear_share);
-        let (y, sd) = stat(&|m| m.ucs / m.tensile);
-        let mut s = Series::marked(name.clone(), vec![(x, y)], palette(k));
-        s.errors = Some(vec![sd]);
-        series.push(s);
+        ratio_bars.push((name.clone(), stat(&|m| m.ucs / m.tensile)));
+        shear_bars.push((name.clone(), stat(&|m| 100.0 * m.shear_share)));
     }
     println!("\n{md}");
-    let chart = Chart {
-        title: format!("one ingredient changed at a time, {replicas} replicas (± 1 sd)"),
-        x_label: "shear cracks at the UCS stop (%)".into(),
-        y_label: "UCS/σt (-)".into(),
-        series,
-        band: None,
-    };
-    let svg = figure(
+    let svg = bars(
         &format!(
-            "Ablation of the calibrated {} model: UCS/σt against the shear-crack share (Table 2: 27)",
+            "Ablation of the calibrated {} model: one ingredient changed at a time, {replicas} replicas (mean ± 1 sd)",
             study.name
         ),
-        &[chart],
-        1,
-        900,
-        560,
-    )?;
+        [
+            ("UCS/σt (-); dashed: Table 2, 27", &ratio_bars, Some(27.0)),
+            (
+                "shear cracks at the UCS stop (%); dashed: 10 %",
+                &shear_bars,
+                Some(10.0),
+            ),
+        ],
+    );
     let out = std::path::PathBuf::from(
         std::env::var("GBM2D_ABLATION_OUT").unwrap_or_else(|_| ".".into()),
     );
