@@ -162,9 +162,12 @@ fn friction_angle(
     })
 }
 
+/// One bar panel: its axis title, per row (label, (mean, sd)), and an optional reference line.
+type Panel<'a> = (&'a str, &'a [(String, (f64, f64))], Option<f64>);
+
 /// Two horizontal bar panels sharing the row labels: per row a bar at the mean, a ± sd whisker,
 /// and a dashed reference line.
-fn bars(title: &str, panels: [(&str, &[(String, (f64, f64))], Option<f64>); 2]) -> String {
+fn bars(title: &str, panels: [Panel; 2]) -> String {
     let esc = |t: &str| t.replace('&', "&amp;").replace('<', "&lt;");
     let rows = panels[0].1.len();
     let (label_w, panel_w, row_h, top) = (300.0, 330.0, 24.0, 70.0);
