@@ -1,5 +1,8 @@
 //! Contact-kernel micro-benchmarks (`cargo bench`): evaluations per second of each law through the
-//! same `single()` entry point the tests use, on a loaded but unbroken contact.
+//! same `single()` entry point the tests use, on loaded but unbroken contacts. Two figures per law:
+//! *latency* — one contact evaluated again and again (each evaluation waits for the state the last
+//! one wrote), and *throughput* — 4096 independent contacts evaluated in turn, as the engine's
+//! force loop does.
 
 use gbm2d::contact::flat_joint::FlatJointParams;
 use gbm2d::contact::smooth_joint::SmoothJointParams;
@@ -7,34 +10,57 @@ use gbm2d::contact::{Body, FlatJoint, Law, Linear, SmoothJoint, single};
 use std::hint::black_box;
 use std::time::Instant;
 
-fn time(name: &str, mut law: Law) {
-    let r = 2e-4;
+const R: f64 = 2e-4;
+
+/// Piece 2 of contact `k` of a set: slightly overlapping piece 1 at the origin, in a direction
+/// that varies with k (so the frames differ, as in a specimen).
+fn partner(k: usize) -> Body {
+    let a = 0.37 * k as f64;
+    let d = 2.0 * R - 1e-8;
+    Body {
+        position: [d * a.cos(), d * a.sin()],
+        velocity: [-1e-4, 1e-4],
+        spin: 1e-3,
+        radius: R,
+    }
+}
+
+fn time(name: &str, law: Law) {
     let b1 = Body {
         position: [0.0, 0.0],
         velocity: [0.0, 0.0],
         spin: 0.0,
-        radius: r,
-    };
-    let mut b2 = Body {
-        position: [2.0 * r - 1e-8, 1e-9],
-        velocity: [-1e-4, 1e-4],
-        spin: 1e-3,
-        radius: r,
+        radius: R,
     };
     let n = 5_000_000u64;
-    let t = Instant::now();
     let mut acc = 0.0;
+    // Latency: one contact; alternate the direction so it stays loaded and intact.
+    let (mut one, mut b2) = (law.clone(), partner(0));
+    let t = Instant::now();
     for k in 0..n {
-        // Alternate the direction so the contact stays loaded and intact.
         b2.velocity[0] = if k % 2000 < 1000 { -1e-4 } else { 1e-4 };
-        let (resp, m1, m2) = single(black_box(&mut law), black_box(&b1), black_box(&b2), 1e-8);
+        let (resp, m1, m2) = single(black_box(&mut one), black_box(&b1), black_box(&b2), 1e-8);
         acc += resp.force[0] + m1 + m2;
     }
-    let s = t.elapsed().as_secs_f64();
+    let latency = t.elapsed().as_secs_f64() / n as f64;
+    // Throughput: many independent contacts.
+    let mut set: Vec<(Law, Body)> = (0..4096).map(|k| (law.clone(), partner(k))).collect();
+    let rounds = n / set.len() as u64;
+    let t = Instant::now();
+    for round in 0..rounds {
+        let v = if round % 400 < 200 { -1e-4 } else { 1e-4 };
+        for (l, b2) in set.iter_mut() {
+            b2.velocity[0] = v;
+            let (resp, m1, m2) = single(black_box(l), black_box(&b1), black_box(b2), 1e-8);
+            acc += resp.force[0] + m1 + m2;
+        }
+    }
+    let throughput = t.elapsed().as_secs_f64() / (rounds * set.len() as u64) as f64;
     println!(
-        "{name:>12}: {:7.1} M evaluations/s ({:.1} ns each) [{}]",
-        n as f64 / s * 1e-6,
-        s / n as f64 * 1e9,
+        "{name:>12}: latency {:5.1} ns, throughput {:5.1} ns per evaluation ({:.1} M/s) [{}]",
+        latency * 1e9,
+        throughput * 1e9,
+        1e-6 / throughput,
         black_box(acc).is_finite()
     );
 }

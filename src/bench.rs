@@ -1,6 +1,6 @@
 //! `gbm2d bench`: a bonded GBM specimen of about N balls (FJM inside grains, SJM on boundaries, as
-//! the study assembles it) loaded in uniaxial compression through the peak; times S steps after a
-//! warm-up. The platen velocity is set so that the peak falls inside the timed window, which makes
+//! the study assembles it) — or, with `--study`, the assembled specimen of a study's calibration
+//! case — loaded in uniaxial compression through the peak; times S steps after a warm-up. The platen velocity is set so that the peak falls inside the timed window, which makes
 //! the loading 10–30 times faster than the quick study's (the specimen is still several wave
 //! transits from start to peak): the window covers bond breakage at and after the peak.
 
@@ -9,7 +9,7 @@ use crate::contact::assignment::{MaterialTable, Multipliers};
 use crate::error::Result;
 use crate::geometry::mtm::{Mtm, transform_cells};
 use crate::geometry::{seeds, voronoi};
-use crate::packing::assemble::{Outline, assemble};
+use crate::packing::assemble::{AssembledSpecimen, Outline, assemble};
 use crate::protocol::platens::{BOTTOM, TOP, add_platens};
 use crate::protocol::uniaxial;
 use crate::solver::{NewContacts, Solver};
@@ -93,21 +93,27 @@ pub fn specimen(study: &Study, balls: usize) -> Result<Bench> {
         p.installation_gap_ratio,
         &mut rng,
     )?;
+    Ok(loaded(study, &spec))
+}
+
+/// An assembled specimen between platens with the study's uncalibrated materials (not timed).
+pub fn loaded(study: &Study, spec: &AssembledSpecimen) -> Bench {
     let table = MaterialTable::new(study, &Multipliers::default());
     let rmin = spec.radii.iter().copied().fold(f64::INFINITY, f64::min);
     let mut s = Solver::new(
-        spec.balls(p.density),
+        spec.balls(study.particles.density),
         Vec::new(),
         spec.contacts(&table),
         NewContacts::from_table(&table),
         uniaxial::settings(&study.loading, rmin),
     );
-    let length0 = add_platens(&mut s, 0.25 * w);
-    Ok(Bench {
+    let width = uniaxial::spec_width(spec);
+    let length0 = add_platens(&mut s, 0.25 * width);
+    Bench {
         solver: s,
         length0,
-        width: w,
-    })
+        width,
+    }
 }
 
 /// What the loading loop watches.

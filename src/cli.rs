@@ -110,8 +110,12 @@ pub enum Command {
         /// Axial strain at the end of the timed steps; sets the platen velocity [-].
         #[arg(long, default_value_t = 0.015)]
         final_strain: f64,
-        /// Print one JSON object.
+        /// Print one JSON object instead of the one-line summary.
         #[arg(long)]
         json: bool,
+        /// Bench the assembled specimen of this study's calibration case (computed through the
+        /// cache if missing) instead of a synthetic one of --balls balls.
+        #[arg(long)]
+        study: Option<PathBuf>,
     },
 }

@@ -240,9 +240,28 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
             warmup,
             final_strain,
             json,
+            study,
         } => {
-            let study = Study::quick();
-            let mut b = gbm2d::bench::specimen(&study, balls)?;
+            let mut b = match study {
+                None => gbm2d::bench::specimen(&Study::quick(), balls)?,
+                Some(path) => {
+                    let study = Study::load(&path)?;
+                    let opts = Options {
+                        cache_dir,
+                        out_root: PathBuf::from("."),
+                        force: Vec::new(),
+                        quiet: cli.quiet,
+                    };
+                    let id = "assemble/ucs-R1.00-th000/r0";
+                    let dir = pipeline::run_with_upstream(&study, &opts, id)?;
+                    let file = dir.join("specimen.json");
+                    let spec = serde_json::from_slice(
+                        &std::fs::read(&file).with_context(|| file.display().to_string())?,
+                    )
+                    .with_context(|| format!("{}: not an assembled specimen", file.display()))?;
+                    gbm2d::bench::loaded(&study, &spec)
+                }
+            };
             let loading = gbm2d::bench::Loading {
                 warmup,
                 steps,
@@ -259,28 +278,21 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
             if json {
                 println!("{}", serde_json::to_string(&r)?);
             } else {
+                let shares: Vec<String> = r
+                    .phase_share
+                    .iter()
+                    .map(|(k, v)| format!("{k} {:.0}%", v * 100.0))
+                    .collect();
                 println!(
-                    "{} balls, {} contacts, {} steps on {} threads: {:.3} s, {:.2} M contact-steps/s, {:.2} M particle-steps/s, {} breaks",
+                    "{} balls, {} contacts, {} threads: {:.1} M contact-steps/s ({} steps in {:.1} s; {})",
                     r.balls,
                     r.contacts,
-                    r.steps,
                     r.threads,
-                    r.wall_s,
                     r.contact_steps_per_s * 1e-6,
-                    r.particle_steps_per_s * 1e-6,
-                    r.breaks
+                    r.steps,
+                    r.wall_s,
+                    shares.join(", ")
                 );
-                println!(
-                    "  platens at {:.3} m/s to axial strain {:.2e}: peak {:.1} MPa at timed step {}, final {:.1} MPa",
-                    r.platen_velocity_m_s,
-                    r.final_axial_strain,
-                    r.peak_stress_mpa,
-                    r.peak_step,
-                    r.final_stress_mpa
-                );
-                for (k, v) in &r.phase_share {
-                    println!("  {k:>12}: {:5.1} %", v * 100.0);
-                }
             }
         }
     }

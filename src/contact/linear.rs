@@ -62,14 +62,23 @@ impl Linear {
     }
 }
 
+impl Linear {
+    /// The response of a contact whose pieces do not touch: no force, and the shear history is
+    /// forgotten.
+    #[inline]
+    pub fn separate(&mut self) -> Response {
+        self.shear_force = 0.0;
+        self.normal_force = 0.0;
+        Response::default()
+    }
+}
+
 impl ContactLaw for Linear {
     #[inline]
     fn respond(&mut self, k: &Kinematics) -> Response {
         let gap = k.gap;
         if gap >= 0.0 {
-            self.shear_force = 0.0;
-            self.normal_force = 0.0;
-            return Response::default();
+            return self.separate();
         }
         let fn_ = self.kn * gap;
         let trial = self.shear_force - self.ks * k.shear_increment();

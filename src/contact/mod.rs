@@ -238,6 +238,17 @@ pub fn kinematics(b1: &Body, b2: &Body, dt: f64) -> Kinematics {
     }
 }
 
+/// Whether two balls are apart by more than any rounding of [`kinematics`]' gap could hide:
+/// d² > (R1 + R2)² (1 + 10⁻⁹), decided without the square root. A linear contact between them
+/// responds exactly as [`Linear::separate`], so the hot loop can skip its kinematics.
+#[inline]
+pub fn clearly_apart(b1: &Body, b2: &Body) -> bool {
+    let dx = b2.position[0] - b1.position[0];
+    let dy = b2.position[1] - b1.position[1];
+    let s = b1.radius + b2.radius;
+    dx * dx + dy * dy > s * s * (1.0 + 1e-9)
+}
+
 /// Velocity of the material point of `b` at `p`: v + ω ẑ×(p − x) [m/s].
 #[inline]
 pub fn point_velocity(b: &Body, p: Point) -> Point {

@@ -2,7 +2,8 @@
 
 use super::{Solver, contact_set, grid, timestep};
 use crate::contact::{
-    Body, ContactLaw, Kinematics, Law, Mode, cross, kinematics, moments_about_centres,
+    Body, ContactLaw, Kinematics, Law, Mode, clearly_apart, cross, kinematics,
+    moments_about_centres,
 };
 use crate::error::{Error, Result};
 use crate::geometry::Point;
@@ -48,6 +49,9 @@ pub(super) struct Workspace {
     ref_x: Vec<f64>,
     ref_y: Vec<f64>,
     wall_ref: Vec<Point>,
+    /// Each ball's kinematic state packed contiguously, so a contact reads two cache lines instead
+    /// of twelve scattered words; written by the motion pass.
+    bodies: Vec<Body>,
 }
 
 #[inline]
@@ -113,7 +117,7 @@ impl Solver {
         }
         let t2 = Instant::now();
         self.times.detection += t2 - t1;
-        self.compute_forces(self.dt);
+        self.forces(self.dt);
         self.step += 1;
         self.time += self.dt;
         Ok(())
@@ -136,15 +140,17 @@ impl Solver {
         let vmax2 = self.settings.max_speed * self.settings.max_speed;
         let b = &mut self.balls;
         let (rx, ry) = (&self.state.ref_x, &self.state.ref_y);
+        self.state.bodies.resize(b.len(), Body::default());
         let damp = |f: f64, v: f64| f - alpha * f.abs() * v.signum() * (v != 0.0) as u8 as f64;
         let worst =
             b.x.par_iter_mut()
                 .zip(b.y.par_iter_mut())
                 .zip(b.vx.par_iter_mut().zip(b.vy.par_iter_mut()))
                 .zip(b.rotation.par_iter_mut().zip(b.spin.par_iter_mut()))
+                .zip(self.state.bodies.par_iter_mut())
                 .enumerate()
                 .with_min_len(MIN_LEN)
-                .map(|(i, (((x, y), (vx, vy)), (rot, spin)))| {
+                .map(|(i, ((((x, y), (vx, vy)), (rot, spin)), packed))| {
                     let m = b.mass[i];
                     *vx += damp(b.fx[i], *vx) / m * dt;
                     *vy += damp(b.fy[i], *vy) / m * dt;
@@ -152,6 +158,12 @@ impl Solver {
                     *x += *vx * dt;
                     *y += *vy * dt;
                     *rot += *spin * dt;
+                    *packed = Body {
+                        position: [*x, *y],
+                        velocity: [*vx, *vy],
+                        spin: *spin,
+                        radius: b.radius[i],
+                    };
                     let v2 = *vx * *vx + *vy * *vy;
                     let bad = !(x.is_finite() && y.is_finite() && spin.is_finite()) || v2 > vmax2;
                     let d2 = (*x - rx[i]).powi(2) + (*y - ry[i]).powi(2);
@@ -208,18 +220,36 @@ impl Solver {
     /// Force–displacement for all contacts over an increment of `dt` [s] (0 = recompute forces from
     /// the current state without motion), then accumulate onto balls and walls.
     pub fn compute_forces(&mut self, dt: f64) {
+        let b = &self.balls;
+        self.state.bodies = (0..b.len()).map(|i| body(b, i)).collect();
+        self.forces(dt);
+    }
+
+    /// [`Solver::compute_forces`] from the packed states the motion pass left.
+    fn forces(&mut self, dt: f64) {
         let t0 = Instant::now();
-        let balls = &self.balls;
-        // Integer count of contacts with an event: steps without one skip the event scan.
-        let events: usize = self
+        let bodies = &self.state.bodies;
+        // The contacts with a break event, in contact order (rayon's collect keeps it), so the
+        // event pass needs no scan over every contact.
+        let hits: Vec<u32> = self
             .contacts
             .par_iter_mut()
             .zip(self.state.out.par_iter_mut())
+            .enumerate()
             .with_min_len(MIN_LEN)
-            .map(|(c, out)| {
+            .filter_map(|(idx, (c, out))| {
                 let (i, j) = (c.i as usize, c.j as usize);
-                let (b1, b2) = (body(balls, i), body(balls, j));
-                let k = kinematics(&b1, &b2, dt);
+                let (b1, b2) = (&bodies[i], &bodies[j]);
+                // Most linear contacts are detection candidates that do not touch: their
+                // response is known without the frame (a zero force, whose moments add nothing).
+                if let Law::Linear(l) = &mut c.law
+                    && clearly_apart(b1, b2)
+                {
+                    l.separate();
+                    *out = ContactOut::default();
+                    return None;
+                }
+                let k = kinematics(b1, b2, dt);
                 let r = c.law.respond(&k);
                 let (m1, m2) = moments_about_centres(&r, k.point, b1.position, b2.position);
                 *out = ContactOut {
@@ -229,16 +259,16 @@ impl Solver {
                     broken: r.broken,
                     in_shear: r.broken_in_shear,
                 };
-                (r.broken != 0) as usize
+                (r.broken != 0).then_some(idx as u32)
             })
-            .sum();
+            .collect();
         let t1 = Instant::now();
         self.times.forces += t1 - t0;
         self.accumulate(dt);
         let t2 = Instant::now();
         self.times.accumulation += t2 - t1;
-        if events > 0 {
-            self.collect_events();
+        if !hits.is_empty() {
+            self.collect_events(&hits);
         }
         self.times.events += Instant::now() - t2;
     }
@@ -288,20 +318,10 @@ impl Solver {
         }
     }
 
-    /// Break events in contact order.
-    fn collect_events(&mut self) {
-        // A parallel scan (a serial one over every contact costs as much as the motion phase); the
-        // indices come back in contact order.
-        let hits: Vec<usize> = self
-            .state
-            .out
-            .par_iter()
-            .enumerate()
-            .with_min_len(4 * MIN_LEN)
-            .filter(|(_, o)| o.broken != 0)
-            .map(|(idx, _)| idx)
-            .collect();
-        for idx in hits {
+    /// Break events of the contacts `hits` (in contact order).
+    fn collect_events(&mut self, hits: &[u32]) {
+        for &idx in hits {
+            let idx = idx as usize;
             let o = self.state.out[idx];
             let c = &self.contacts[idx];
             let (i, j) = (c.i as usize, c.j as usize);
