@@ -79,7 +79,7 @@ impl Stage for Calibrate {
             ctx.read_json(find("assemble/brazilian-")?, "specimen.json")?;
         let targets = &study.calibration;
         let mut runs: Vec<(PlatenRun, UcsSummary, PlatenRun, BrazilianSummary)> = Vec::new();
-        let bar = ctx.progress.add(indicatif::ProgressBar::new_spinner());
+        let bars = [(); 2].map(|_| ctx.progress.add(indicatif::ProgressBar::new_spinner()));
         let outcome: Outcome =
             calibration::calibrate(targets, Multipliers::default(), |m, role| {
                 let k = runs.len();
@@ -89,22 +89,31 @@ impl Stage for Calibrate {
                     Role::Step(level) => format!("level-{level} step"),
                 };
                 let table = MaterialTable::new(study, m);
-                bar.set_prefix(format!("calibrate {k} ({what}): UCS"));
-                let (ucs_run, ucs, _) = uniaxial::run(
-                    &ucs_spec,
-                    &table,
-                    &study.loading,
-                    study.particles.density,
-                    &bar,
-                )?;
-                bar.set_prefix(format!("calibrate {k} ({what}): Brazilian"));
-                let (braz_run, braz) = brazilian::run(
-                    &braz_spec,
-                    &table,
-                    &study.loading,
-                    study.particles.density,
-                    &bar,
-                )?;
+                bars[0].set_prefix(format!("calibrate {k} ({what}): UCS"));
+                bars[1].set_prefix(format!("calibrate {k} ({what}): Brazilian"));
+                // The two tests are independent and each is deterministic whatever the thread
+                // count, so running them side by side changes no result.
+                let (ucs, braz) = rayon::join(
+                    || {
+                        uniaxial::run(
+                            &ucs_spec,
+                            &table,
+                            &study.loading,
+                            study.particles.density,
+                            &bars[0],
+                        )
+                    },
+                    || {
+                        brazilian::run(
+                            &braz_spec,
+                            &table,
+                            &study.loading,
+                            study.particles.density,
+                            &bars[1],
+                        )
+                    },
+                );
+                let ((ucs_run, ucs, _), (braz_run, braz)) = (ucs?, braz?);
                 let measured = Measured {
                     young_modulus: ucs.young_modulus,
                     poisson_ratio: ucs.poisson_ratio,
@@ -114,7 +123,7 @@ impl Stage for Calibrate {
                 runs.push((ucs_run, ucs, braz_run, braz));
                 Ok(measured)
             })?;
-        bar.finish_and_clear();
+        bars.iter().for_each(|b| b.finish_and_clear());
         let c = outcome.chosen;
         let (ucs_run, ucs, braz_run, braz) = runs.swap_remove(c);
         let chosen = outcome.trace[c];
