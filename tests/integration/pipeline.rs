@@ -386,3 +386,39 @@ fn sbatch_writes_one_array_per_level_of_cache_misses_and_none_once_cached() {
     let out = ok(d.path(), &["sbatch", "tiny.toml"]);
     assert!(out.contains("in 0 array job(s)"), "{out}");
 }
+
+#[test]
+fn bench_study_loads_the_calibration_specimen_the_pipeline_assembles() {
+    let d = project();
+    let line = ok(
+        d.path(),
+        &[
+            "--quiet",
+            "bench",
+            "--study",
+            "tiny.toml",
+            "--steps",
+            "300",
+            "--warmup",
+            "100",
+        ],
+    );
+    // The bench computed the calibration case's assembly through the cache; a run reuses it.
+    let s = ok(d.path(), &["status", "tiny.toml"]);
+    assert!(s.contains("assemble/ucs-R1.00-th000/r0: hit"), "{s}");
+    let entries = tree(&d.path().join("pipeline/.cache/assemble"));
+    let (_, bytes) = entries
+        .iter()
+        .find(|(p, _)| p.ends_with("specimen.json"))
+        .expect("an assembled specimen in the cache");
+    let spec: serde_json::Value = serde_json::from_slice(bytes).unwrap();
+    let balls = spec["centres"].as_array().unwrap().len();
+    assert!(
+        line.starts_with(&format!("{balls} balls, ")),
+        "bench line {line:?} vs {balls} balls in the specimen"
+    );
+    assert!(
+        line.contains("M contact-steps/s") && line.contains("forces"),
+        "{line}"
+    );
+}
