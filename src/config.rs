@@ -381,10 +381,21 @@ impl Study {
 
     /// Parse and validate study text; `source_name` is used in messages.
     pub fn parse(text: &str, source_name: &str) -> Result<Study> {
-        let de = toml::Deserializer::parse(text)
-            .map_err(|e| Error::config(source_name, "(file)", None, one_line(e.message())))?;
+        let de = toml::Deserializer::parse(text).map_err(|e| {
+            Error::config(
+                source_name,
+                locate(text, e.span()),
+                None,
+                one_line(e.message()),
+            )
+        })?;
         let raw: RawStudy = serde_path_to_error::deserialize(de).map_err(|e| {
             let path = e.path().to_string();
+            let path = match e.inner().span() {
+                Some(span) if path == "." => locate(text, Some(span)),
+                Some(span) => format!("{path}, {}", locate(text, Some(span))),
+                None => path,
+            };
             Error::config(source_name, path, None, one_line(e.inner().message()))
         })?;
         validate(raw, source_name)
@@ -401,6 +412,23 @@ impl Study {
             }
         }
         v
+    }
+}
+
+/// "line L, column C" of a byte span's start, with the spanned text when it is a short one-line
+/// snippet (the key of a "duplicate key"), or "(file)" without a span.
+fn locate(text: &str, span: Option<std::ops::Range<usize>>) -> String {
+    let Some(span) = span else {
+        return "(file)".to_string();
+    };
+    let before = &text[..text.floor_char_boundary(span.start)];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    match text.get(span).map(str::trim) {
+        Some(s) if !s.is_empty() && s.len() <= 60 && !s.contains('\n') => {
+            format!("line {line}, column {column} (`{s}`)")
+        }
+        _ => format!("line {line}, column {column}"),
     }
 }
 

@@ -29,8 +29,18 @@ fn describe(s: &Status) -> String {
 
 fn real_main(cli: cli::Cli) -> anyhow::Result<()> {
     if let Some(j) = cli.jobs {
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        // More workers than this only oversubscribes the machine (and a huge count takes minutes
+        // to spawn); results do not depend on the count.
+        let most = 16 * cores;
+        if !(1..=most).contains(&j) {
+            return Err(gbm2d::Error::Usage {
+                what: format!("--jobs {j}: give 1 to {most} worker threads ({cores} cores here)"),
+            }
+            .into());
+        }
         rayon::ThreadPoolBuilder::new()
-            .num_threads(j.max(1))
+            .num_threads(j)
             .build_global()
             .context("thread pool")?;
     }
@@ -44,6 +54,15 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
         .cache_dir
         .clone()
         .unwrap_or_else(|| PathBuf::from("pipeline/.cache"));
+    if cache_dir.exists() && !cache_dir.is_dir() {
+        return Err(gbm2d::Error::Usage {
+            what: format!(
+                "--cache-dir {}: exists and is not a directory",
+                cache_dir.display()
+            ),
+        }
+        .into());
+    }
     match cli.command {
         cli::Command::Run {
             study,

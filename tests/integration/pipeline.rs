@@ -208,6 +208,13 @@ fn every_class_of_bad_study_file_gets_exit_2_and_names_the_field() {
             "particles.porosity",
         ),
         ("replicas = 1", "replicas = 0", "replicas = 0"),
+        // TOML errors name where they are, and a duplicate key names the key.
+        (
+            "porosity = 0.14",
+            "porosity = 0.14\nporosity = 0.15",
+            "(`porosity`): duplicate key",
+        ),
+        ("porosity = 0.14", "porosity = [0.14", ", column "),
     ];
     for (from, to, expect) in cases {
         assert!(TINY.contains(from), "{from}");
@@ -233,6 +240,17 @@ fn every_class_of_bad_study_file_gets_exit_2_and_names_the_field() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("unknown stage \"nosuchstage\""));
     let o = gbm2d(d.path(), &["run", "missing.toml"]);
     assert_eq!(o.status.code(), Some(2));
+    // Bad command lines: a worker count of 0 or one the machine cannot hold, a cache "directory"
+    // that is a file.
+    for jobs in ["0", "100000"] {
+        let o = gbm2d(d.path(), &["--jobs", jobs, "status", "tiny.toml"]);
+        assert_eq!(o.status.code(), Some(2), "--jobs {jobs}");
+        assert!(String::from_utf8_lossy(&o.stderr).contains(&format!("--jobs {jobs}: give 1 to")));
+    }
+    std::fs::write(d.path().join("a-file"), "").unwrap();
+    let o = gbm2d(d.path(), &["--cache-dir", "a-file", "status", "tiny.toml"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("a-file: exists and is not a directory"));
 }
 
 #[test]
