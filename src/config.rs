@@ -421,7 +421,7 @@ fn locate(text: &str, span: Option<std::ops::Range<usize>>) -> String {
     let Some(span) = span else {
         return "(file)".to_string();
     };
-    let before = &text[..text.floor_char_boundary(span.start)];
+    let before = text.get(..span.start).unwrap_or(text);
     let line = before.matches('\n').count() + 1;
     let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
     match text.get(span).map(str::trim) {
