@@ -27,6 +27,16 @@ fn describe(s: &Status) -> String {
     }
 }
 
+/// Options for computing single instances into the cache (nothing is exported).
+fn upstream_options(cache_dir: PathBuf, quiet: bool) -> Options {
+    Options {
+        cache_dir,
+        out_root: PathBuf::from("."),
+        force: Vec::new(),
+        quiet,
+    }
+}
+
 fn real_main(cli: cli::Cli) -> anyhow::Result<()> {
     if let Some(j) = cli.jobs {
         let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
@@ -244,12 +254,7 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
         }
         cli::Command::RunOne { study, instance } => {
             let study = Study::load(&study)?;
-            let opts = Options {
-                cache_dir,
-                out_root: PathBuf::from("."),
-                force: Vec::new(),
-                quiet: cli.quiet,
-            };
+            let opts = upstream_options(cache_dir, cli.quiet);
             let s = pipeline::run_instance(&study, &opts, &instance)?;
             println!("{instance}: {}", describe(&s));
         }
@@ -265,12 +270,7 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
                 None => gbm2d::bench::specimen(&Study::quick(), balls)?,
                 Some(path) => {
                     let study = Study::load(&path)?;
-                    let opts = Options {
-                        cache_dir,
-                        out_root: PathBuf::from("."),
-                        force: Vec::new(),
-                        quiet: cli.quiet,
-                    };
+                    let opts = upstream_options(cache_dir, cli.quiet);
                     let id = "assemble/ucs-R1.00-th000/r0";
                     let dir = pipeline::run_with_upstream(&study, &opts, id)?;
                     let file = dir.join("specimen.json");
