@@ -34,6 +34,7 @@ use crate::config::Calibration as Targets;
 use crate::contact::assignment::Multipliers;
 use crate::error::Result;
 use nalgebra::{DMatrix, DVector};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// Macro properties measured in one evaluation.
@@ -336,26 +337,37 @@ pub fn choose(history: &[Step], t: &Targets) -> usize {
         .unwrap_or(0)
 }
 
-/// Run the calibration with `evaluate` (one UCS and one Brazilian test for a parameter set).
-pub fn calibrate(
+/// Run the calibration with `evaluate` (one UCS and one Brazilian test for a parameter set, and
+/// whatever else the caller keeps of them, `T`). Returns the outcome and each evaluation's `T` in
+/// trace order. The probes of a level are independent, so they are evaluated side by side; the
+/// outcome does not depend on it (each evaluation is deterministic, and the results are taken in
+/// the probes' order).
+pub fn calibrate<T: Send>(
     t: &Targets,
     start: Multipliers,
-    mut evaluate: impl FnMut(&Multipliers, Role) -> Result<Measured>,
-) -> Result<Outcome> {
+    evaluate: impl Fn(&Multipliers, Role) -> Result<(Measured, T)> + Sync,
+) -> Result<(Outcome, Vec<T>)> {
     let budget = t.max_iterations as usize;
     let (zt, tol) = z_target(t);
     let mut trace: Vec<Step> = Vec::new();
-    let mut run = |m: Multipliers, role: Role, trace: &mut Vec<Step>| -> Result<Measured> {
-        let measured = evaluate(&m, role)?;
-        trace.push(Step {
-            iteration: trace.len() as u32,
-            role,
-            multipliers: m,
-            measured,
-        });
-        Ok(measured)
-    };
-    run(start, Role::Start, &mut trace)?;
+    let mut kept: Vec<T> = Vec::new();
+    let mut record =
+        |m: Multipliers, role: Role, (measured, extra): (Measured, T), trace: &mut Vec<Step>| {
+            trace.push(Step {
+                iteration: trace.len() as u32,
+                role,
+                multipliers: m,
+                measured,
+            });
+            kept.push(extra);
+            measured
+        };
+    record(
+        start,
+        Role::Start,
+        evaluate(&start, Role::Start)?,
+        &mut trace,
+    );
     let mut sensitivities: Vec<Sensitivity> = Vec::new();
     // Sensitivity columns dz/dx, by parameter (Broyden-updated).
     let mut columns: Vec<(Parameter, [f64; 4])> = Vec::new();
@@ -372,21 +384,30 @@ pub fn calibrate(
             .into_iter()
             .filter(|p| p.level() == level)
             .collect();
-        for &p in &params {
-            if trace.len() >= budget {
-                break;
-            }
-            let x = p.coordinate(&best.multipliers);
-            // The other way when the probe would leave the range.
-            let (lo, hi) = p.bounds();
-            let h = if (lo..=hi).contains(&(x + p.probe())) {
-                p.probe()
-            } else {
-                -p.probe()
-            };
-            let mut m = best.multipliers;
-            p.set_coordinate(&mut m, x + h);
-            let y = run(m, Role::Probe(p), &mut trace)?;
+        // As many probes as the budget allows, each from the best point so far.
+        let probes: Vec<(Parameter, f64, Multipliers)> = params
+            .iter()
+            .take(budget.saturating_sub(trace.len()))
+            .map(|&p| {
+                let x = p.coordinate(&best.multipliers);
+                // The other way when the probe would leave the range.
+                let (lo, hi) = p.bounds();
+                let h = if (lo..=hi).contains(&(x + p.probe())) {
+                    p.probe()
+                } else {
+                    -p.probe()
+                };
+                let mut m = best.multipliers;
+                p.set_coordinate(&mut m, x + h);
+                (p, h, m)
+            })
+            .collect();
+        let results: Vec<Result<(Measured, T)>> = probes
+            .par_iter()
+            .map(|(p, _, m)| evaluate(m, Role::Probe(*p)))
+            .collect();
+        for ((p, h, m), result) in probes.into_iter().zip(results) {
+            let y = record(m, Role::Probe(p), result?, &mut trace);
             let (z0, z1) = (z(&best.measured), z(&y));
             let effect: [f64; 4] = std::array::from_fn(|i| z1[i] - z0[i]);
             let frozen = !usable(&y) || effect.iter().zip(NOISE).all(|(e, n)| e.abs() <= 2.0 * n);
@@ -428,19 +449,27 @@ pub fn calibrate(
             if taken.iter().all(|d| d.abs() < 1e-9) {
                 break;
             }
-            let y = run(m, Role::Step(level), &mut trace)?;
+            let y = record(
+                m,
+                Role::Step(level),
+                evaluate(&m, Role::Step(level))?,
+                &mut trace,
+            );
             if usable(&y) {
                 broyden(&mut columns, &taken, &zb, &z(&y));
             }
         }
     }
     let chosen = choose(&trace, t);
-    Ok(Outcome {
-        trace,
-        sensitivities,
-        given_up,
-        chosen,
-    })
+    Ok((
+        Outcome {
+            trace,
+            sensitivities,
+            given_up,
+            chosen,
+        },
+        kept,
+    ))
 }
 
 /// The damped Gauss–Newton step: (JᵀJ + D) Δx = −Jᵀr with J_ik = S_ik / tol_i and
@@ -621,7 +650,9 @@ mod tests {
             max_iterations: 14,
             ..t
         };
-        let o = calibrate(&t, Multipliers::default(), |m, _| Ok(model(m))).unwrap();
+        let o = calibrate(&t, Multipliers::default(), |m, _| Ok((model(m), ())))
+            .unwrap()
+            .0;
         let cohesion = o
             .sensitivities
             .iter()
@@ -657,7 +688,9 @@ mod tests {
                 ..x
             }
         };
-        let o = calibrate(&t, Multipliers::default(), |m, _| Ok(locked(m))).unwrap();
+        let o = calibrate(&t, Multipliers::default(), |m, _| Ok((locked(m), ())))
+            .unwrap()
+            .0;
         assert_eq!(o.given_up.first().map(|g| g.target), Some(2), "{o:#?}");
         let d = deviations(&o.trace[o.chosen].measured, &t);
         assert!(
@@ -675,7 +708,9 @@ mod tests {
             ucs: 60e6,
             ..model(m)
         };
-        let o = calibrate(&t, Multipliers::default(), |m, _| Ok(flat(m))).unwrap();
+        let o = calibrate(&t, Multipliers::default(), |m, _| Ok((flat(m), ())))
+            .unwrap()
+            .0;
         let why = explain(&o, &t);
         assert!(why[2].contains("no probed parameter moved it"), "{why:?}");
         let step = |iteration, e: f64, ucs: f64| Step {

@@ -78,52 +78,53 @@ impl Stage for Calibrate {
         let braz_spec: AssembledSpecimen =
             ctx.read_json(find("assemble/brazilian-")?, "specimen.json")?;
         let targets = &study.calibration;
-        let mut runs: Vec<(PlatenRun, UcsSummary, PlatenRun, BrazilianSummary)> = Vec::new();
-        let bars = [(); 2].map(|_| ctx.progress.add(indicatif::ProgressBar::new_spinner()));
-        let outcome: Outcome =
-            calibration::calibrate(targets, Multipliers::default(), |m, role| {
-                let k = runs.len();
-                let what = match role {
-                    Role::Start => "start".to_string(),
-                    Role::Probe(p) => format!("probe {}", p.name()),
-                    Role::Step(level) => format!("level-{level} step"),
-                };
-                let table = MaterialTable::new(study, m);
-                bars[0].set_prefix(format!("calibrate {k} ({what}): UCS"));
-                bars[1].set_prefix(format!("calibrate {k} ({what}): Brazilian"));
-                // The two tests are independent and each is deterministic whatever the thread
-                // count, so running them side by side changes no result.
-                let (ucs, braz) = rayon::join(
-                    || {
-                        uniaxial::run(
-                            &ucs_spec,
-                            &table,
-                            &study.loading,
-                            study.particles.density,
-                            &bars[0],
-                        )
-                    },
-                    || {
-                        brazilian::run(
-                            &braz_spec,
-                            &table,
-                            &study.loading,
-                            study.particles.density,
-                            &bars[1],
-                        )
-                    },
-                );
-                let ((ucs_run, ucs, _), (braz_run, braz)) = (ucs?, braz?);
-                let measured = Measured {
-                    young_modulus: ucs.young_modulus,
-                    poisson_ratio: ucs.poisson_ratio,
-                    ucs: ucs.peak_stress,
-                    tensile_strength: braz.tensile_strength,
-                };
-                runs.push((ucs_run, ucs, braz_run, braz));
-                Ok(measured)
-            })?;
-        bars.iter().for_each(|b| b.finish_and_clear());
+        let (outcome, mut runs): (
+            Outcome,
+            Vec<(PlatenRun, UcsSummary, PlatenRun, BrazilianSummary)>,
+        ) = calibration::calibrate(targets, Multipliers::default(), |m, role| {
+            let what = match role {
+                Role::Start => "start".to_string(),
+                Role::Probe(p) => format!("probe {}", p.name()),
+                Role::Step(level) => format!("level-{level} step"),
+            };
+            let table = MaterialTable::new(study, m);
+            let bars = ["UCS", "Brazilian"].map(|test| {
+                let bar = ctx.progress.add(indicatif::ProgressBar::new_spinner());
+                bar.set_prefix(format!("calibrate ({what}): {test}"));
+                bar
+            });
+            // The two tests are independent and each is deterministic whatever the thread
+            // count, so running them side by side changes no result.
+            let (ucs, braz) = rayon::join(
+                || {
+                    uniaxial::run(
+                        &ucs_spec,
+                        &table,
+                        &study.loading,
+                        study.particles.density,
+                        &bars[0],
+                    )
+                },
+                || {
+                    brazilian::run(
+                        &braz_spec,
+                        &table,
+                        &study.loading,
+                        study.particles.density,
+                        &bars[1],
+                    )
+                },
+            );
+            bars.iter().for_each(|b| b.finish_and_clear());
+            let ((ucs_run, ucs, _), (braz_run, braz)) = (ucs?, braz?);
+            let measured = Measured {
+                young_modulus: ucs.young_modulus,
+                poisson_ratio: ucs.poisson_ratio,
+                ucs: ucs.peak_stress,
+                tensile_strength: braz.tensile_strength,
+            };
+            Ok((measured, (ucs_run, ucs, braz_run, braz)))
+        })?;
         let c = outcome.chosen;
         let (ucs_run, ucs, braz_run, braz) = runs.swap_remove(c);
         let chosen = outcome.trace[c];
