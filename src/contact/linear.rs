@@ -60,9 +60,7 @@ impl Linear {
             normal_force: 0.0,
         }
     }
-}
 
-impl Linear {
     /// The response of a contact whose pieces do not touch: no force, and the shear history is
     /// forgotten.
     #[inline]

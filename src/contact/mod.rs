@@ -275,3 +275,45 @@ pub fn moments_about_centres(r: &Response, point: Point, x1: Point, x2: Point) -
     let m1 = -r.moment - cross(arm1, r.force);
     (m1, m2)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The skip test of the hot loop is only sound if "clearly apart" implies a non-negative gap
+    /// as `kinematics` computes it; probe separations from just overlapping to just beyond the
+    /// margin, at many radii and directions, where rounding decides.
+    #[test]
+    fn clearly_apart_balls_always_have_a_non_negative_gap() {
+        let (mut apart, mut near) = (0, 0);
+        for k in 0..2000 {
+            let r1 = 1e-4 * (1.0 + 0.37 * (k % 7) as f64);
+            let r2 = 1e-4 * (1.0 + 0.29 * (k % 11) as f64);
+            let angle = 0.001 * k as f64;
+            for rel in [-1e-12, 0.0, 1e-12, 4e-10, 5e-10, 5.1e-10, 6e-10, 1e-9] {
+                let d = (r1 + r2) * (1.0 + rel);
+                let b1 = Body {
+                    position: [0.3 + 1e-3 * k as f64, -0.2],
+                    radius: r1,
+                    ..Body::default()
+                };
+                let b2 = Body {
+                    position: [
+                        b1.position[0] + d * angle.cos(),
+                        b1.position[1] + d * angle.sin(),
+                    ],
+                    radius: r2,
+                    ..Body::default()
+                };
+                if clearly_apart(&b1, &b2) {
+                    apart += 1;
+                    assert!(kinematics(&b1, &b2, 0.0).gap >= 0.0, "r {r1} {r2}, d {d}");
+                } else {
+                    near += 1;
+                }
+            }
+        }
+        // Both outcomes occur, so the assertion was exercised at the boundary.
+        assert!(apart > 0 && near > 0, "apart {apart}, near {near}");
+    }
+}
