@@ -284,8 +284,9 @@ fn write_synced(path: &Path, bytes: &[u8]) -> Result<()> {
     f.sync_all().at(path)
 }
 
-/// A name unique to this process and moment (for temporary directories only; never hashed).
-fn unique() -> String {
+/// A name unique to this process and moment (for temporary directories and files only; never
+/// hashed).
+pub(super) fn unique() -> String {
     use std::sync::atomic::{AtomicU64, Ordering};
     static COUNTER: AtomicU64 = AtomicU64::new(0);
     let nanos = std::time::SystemTime::now()

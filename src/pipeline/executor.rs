@@ -318,7 +318,9 @@ fn export(
         let bytes = std::fs::read(entry.join(name)).at(entry.join(name))?;
         let target = dest.join(name);
         if std::fs::read(&target).ok().as_deref() != Some(bytes.as_slice()) {
-            let tmp = dest.join(format!(".{name}.tmp"));
+            // A temporary name of this process alone: runs sharing an out-dir never write or
+            // rename one another's temporaries.
+            let tmp = dest.join(format!(".{name}.{}.tmp", super::cache::unique()));
             std::fs::write(&tmp, &bytes).at(&tmp)?;
             std::fs::rename(&tmp, &target).at(&target)?;
             written.push(target);
@@ -332,14 +334,19 @@ fn export(
             .and_then(|s| s.to_str())
             .unwrap_or_default()
             .to_string();
-        if p.is_file() && !manifest.outputs.contains_key(&name) {
+        // Hidden files are other runs' temporaries (or not ours): never stale.
+        if p.is_file() && !name.starts_with('.') && !manifest.outputs.contains_key(&name) {
             stale.push(p);
         }
     }
     stale.sort();
     for p in stale {
-        std::fs::remove_file(&p).at(&p)?;
-        removed.push(p);
+        match std::fs::remove_file(&p) {
+            Ok(()) => removed.push(p),
+            // A concurrent run removed it first.
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => return Err(e).at(&p),
+        }
     }
     Ok(())
 }

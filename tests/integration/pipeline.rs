@@ -115,6 +115,41 @@ fn two_concurrent_runs_on_one_cache_both_succeed_with_identical_outputs() {
 }
 
 #[test]
+fn concurrent_runs_exporting_into_one_out_dir_all_succeed_with_the_same_files() {
+    let d = project();
+    ok(
+        d.path(),
+        &["--quiet", "run", "tiny.toml", "--out-dir", "reference"],
+    );
+    let reference = tree(&d.path().join("reference"));
+    // Everything is cached, so the runs reach the export at the same moment.
+    for round in 0..3 {
+        let shared = d.path().join("shared");
+        let _ = std::fs::remove_dir_all(&shared);
+        let runs: Vec<_> = (0..4)
+            .map(|_| {
+                std::process::Command::new(env!("CARGO_BIN_EXE_gbm2d"))
+                    .current_dir(d.path())
+                    .args(["--quiet", "run", "tiny.toml", "--out-dir", "shared"])
+                    .stdout(std::process::Stdio::null())
+                    .stderr(std::process::Stdio::piped())
+                    .spawn()
+                    .unwrap()
+            })
+            .collect();
+        for r in runs {
+            let o = r.wait_with_output().unwrap();
+            assert!(
+                o.status.success(),
+                "round {round}: {}",
+                String::from_utf8_lossy(&o.stderr)
+            );
+        }
+        assert_eq!(tree(&shared), reference, "round {round}");
+    }
+}
+
+#[test]
 fn a_run_killed_mid_stage_leaves_nothing_a_later_run_accepts() {
     let clean = project();
     ok(clean.path(), &["--quiet", "run", "tiny.toml"]);
