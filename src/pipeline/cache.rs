@@ -217,6 +217,39 @@ impl Cache {
         fs::rename(&tmp, &path).at(&path)
     }
 
+    /// Remove what interrupted writers left in `tmp/`: items whose name carries (by [`unique`]) the
+    /// id of a process that no longer runs. Items of running processes stay, so a concurrent run is
+    /// never disturbed; where liveness cannot be told (no `/proc`), nothing is removed. Returns
+    /// the number removed.
+    pub fn remove_orphans(&self) -> Result<usize> {
+        let tmp = self.root.join("tmp");
+        if !tmp.is_dir() || !Path::new("/proc/self").exists() {
+            return Ok(0);
+        }
+        let mut removed = 0;
+        for e in fs::read_dir(&tmp).at(&tmp)? {
+            let p = e.at(&tmp)?.path();
+            let name = p.file_name().and_then(|n| n.to_str()).unwrap_or_default();
+            // unique() ends names with "-{pid}-{nanos}-{counter}".
+            let Some(pid) = name.rsplit('-').nth(2).and_then(|s| s.parse::<u32>().ok()) else {
+                continue;
+            };
+            if Path::new(&format!("/proc/{pid}")).exists() {
+                continue;
+            }
+            match if p.is_dir() {
+                fs::remove_dir_all(&p)
+            } else {
+                fs::remove_file(&p)
+            } {
+                Ok(()) => removed += 1,
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+                Err(e) => return Err(e).at(&p),
+            }
+        }
+        Ok(removed)
+    }
+
     /// Remove temporary directories, stale locks, and (when `keep` is given) every entry whose key
     /// is not in `keep`. Returns the number of entries and temporary items removed.
     pub fn gc(&self, keep: Option<&std::collections::BTreeSet<String>>) -> Result<(usize, usize)> {

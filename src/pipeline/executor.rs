@@ -149,6 +149,7 @@ pub fn resolve(
 pub fn run(study: &Study, opts: &Options) -> Result<RunReport> {
     let plan = Plan::new(study);
     let cache = Cache::new(&opts.cache_dir);
+    cache.remove_orphans()?;
     let n = plan.instances.len();
     let progress = if opts.quiet {
         MultiProgress::with_draw_target(ProgressDrawTarget::hidden())

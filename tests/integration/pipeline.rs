@@ -150,6 +150,30 @@ fn concurrent_runs_exporting_into_one_out_dir_all_succeed_with_the_same_files() 
 }
 
 #[test]
+fn a_run_removes_temporaries_of_dead_writers_and_keeps_those_of_live_ones() {
+    let d = project();
+    ok(d.path(), &["--quiet", "run", "tiny.toml"]);
+    let tmp = d.path().join("pipeline/.cache/tmp");
+    std::fs::create_dir_all(&tmp).unwrap();
+    // Linux pids stay below 2^22, so this writer cannot be running; the test process is.
+    let dead = tmp.join("ucs-0123abcd-999999999-1700000000000000000-0");
+    let live = tmp.join(format!(
+        "ucs-0123abcd-{}-1700000000000000000-0",
+        std::process::id()
+    ));
+    for dir in [&dead, &live] {
+        std::fs::create_dir_all(dir).unwrap();
+        std::fs::write(dir.join("summary.json"), "{}").unwrap();
+    }
+    ok(d.path(), &["--quiet", "run", "tiny.toml"]);
+    assert!(
+        !dead.exists(),
+        "an orphan of a dead writer survived the run"
+    );
+    assert!(live.exists(), "a live writer's temporary was removed");
+}
+
+#[test]
 fn a_run_killed_mid_stage_leaves_nothing_a_later_run_accepts() {
     let clean = project();
     ok(clean.path(), &["--quiet", "run", "tiny.toml"]);
