@@ -16,11 +16,11 @@
 //! back instead of recomputed.
 
 use anyhow::Context as _;
+use gbm2d::calibration::Calibrated;
 use gbm2d::config::Study;
 use gbm2d::contact::assignment::MaterialTable;
 use gbm2d::contact::{LawKind, Mode};
 use gbm2d::packing::AssembledSpecimen;
-use gbm2d::pipeline::stages::calibrate::Calibrated;
 use gbm2d::pipeline::{Options, run_with_upstream};
 use gbm2d::protocol::{biaxial, brazilian, uniaxial};
 

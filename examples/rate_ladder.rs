@@ -5,9 +5,9 @@
 //! `cargo run --release --example rate_ladder -- CACHE_DIR [STUDY_FILE] [RUNGS]`
 
 use anyhow::Context as _;
+use gbm2d::calibration::Calibrated;
 use gbm2d::config::Study;
-use gbm2d::pipeline::plan::SpecimenKind;
-use gbm2d::pipeline::stages::calibrate::Calibrated;
+use gbm2d::pipeline::SpecimenKind;
 use gbm2d::pipeline::{Cache, StageKind, resolve};
 
 fn main() -> anyhow::Result<()> {

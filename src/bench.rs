@@ -5,7 +5,7 @@
 //! transits from start to peak): the window covers bond breakage at and after the peak.
 
 use crate::config::Study;
-use crate::contact::assignment::{MaterialTable, Multipliers};
+use crate::contact::assignment::{MaterialTable, Materials, Multipliers};
 use crate::error::Result;
 use crate::geometry::mtm::{Mtm, transform_cells};
 use crate::geometry::{seeds, voronoi};
@@ -74,11 +74,11 @@ pub fn specimen(study: &Study, balls: usize) -> Result<Bench> {
     let w = (area / 2.0).sqrt();
     let h = 2.0 * w;
     let mut rng = crate::rng::stream(study.seed, "bench", "pack", 0);
-    let packing = crate::packing::pack::pack(w, h, p, &mut rng)?;
+    let packing = crate::packing::pack::pack(w, h, &p.into(), &mut rng)?;
     let (hx, hy) = (0.5 * w + 5e-3, 0.5 * h + 5e-3);
     let mut rng = crate::rng::stream(study.seed, "bench", "tessellate", 0);
-    let shares: Vec<f64> = study.minerals.iter().map(|m| m.area_fraction).collect();
-    let sd = seeds::generate(&study.minerals, &shares, hx, hy, &mut rng)?;
+    let shares = study.area_fractions();
+    let sd = seeds::generate(&study.seed_diameters(), &shares, hx, hy, &mut rng)?;
     let cells = voronoi::cells(&sd.iter().map(|s| s.centre).collect::<Vec<_>>(), hx, hy)?;
     let grains = transform_cells(
         &cells,
@@ -98,7 +98,7 @@ pub fn specimen(study: &Study, balls: usize) -> Result<Bench> {
 
 /// An assembled specimen between platens with the study's uncalibrated materials (not timed).
 pub fn loaded(study: &Study, spec: &AssembledSpecimen) -> Bench {
-    let table = MaterialTable::new(study, &Multipliers::default());
+    let table = MaterialTable::new(&Materials::of(study), &Multipliers::default());
     let rmin = spec.radii.iter().copied().fold(f64::INFINITY, f64::min);
     let mut s = Solver::new(
         spec.balls(study.particles.density),

@@ -628,6 +628,31 @@ pub fn effect_text(s: &Sensitivity, i: usize) -> String {
     }
 }
 
+/// The calibration's result: what every later stage uses and how it was found.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Calibrated {
+    /// Multipliers every later stage uses.
+    pub multipliers: Multipliers,
+    /// The micro-parameters they give.
+    pub table: crate::contact::assignment::MaterialTable,
+    /// Evaluation chosen.
+    pub chosen: u32,
+    /// All targets inside their tolerance.
+    pub converged: bool,
+    /// Targets not reached, with how far off they are.
+    pub unmet: Vec<String>,
+    /// Per target: reached, or why not (from the sensitivities).
+    pub explanation: Vec<String>,
+    /// Measured sensitivity of every probed parameter.
+    pub sensitivities: Vec<Sensitivity>,
+    /// The chosen evaluation's UCS test.
+    pub ucs: crate::protocol::uniaxial::UcsSummary,
+    /// The chosen evaluation's Brazilian test.
+    pub brazilian: crate::protocol::brazilian::BrazilianSummary,
+    /// Every evaluation.
+    pub trace: Vec<Step>,
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

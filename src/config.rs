@@ -164,6 +164,14 @@ struct RawCalibration {
 // ------------------------------------------------------------------------------------------------
 // Validated study (SI).
 
+/// Ball densities accepted [kg/m³]: from the lightest to the heaviest rock-forming minerals, with
+/// room on both sides; outside it the time step (∝ √density) leaves the range the protocols are
+/// tuned for.
+pub const DENSITY_RANGE: (f64, f64) = (500.0, 25_000.0);
+
+/// Longest velocity ramp accepted [steps]: 10⁷ steps of a 10⁴-ball specimen already take hours.
+pub const MAX_RAMP_STEPS: u64 = 10_000_000;
+
 /// A validated study, all values SI.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct Study {
@@ -404,15 +412,32 @@ impl Study {
     /// Indices of (mineral a, mineral b) for grain-boundary group `g` (a ≤ b), in the order
     /// AA, AB, AC, AD, BB, ... — n(n+1)/2 groups.
     pub fn boundary_pairs(&self) -> Vec<(usize, usize)> {
-        let n = self.minerals.len();
-        let mut v = Vec::with_capacity(n * (n + 1) / 2);
-        for a in 0..n {
-            for b in a..n {
-                v.push((a, b));
-            }
-        }
-        v
+        boundary_pairs(self.minerals.len())
     }
+
+    /// Per mineral: the seed-diameter range (min, max) [m].
+    pub fn seed_diameters(&self) -> Vec<(f64, f64)> {
+        self.minerals
+            .iter()
+            .map(|m| (m.seed_diameter_min, m.seed_diameter_max))
+            .collect()
+    }
+
+    /// Per mineral: the target area fraction [-].
+    pub fn area_fractions(&self) -> Vec<f64> {
+        self.minerals.iter().map(|m| m.area_fraction).collect()
+    }
+}
+
+/// Grain-boundary groups of `n` minerals: every unordered pair (a ≤ b) in index order.
+pub fn boundary_pairs(n: usize) -> Vec<(usize, usize)> {
+    let mut v = Vec::with_capacity(n * (n + 1) / 2);
+    for a in 0..n {
+        for b in a..n {
+            v.push((a, b));
+        }
+    }
+    v
 }
 
 /// "line L, column C" of a byte span's start, with the spanned text when it is a short one-line
@@ -526,7 +551,20 @@ fn validate(r: RawStudy, source: &str) -> Result<Study> {
         radius_min,
         radius_ratio: p.radius_ratio,
         porosity: c.open_unit("particles.porosity", p.porosity)?,
-        density: c.positive("particles.density_kg_m3", p.density_kg_m3)?,
+        density: {
+            let v = p.density_kg_m3;
+            if !(v.is_finite() && (DENSITY_RANGE.0..=DENSITY_RANGE.1).contains(&v)) {
+                return Err(c.fail(
+                    "particles.density_kg_m3",
+                    v,
+                    &format!(
+                        "must be in [{}, {}] kg/m³ (a rock's grains)",
+                        DENSITY_RANGE.0, DENSITY_RANGE.1
+                    ),
+                ));
+            }
+            v
+        },
         installation_gap_ratio: c
             .non_negative("particles.installation_gap_ratio", p.installation_gap_ratio)?,
         resolution_limited: p.resolution_limited,
@@ -560,6 +598,9 @@ fn validate(r: RawStudy, source: &str) -> Result<Study> {
         if minerals.iter().any(|o: &Mineral| o.short == m.short) {
             return Err(c.fail(&f("short"), &m.short, "must be unique"));
         }
+        if minerals.iter().any(|o: &Mineral| o.name == m.name) {
+            return Err(c.fail(&f("name"), &m.name, "must be unique"));
+        }
         let area_fraction = c.unit_right(&f("area_fraction"), m.area_fraction)?;
         fraction_sum += area_fraction;
         let dmin = c.positive(&f("seed_diameter_min_mm"), m.seed_diameter_min_mm)?;
@@ -569,6 +610,16 @@ fn validate(r: RawStudy, source: &str) -> Result<Study> {
                 &f("seed_diameter_max_mm"),
                 dmax,
                 &format!("must be >= seed_diameter_min_mm ({dmin})"),
+            ));
+        }
+        if mm(dmax) > smallest_side {
+            return Err(c.fail(
+                &f("seed_diameter_max_mm"),
+                dmax,
+                &format!(
+                    "larger than the specimen: a grain must fit inside its smallest dimension ({} mm)",
+                    smallest_side * 1e3
+                ),
             ));
         }
         if !(1..=crate::contact::flat_joint::MAX_ELEMENTS as u32).contains(&m.fj_elements) {
@@ -705,7 +756,15 @@ fn validate(r: RawStudy, source: &str) -> Result<Study> {
     let l = &r.loading;
     let loading = Loading {
         platen_velocity: c.positive("loading.platen_velocity_m_s", l.platen_velocity_m_s)?,
-        ramp_steps: l.ramp_steps,
+        ramp_steps: if l.ramp_steps <= MAX_RAMP_STEPS {
+            l.ramp_steps
+        } else {
+            return Err(c.fail(
+                "loading.ramp_steps",
+                l.ramp_steps,
+                &format!("must be <= {MAX_RAMP_STEPS} (the ramp alone would take days)"),
+            ));
+        },
         local_damping: {
             let v = l.local_damping;
             if !(v.is_finite() && (0.0..1.0).contains(&v)) {

@@ -4,6 +4,7 @@ mod cli;
 
 use anyhow::Context as _;
 use clap::Parser;
+use gbm2d::analysis::trends::{Evidence, evaluate};
 use gbm2d::config::Study;
 use gbm2d::pipeline::{self, Cache, Options, StageKind, Status};
 use std::path::{Path, PathBuf};
@@ -160,7 +161,12 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
         }
         cli::Command::Verify { study } => {
             let study = load(study.as_deref())?;
-            let rows = gbm2d::analysis::trends::from_cache(&study, &Cache::new(&cache_dir))?;
+            let cache = Cache::new(&cache_dir);
+            let fit: gbm2d::analysis::sweep::FitResult =
+                pipeline::cached_json(&study, &cache, StageKind::Fit, "fit.json")?;
+            let cal: gbm2d::calibration::Calibrated =
+                pipeline::cached_json(&study, &cache, StageKind::Calibrate, "calibrated.json")?;
+            let rows = evaluate(&fit, &Evidence::of(&cal));
             let mut failed = Vec::new();
             for r in &rows {
                 let required = study.required_trends.contains(&r.id);

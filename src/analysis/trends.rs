@@ -4,8 +4,8 @@
 //! larger than twice the combined standard deviation of the two values compared; with a single
 //! replica the scatter is unknown and every difference counts (the table says so).
 
-use crate::analysis::fit::linear;
-use crate::pipeline::stages::fit::FitResult;
+use crate::analysis::fit::{LinearFit, linear};
+use crate::analysis::sweep::{CaseRow, FitResult};
 use serde::{Deserialize, Serialize};
 
 /// Verdict of one trend.
@@ -83,7 +83,7 @@ fn row(
 
 impl Evidence {
     /// The evidence of a calibrate stage's result.
-    pub fn of(cal: &crate::pipeline::stages::calibrate::Calibrated) -> Evidence {
+    pub fn of(cal: &crate::calibration::Calibrated) -> Evidence {
         Evidence {
             calibration_converged: cal.converged,
             calibrated: [
@@ -96,25 +96,87 @@ impl Evidence {
     }
 }
 
+/// What the checks read: the fit and calibration evidence, and what several checks share.
+struct Inputs<'a> {
+    fit: &'a FitResult,
+    ev: &'a Evidence,
+    /// How differences are judged, for the tolerance column.
+    scatter_note: String,
+    /// (R, critical angle [deg]) of every aspect ratio that has one.
+    crit: Vec<(f64, f64)>,
+    /// The largest aspect ratio's replica-0 tests by θ (T8–T13), when there are three or more.
+    largest: Option<Vec<&'a CaseRow>>,
+    /// Its critical angle [deg].
+    crit_max: Option<f64>,
+}
+
+impl<'a> Inputs<'a> {
+    fn new(fit: &'a FitResult, ev: &'a Evidence) -> Inputs<'a> {
+        let per = &fit.per_aspect_ratio;
+        let replicas = fit
+            .cases
+            .iter()
+            .map(|c| c.replica)
+            .max()
+            .map(|m| m + 1)
+            .unwrap_or(0);
+        let rmax = per.iter().map(|p| p.aspect_ratio).fold(f64::NAN, f64::max);
+        let mut cases: Vec<_> = fit
+            .cases
+            .iter()
+            .filter(|c| c.aspect_ratio == rmax && c.replica == 0)
+            .collect();
+        cases.sort_by(|a, b| a.orientation_deg.total_cmp(&b.orientation_deg));
+        Inputs {
+            fit,
+            ev,
+            scatter_note: if replicas > 1 {
+                format!("{replicas} replicas, 2 sd")
+            } else {
+                "1 replica: scatter unknown".into()
+            },
+            crit: per
+                .iter()
+                .filter_map(|p| p.critical_angle_deg.map(|c| (p.aspect_ratio, c)))
+                .collect(),
+            largest: (cases.len() >= 3).then_some(cases),
+            crit_max: per
+                .iter()
+                .find(|p| p.aspect_ratio == rmax)
+                .and_then(|p| p.critical_angle_deg),
+        }
+    }
+}
+
+fn mpa(v: f64) -> String {
+    format!("{:.1}", v * 1e-6)
+}
+
+/// The row of a T8–T13 check when the largest aspect ratio has fewer than three orientations.
+fn needs_orientations(id: &str, claim: &str) -> TrendRow {
+    row(
+        id,
+        claim,
+        "–",
+        "needs three or more orientations".into(),
+        "–",
+        Verdict::NotTested,
+    )
+}
+
+/// One check per trend, in table order.
+const CHECKS: [fn(&Inputs) -> TrendRow; 14] =
+    [t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14];
+
 /// Evaluate T1–T14.
 pub fn evaluate(fit: &FitResult, ev: &Evidence) -> Vec<TrendRow> {
-    let mpa = |v: f64| format!("{:.1}", v * 1e-6);
-    let mut rows = Vec::new();
-    let per = &fit.per_aspect_ratio;
-    let replicas = fit
-        .cases
-        .iter()
-        .map(|c| c.replica)
-        .max()
-        .map(|m| m + 1)
-        .unwrap_or(0);
-    let scatter_note = if replicas > 1 {
-        format!("{replicas} replicas, 2 sd")
-    } else {
-        "1 replica: scatter unknown".into()
-    };
+    let inputs = Inputs::new(fit, ev);
+    CHECKS.iter().map(|check| check(&inputs)).collect()
+}
 
-    // T1: V shape with the minimum in 20–35°.
+/// T1: V shape with the minimum in 20–35°.
+fn t1(i: &Inputs) -> TrendRow {
+    let per = &i.fit.per_aspect_ratio;
     let mut t1 = Vec::new();
     let mut v_shape = 0;
     let mut in_window = 0;
@@ -152,16 +214,22 @@ pub fn evaluate(fit: &FitResult, ev: &Evidence) -> Vec<TrendRow> {
     } else {
         Verdict::NotReproduced
     };
-    rows.push(row(
+    row(
         "T1",
         "UCS falls from θ = 0° to a minimum near 30°, then rises to 90° (V/U shape)",
         "minimum near 20–30°",
         t1.join("; "),
-        &format!("interior argmin in 20–35°, both ends above it ({scatter_note})"),
+        &format!(
+            "interior argmin in 20–35°, both ends above it ({})",
+            i.scatter_note
+        ),
         verdict,
-    ));
+    )
+}
 
-    // T2: maximum at 90° for the larger aspect ratios.
+/// T2: maximum at 90° for the larger aspect ratios.
+fn t2(i: &Inputs) -> TrendRow {
+    let per = &i.fit.per_aspect_ratio;
     let large: Vec<_> = per.iter().filter(|p| p.aspect_ratio >= 1.75).collect();
     let m2: Vec<String> = large
         .iter()
@@ -177,62 +245,71 @@ pub fn evaluate(fit: &FitResult, ev: &Evidence) -> Vec<TrendRow> {
     } else {
         Verdict::NotReproduced
     };
-    rows.push(row(
+    row(
         "T2",
         "the maximum UCS is at θ = 90° for R = 1.75 and 2.0",
         "UCS_max at 90°",
         m2.join("; "),
         "argmax θ = 90°",
         verdict,
-    ));
+    )
+}
 
-    // T3, T4: linear fits of UCS_min / UCS_max vs R.
-    for (id, claim, fit_, sign) in [
-        (
-            "T3",
-            "larger R → lower minimum UCS (UCS_min linear in R, negative slope)",
-            &fit.ucs_min_vs_r,
-            -1.0,
-        ),
-        (
-            "T4",
-            "UCS_max (θ = 90°) grows with R (linear, positive slope)",
-            &fit.ucs_max_vs_r,
-            1.0,
-        ),
-    ] {
-        let (measured, verdict) = match fit_ {
-            Some(l) => (
-                format!("slope {} MPa per unit R, r² {:.2}", mpa(l.slope), l.r2),
-                if l.slope * sign > 0.0 && l.r2 >= 0.7 {
-                    Verdict::Reproduced
-                } else if l.slope * sign > 0.0 {
-                    Verdict::Partly
-                } else {
-                    Verdict::NotReproduced
-                },
-            ),
-            None => ("needs two or more aspect ratios".into(), Verdict::NotTested),
-        };
-        rows.push(row(
-            id,
-            claim,
-            if sign < 0.0 {
-                "negative slope"
+/// T3, T4: the sign (and linearity) of a linear fit vs R.
+fn slope_trend(id: &str, claim: &str, fit_: &Option<LinearFit>, sign: f64) -> TrendRow {
+    let (measured, verdict) = match fit_ {
+        Some(l) => (
+            format!("slope {} MPa per unit R, r² {:.2}", mpa(l.slope), l.r2),
+            if l.slope * sign > 0.0 && l.r2 >= 0.7 {
+                Verdict::Reproduced
+            } else if l.slope * sign > 0.0 {
+                Verdict::Partly
             } else {
-                "positive slope"
+                Verdict::NotReproduced
             },
-            measured,
-            "sign of the slope; r² ≥ 0.7 for a linear relation",
-            verdict,
-        ));
-    }
+        ),
+        None => ("needs two or more aspect ratios".into(), Verdict::NotTested),
+    };
+    row(
+        id,
+        claim,
+        if sign < 0.0 {
+            "negative slope"
+        } else {
+            "positive slope"
+        },
+        measured,
+        "sign of the slope; r² ≥ 0.7 for a linear relation",
+        verdict,
+    )
+}
 
-    // T5: sign of dUCS/dR per orientation.
+/// T3: UCS_min vs R.
+fn t3(i: &Inputs) -> TrendRow {
+    slope_trend(
+        "T3",
+        "larger R → lower minimum UCS (UCS_min linear in R, negative slope)",
+        &i.fit.ucs_min_vs_r,
+        -1.0,
+    )
+}
+
+/// T4: UCS_max vs R.
+fn t4(i: &Inputs) -> TrendRow {
+    slope_trend(
+        "T4",
+        "UCS_max (θ = 90°) grows with R (linear, positive slope)",
+        &i.fit.ucs_max_vs_r,
+        1.0,
+    )
+}
+
+/// T5: sign of dUCS/dR per orientation.
+fn t5(i: &Inputs) -> TrendRow {
     let mut good = 0;
     let mut tested = 0;
     let mut m5 = Vec::new();
-    for (t, l) in &fit.ucs_vs_r {
+    for (t, l) in &i.fit.ucs_vs_r {
         if let Some(l) = l {
             let want = if *t < 30.0 {
                 -1.0
@@ -257,7 +334,7 @@ pub fn evaluate(fit: &FitResult, ev: &Evidence) -> Vec<TrendRow> {
     } else {
         Verdict::NotReproduced
     };
-    rows.push(row(
+    row(
         "T5",
         "θ < 30°: UCS declines with R; θ > 60°: UCS rises with R",
         "signs − / +",
@@ -268,60 +345,66 @@ pub fn evaluate(fit: &FitResult, ev: &Evidence) -> Vec<TrendRow> {
         },
         "sign of the linear slope vs R",
         verdict,
-    ));
+    )
+}
 
-    // T6: critical angle 20–27°, decreasing with R, quadratic.
-    let crit: Vec<(f64, f64)> = per
+/// T6: critical angle 20–27°, decreasing with R, quadratic.
+fn t6(i: &Inputs) -> TrendRow {
+    let in_range = i
+        .crit
         .iter()
-        .filter_map(|p| p.critical_angle_deg.map(|c| (p.aspect_ratio, c)))
-        .collect();
-    let in_range = crit.iter().filter(|c| (20.0..=27.0).contains(&c.1)).count();
+        .filter(|c| (20.0..=27.0).contains(&c.1))
+        .count();
     let decreasing = linear(
-        &crit.iter().map(|c| c.0).collect::<Vec<_>>(),
-        &crit.iter().map(|c| c.1).collect::<Vec<_>>(),
+        &i.crit.iter().map(|c| c.0).collect::<Vec<_>>(),
+        &i.crit.iter().map(|c| c.1).collect::<Vec<_>>(),
     )
     .map(|l| l.slope < 0.0);
-    let m6 = crit
+    let m6 = i
+        .crit
         .iter()
         .map(|c| format!("R {}: {:.1}°", c.0, c.1))
         .collect::<Vec<_>>()
         .join("; ")
-        + &fit
+        + &i.fit
             .critical_angle_vs_r
             .map(|q| format!("; quadratic r² {:.2}", q.r2))
             .unwrap_or_default();
-    let verdict = if crit.is_empty() {
+    let verdict = if i.crit.is_empty() {
         Verdict::NotTested
-    } else if in_range == crit.len() && decreasing.unwrap_or(true) && crit.len() >= 3 {
+    } else if in_range == i.crit.len() && decreasing.unwrap_or(true) && i.crit.len() >= 3 {
         Verdict::Reproduced
     } else if in_range > 0 || decreasing == Some(true) {
         Verdict::Partly
     } else {
         Verdict::NotReproduced
     };
-    rows.push(row(
+    row(
         "T6",
         "critical angle 20–27° for R 1.25–2.0, decreasing with R, quadratic, flattening near 2.0",
         "20–27°",
         m6,
         "local quadratic around each minimum; in 20–27°; slope vs R < 0",
         verdict,
-    ));
+    )
+}
 
-    // T7: against the model's own friction angle (biaxial tests).
-    let (measured, verdict) = match fit.friction_angle_deg {
-        Some(phi) if !crit.is_empty() => {
+/// T7: against the model's own friction angle (biaxial tests).
+fn t7(i: &Inputs) -> TrendRow {
+    let (measured, verdict) = match i.fit.friction_angle_deg {
+        Some(phi) if !i.crit.is_empty() => {
             let plane = 45.0 - 0.5 * phi;
-            let close = crit.iter().filter(|c| (c.1 - plane).abs() <= 5.0).count();
+            let close = i.crit.iter().filter(|c| (c.1 - plane).abs() <= 5.0).count();
             (
                 format!(
                     "φ = {phi:.1}°, 45° − φ/2 = {plane:.1}°; θc − that: {}",
-                    crit.iter()
+                    i.crit
+                        .iter()
                         .map(|c| format!("R {}: {:+.1}°", c.0, c.1 - plane))
                         .collect::<Vec<_>>()
                         .join(", ")
                 ),
-                if close == crit.len() {
+                if close == i.crit.len() {
                     Verdict::Reproduced
                 } else if close > 0 {
                     Verdict::Partly
@@ -339,237 +422,277 @@ pub fn evaluate(fit: &FitResult, ev: &Evidence) -> Vec<TrendRow> {
             Verdict::NotTested,
         ),
     };
-    rows.push(row(
+    row(
         "T7",
         "critical angle within 5° of 45° − φ/2 (Mohr–Coulomb)",
         "deviation < 5°",
         measured,
         "abs(θc − (45° − φ/2)) ≤ 5° with φ from the model's biaxial envelope",
         verdict,
-    ));
+    )
+}
 
-    // T8–T12 use the largest aspect ratio, replica 0.
-    let rmax = per.iter().map(|p| p.aspect_ratio).fold(f64::NAN, f64::max);
-    let mut cases: Vec<_> = fit
-        .cases
+/// T8: crack count vs θ (largest R).
+fn t8(i: &Inputs) -> TrendRow {
+    let Some(cases) = &i.largest else {
+        return needs_orientations("T8", "crack count vs θ");
+    };
+    let total = |c: &&&crate::analysis::sweep::CaseRow| c.classification.at_stop.total();
+    let lo = cases
         .iter()
-        .filter(|c| c.aspect_ratio == rmax && c.replica == 0)
-        .collect();
-    cases.sort_by(|a, b| a.orientation_deg.total_cmp(&b.orientation_deg));
-    let crit_max = per
-        .iter()
-        .find(|p| p.aspect_ratio == rmax)
-        .and_then(|p| p.critical_angle_deg);
-    if cases.len() >= 3 {
-        let total = |c: &&&crate::pipeline::stages::fit::CaseRow| c.classification.at_stop.total();
-        let lo = cases
-            .iter()
-            .min_by_key(total)
-            .map(|c| c.orientation_deg)
-            .unwrap_or(f64::NAN);
-        let hi = cases
-            .iter()
-            .max_by_key(total)
-            .map(|c| c.orientation_deg)
-            .unwrap_or(f64::NAN);
-        let near = crit_max.is_some_and(|c| (lo - c).abs() <= 10.0);
-        let verdict = match (near, hi == 90.0) {
-            (true, true) => Verdict::Reproduced,
-            (false, false) => Verdict::NotReproduced,
-            _ => Verdict::Partly,
-        };
-        rows.push(row(
-            "T8",
-            "crack count lowest near the critical angle, highest at θ = 90°",
-            "min near θc, max at 90°",
-            format!(
-                "fewest at {lo}°, most at {hi}° (θc {})",
-                crit_max.map(|c| format!("{c:.1}°")).unwrap_or("–".into())
-            ),
-            "argmin within 10° of θc; argmax at 90°",
-            verdict,
-        ));
-
-        let shares: Vec<(f64, f64)> = cases
-            .iter()
-            .map(|c| (c.orientation_deg, c.classification.at_stop.intra_share()))
-            .collect();
-        let slope = linear(
-            &shares.iter().map(|s| s.0).collect::<Vec<_>>(),
-            &shares.iter().map(|s| s.1).collect::<Vec<_>>(),
-        )
-        .map(|l| l.slope)
+        .min_by_key(total)
+        .map(|c| c.orientation_deg)
         .unwrap_or(f64::NAN);
-        let dominant = shares.iter().all(|s| s.1 > 0.5);
-        let at90 = shares.iter().find(|s| s.0 == 90.0).map(|s| s.1);
-        let parts = [dominant, slope > 0.0, at90.is_some_and(|v| v > 0.9)];
-        let n = parts.iter().filter(|&&b| b).count();
-        let verdict = match n {
-            3 => Verdict::Reproduced,
-            0 => Verdict::NotReproduced,
-            _ => Verdict::Partly,
-        };
-        rows.push(row(
-            "T9",
-            "intra-granular cracks dominate; their share rises with θ and exceeds 90 % at θ = 90°",
-            "> 90 % at 90°",
-            format!(
-                "intra share {}; slope {:+.2} %/°",
-                shares
-                    .iter()
-                    .map(|s| format!("{}°: {:.0} %", s.0, 100.0 * s.1))
-                    .collect::<Vec<_>>()
-                    .join(", "),
-                100.0 * slope
-            ),
-            "share > 50 % everywhere, linear slope > 0, > 90 % at 90°",
-            verdict,
-        ));
+    let hi = cases
+        .iter()
+        .max_by_key(total)
+        .map(|c| c.orientation_deg)
+        .unwrap_or(f64::NAN);
+    let near = i.crit_max.is_some_and(|c| (lo - c).abs() <= 10.0);
+    let verdict = match (near, hi == 90.0) {
+        (true, true) => Verdict::Reproduced,
+        (false, false) => Verdict::NotReproduced,
+        _ => Verdict::Partly,
+    };
+    row(
+        "T8",
+        "crack count lowest near the critical angle, highest at θ = 90°",
+        "min near θc, max at 90°",
+        format!(
+            "fewest at {lo}°, most at {hi}° (θc {})",
+            i.crit_max.map(|c| format!("{c:.1}°")).unwrap_or("–".into())
+        ),
+        "argmin within 10° of θc; argmax at 90°",
+        verdict,
+    )
+}
 
-        let shear: usize = cases.iter().map(|c| c.classification.at_stop.shear()).sum();
-        let (measured, verdict) = if shear < 10 * cases.len() {
-            (
-                format!("{shear} shear cracks in all: too few to form shares"),
-                Verdict::NotTested,
-            )
-        } else {
-            let pts: Vec<(f64, f64)> = cases
+/// T9: intra-granular share vs θ.
+fn t9(i: &Inputs) -> TrendRow {
+    let Some(cases) = &i.largest else {
+        return needs_orientations("T9", "intra-granular share");
+    };
+    let shares: Vec<(f64, f64)> = cases
+        .iter()
+        .map(|c| (c.orientation_deg, c.classification.at_stop.intra_share()))
+        .collect();
+    let slope = linear(
+        &shares.iter().map(|s| s.0).collect::<Vec<_>>(),
+        &shares.iter().map(|s| s.1).collect::<Vec<_>>(),
+    )
+    .map(|l| l.slope)
+    .unwrap_or(f64::NAN);
+    let dominant = shares.iter().all(|s| s.1 > 0.5);
+    let at90 = shares.iter().find(|s| s.0 == 90.0).map(|s| s.1);
+    let parts = [dominant, slope > 0.0, at90.is_some_and(|v| v > 0.9)];
+    let n = parts.iter().filter(|&&b| b).count();
+    let verdict = match n {
+        3 => Verdict::Reproduced,
+        0 => Verdict::NotReproduced,
+        _ => Verdict::Partly,
+    };
+    row(
+        "T9",
+        "intra-granular cracks dominate; their share rises with θ and exceeds 90 % at θ = 90°",
+        "> 90 % at 90°",
+        format!(
+            "intra share {}; slope {:+.2} %/°",
+            shares
                 .iter()
-                .map(|c| {
-                    (
-                        c.orientation_deg,
-                        c.classification.at_stop.intra_share_of_shear(),
-                    )
-                })
-                .filter(|p| p.1.is_finite())
-                .collect();
-            let l = linear(
-                &pts.iter().map(|p| p.0).collect::<Vec<_>>(),
-                &pts.iter().map(|p| p.1).collect::<Vec<_>>(),
-            );
-            let s = l.map(|l| l.slope).unwrap_or(f64::NAN);
-            (
-                format!("slope {:+.3} %/°", 100.0 * s),
-                if s > 0.0 {
-                    Verdict::Reproduced
-                } else {
-                    Verdict::NotReproduced
-                },
-            )
-        };
-        rows.push(row(
-            "T10",
-            "the intra-granular share of shear cracks rises with θ",
-            "rising",
-            measured,
-            "linear slope of the share vs θ > 0 (needs ≥ 10 shear cracks per case)",
-            verdict,
-        ));
+                .map(|s| format!("{}°: {:.0} %", s.0, 100.0 * s.1))
+                .collect::<Vec<_>>()
+                .join(", "),
+            100.0 * slope
+        ),
+        "share > 50 % everywhere, linear slope > 0, > 90 % at 90°",
+        verdict,
+    )
+}
 
-        let paper_dom = [
-            (0.0, 45.0),
-            (10.0, 65.0),
-            (45.0, 55.0),
-            (60.0, 55.0),
-            (90.0, 35.0),
-        ];
-        let doms: Vec<(f64, Option<f64>)> = cases
-            .iter()
-            .map(|c| (c.orientation_deg, c.classification.dominant_deg))
-            .collect();
-        let aligned = doms
-            .iter()
-            .filter(|d| d.1.is_some_and(|v| (v - 90.0).abs() <= 20.0))
-            .count();
-        let matched = paper_dom
-            .iter()
-            .filter(|(t, p)| {
-                doms.iter()
-                    .any(|d| d.0 == *t && d.1.is_some_and(|v| (v - p).abs() <= 10.0))
-            })
-            .count();
-        let verdict = if aligned == doms.len() && matched >= 3 {
-            Verdict::Reproduced
-        } else if aligned == doms.len() || matched > 0 {
-            Verdict::Partly
-        } else {
-            Verdict::NotReproduced
-        };
-        rows.push(row("T11", "cracks align with loading (rose peak near 90°); dominant direction ≈ 45, 65, 55, 55, 35° for θ = 0, 10, 45, 60, 90°", "45, 65, 55, 55, 35°",
-            doms.iter().map(|d| format!("{}°: {}", d.0, d.1.map(|v| format!("{v:.0}°")).unwrap_or("–".into()))).collect::<Vec<_>>().join(", "),
-            "peak within 20° of 90° for alignment; the paper's dominant directions within 10°", verdict));
-
-        let axial: Vec<f64> = cases
+/// T10: intra-granular share of the shear cracks vs θ.
+fn t10(i: &Inputs) -> TrendRow {
+    let Some(cases) = &i.largest else {
+        return needs_orientations("T10", "intra share of shear");
+    };
+    let shear: usize = cases.iter().map(|c| c.classification.at_stop.shear()).sum();
+    let (measured, verdict) = if shear < 10 * cases.len() {
+        (
+            format!("{shear} shear cracks in all: too few to form shares"),
+            Verdict::NotTested,
+        )
+    } else {
+        let pts: Vec<(f64, f64)> = cases
             .iter()
             .map(|c| {
-                let r = &c.classification.roses.all;
-                let n: u32 = r.counts.iter().sum();
-                let near: u32 = r
-                    .counts
-                    .iter()
-                    .enumerate()
-                    .filter(|(k, _)| {
-                        let m = (*k as f64 + 0.5) * r.bin_width_deg;
-                        (60.0..=120.0).contains(&m)
-                    })
-                    .map(|(_, c)| *c)
-                    .sum();
-                near as f64 / n.max(1) as f64
+                (
+                    c.orientation_deg,
+                    c.classification.at_stop.intra_share_of_shear(),
+                )
             })
+            .filter(|p| p.1.is_finite())
             .collect();
-        let splitting = axial.iter().all(|&s| s > 0.4);
-        rows.push(row(
-            "T12",
-            "failure by axial splitting; for θ > 60° an X-shaped crack pattern",
-            "axial splitting; X pattern",
-            format!(
-                "share of cracks within 60–120°: {} (uniform: 33 %); X pattern not measured",
-                axial
-                    .iter()
-                    .map(|s| format!("{:.0} %", 100.0 * s))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
-            "> 40 % of cracks within 30° of the loading axis",
-            if splitting {
-                Verdict::Partly
+        let l = linear(
+            &pts.iter().map(|p| p.0).collect::<Vec<_>>(),
+            &pts.iter().map(|p| p.1).collect::<Vec<_>>(),
+        );
+        let s = l.map(|l| l.slope).unwrap_or(f64::NAN);
+        (
+            format!("slope {:+.3} %/°", 100.0 * s),
+            if s > 0.0 {
+                Verdict::Reproduced
             } else {
                 Verdict::NotReproduced
             },
-        ));
+        )
+    };
+    row(
+        "T10",
+        "the intra-granular share of shear cracks rises with θ",
+        "rising",
+        measured,
+        "linear slope of the share vs θ > 0 (needs ≥ 10 shear cracks per case)",
+        verdict,
+    )
+}
 
-        let post = cases
-            .iter()
-            .all(|c| c.ucs.stop == crate::protocol::StopReason::PostPeak);
-        let strains: Vec<f64> = cases.iter().map(|c| c.ucs.peak_strain).collect();
-        let (smin, smax) = strains
-            .iter()
-            .fold((f64::INFINITY, 0.0f64), |a, &s| (a.0.min(s), a.1.max(s)));
-        let varies = smax / smin > 1.1;
-        rows.push(row("T13", "stress–strain rises almost linearly to a peak, then softens; peak strain varies with θ", "peak strain varies with θ",
-            format!("post-peak softening in {} of {} tests; peak strain {:.3}–{:.3} %", cases.iter().filter(|c| c.ucs.stop == crate::protocol::StopReason::PostPeak).count(), cases.len(), 100.0 * smin, 100.0 * smax),
-            "every test reaches the 70 % post-peak stop; max/min peak strain > 1.1", match (post, varies) { (true, true) => Verdict::Reproduced, (false, false) => Verdict::NotReproduced, _ => Verdict::Partly }));
+/// T11: crack orientation.
+fn t11(i: &Inputs) -> TrendRow {
+    let Some(cases) = &i.largest else {
+        return needs_orientations("T11", "crack orientation");
+    };
+    let paper_dom = [
+        (0.0, 45.0),
+        (10.0, 65.0),
+        (45.0, 55.0),
+        (60.0, 55.0),
+        (90.0, 35.0),
+    ];
+    let doms: Vec<(f64, Option<f64>)> = cases
+        .iter()
+        .map(|c| (c.orientation_deg, c.classification.dominant_deg))
+        .collect();
+    let aligned = doms
+        .iter()
+        .filter(|d| d.1.is_some_and(|v| (v - 90.0).abs() <= 20.0))
+        .count();
+    let matched = paper_dom
+        .iter()
+        .filter(|(t, p)| {
+            doms.iter()
+                .any(|d| d.0 == *t && d.1.is_some_and(|v| (v - p).abs() <= 10.0))
+        })
+        .count();
+    let verdict = if aligned == doms.len() && matched >= 3 {
+        Verdict::Reproduced
+    } else if aligned == doms.len() || matched > 0 {
+        Verdict::Partly
     } else {
-        for (id, claim) in [
-            ("T8", "crack count vs θ"),
-            ("T9", "intra-granular share"),
-            ("T10", "intra share of shear"),
-            ("T11", "crack orientation"),
-            ("T12", "failure mode"),
-            ("T13", "stress–strain shape"),
-        ] {
-            rows.push(row(
-                id,
-                claim,
-                "–",
-                "needs three or more orientations".into(),
-                "–",
-                Verdict::NotTested,
-            ));
-        }
-    }
-    let [e, nu, ucs, st] = ev.calibrated;
-    rows.push(row(
+        Verdict::NotReproduced
+    };
+    row(
+        "T11",
+        "cracks align with loading (rose peak near 90°); dominant direction ≈ 45, 65, 55, 55, 35° for θ = 0, 10, 45, 60, 90°",
+        "45, 65, 55, 55, 35°",
+        doms.iter()
+            .map(|d| {
+                format!(
+                    "{}°: {}",
+                    d.0,
+                    d.1.map(|v| format!("{v:.0}°")).unwrap_or("–".into())
+                )
+            })
+            .collect::<Vec<_>>()
+            .join(", "),
+        "peak within 20° of 90° for alignment; the paper's dominant directions within 10°",
+        verdict,
+    )
+}
+
+/// T12: failure mode.
+fn t12(i: &Inputs) -> TrendRow {
+    let Some(cases) = &i.largest else {
+        return needs_orientations("T12", "failure mode");
+    };
+    let axial: Vec<f64> = cases
+        .iter()
+        .map(|c| {
+            let r = &c.classification.roses.all;
+            let n: u32 = r.counts.iter().sum();
+            let near: u32 = r
+                .counts
+                .iter()
+                .enumerate()
+                .filter(|(k, _)| {
+                    let m = (*k as f64 + 0.5) * r.bin_width_deg;
+                    (60.0..=120.0).contains(&m)
+                })
+                .map(|(_, c)| *c)
+                .sum();
+            near as f64 / n.max(1) as f64
+        })
+        .collect();
+    let splitting = axial.iter().all(|&s| s > 0.4);
+    row(
+        "T12",
+        "failure by axial splitting; for θ > 60° an X-shaped crack pattern",
+        "axial splitting; X pattern",
+        format!(
+            "share of cracks within 60–120°: {} (uniform: 33 %); X pattern not measured",
+            axial
+                .iter()
+                .map(|s| format!("{:.0} %", 100.0 * s))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        "> 40 % of cracks within 30° of the loading axis",
+        if splitting {
+            Verdict::Partly
+        } else {
+            Verdict::NotReproduced
+        },
+    )
+}
+
+/// T13: stress–strain shape.
+fn t13(i: &Inputs) -> TrendRow {
+    let Some(cases) = &i.largest else {
+        return needs_orientations("T13", "stress–strain shape");
+    };
+    let post = cases
+        .iter()
+        .all(|c| c.ucs.stop == crate::protocol::StopReason::PostPeak);
+    let strains: Vec<f64> = cases.iter().map(|c| c.ucs.peak_strain).collect();
+    let (smin, smax) = strains
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |a, &s| (a.0.min(s), a.1.max(s)));
+    let varies = smax / smin > 1.1;
+    row(
+        "T13",
+        "stress–strain rises almost linearly to a peak, then softens; peak strain varies with θ",
+        "peak strain varies with θ",
+        format!(
+            "post-peak softening in {} of {} tests; peak strain {:.3}–{:.3} %",
+            cases
+                .iter()
+                .filter(|c| c.ucs.stop == crate::protocol::StopReason::PostPeak)
+                .count(),
+            cases.len(),
+            100.0 * smin,
+            100.0 * smax
+        ),
+        "every test reaches the 70 % post-peak stop; max/min peak strain > 1.1",
+        match (post, varies) {
+            (true, true) => Verdict::Reproduced,
+            (false, false) => Verdict::NotReproduced,
+            _ => Verdict::Partly,
+        },
+    )
+}
+
+/// T14: the calibrated isotropic model against Table 2.
+fn t14(i: &Inputs) -> TrendRow {
+    let [e, nu, ucs, st] = i.ev.calibrated;
+    row(
         "T14",
         "the calibrated isotropic model matches Table 2 within the experimental ±",
         "E 69 ± 5.8 GPa, ν 0.26 ± 0.04, UCS 200 ± 22 MPa, σt 7.4 ± 1.04 MPa",
@@ -580,64 +703,20 @@ pub fn evaluate(fit: &FitResult, ev: &Evidence) -> Vec<TrendRow> {
             mpa(st)
         ),
         "all four inside Table 2's ±",
-        if ev.calibration_converged {
+        if i.ev.calibration_converged {
             Verdict::Reproduced
         } else {
             Verdict::NotReproduced
         },
-    ));
-    rows
-}
-
-/// The trend table of a study from its cached fit and calibration (fails if they are not cached).
-pub fn from_cache(
-    study: &crate::config::Study,
-    cache: &crate::pipeline::Cache,
-) -> crate::Result<Vec<TrendRow>> {
-    use crate::pipeline::StageKind;
-    let read = |stage: StageKind, file: &str| -> crate::Result<Vec<u8>> {
-        let (plan, _, dirs) = crate::pipeline::resolve(study, cache)?;
-        let i = plan
-            .instances
-            .iter()
-            .position(|x| x.stage == stage)
-            .expect("every study has fit and calibrate");
-        let dir = dirs[i].clone().ok_or_else(|| crate::Error::Usage {
-            what: format!(
-                "{} is not in the cache; run `gbm2d run` first",
-                plan.instances[i].id
-            ),
-        })?;
-        std::fs::read(dir.join(file)).map_err(|e| crate::Error::Io {
-            path: dir.join(file),
-            source: e,
-        })
-    };
-    let fit: FitResult =
-        serde_json::from_slice(&read(StageKind::Fit, "fit.json")?).map_err(|e| {
-            crate::Error::Upstream {
-                stage: "verify",
-                file: "fit.json".into(),
-                what: e.to_string(),
-            }
-        })?;
-    let cal: crate::pipeline::stages::calibrate::Calibrated =
-        serde_json::from_slice(&read(StageKind::Calibrate, "calibrated.json")?).map_err(|e| {
-            crate::Error::Upstream {
-                stage: "verify",
-                file: "calibrated.json".into(),
-                what: e.to_string(),
-            }
-        })?;
-    Ok(evaluate(&fit, &Evidence::of(&cal)))
+    )
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::analysis::classify::classify;
+    use crate::analysis::sweep::{CaseRow, fit};
     use crate::contact::{LawKind, Mode};
-    use crate::pipeline::stages::classify::classify;
-    use crate::pipeline::stages::fit::{CaseRow, fit};
     use crate::protocol::StopReason;
     use crate::protocol::uniaxial::UcsSummary;
     use crate::record::BreakEvent;

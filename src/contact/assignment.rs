@@ -18,8 +18,32 @@
 use super::flat_joint::{FlatJointParams, Installation};
 use super::smooth_joint::SmoothJointParams;
 use super::{FlatJoint, Linear, SmoothJoint};
-use crate::config::Study;
+use crate::config::{DefaultContact, GrainBoundary, Mineral, Study, boundary_pairs};
 use crate::geometry::Point;
+
+/// What the micro-parameters are made of: Table 3 (per mineral), the grain-boundary attenuation
+/// rule and the linear model of contacts created during a test — the study sections a
+/// [`MaterialTable`] reads.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Materials {
+    /// Minerals, index = mineral id.
+    pub minerals: Vec<Mineral>,
+    /// Grain-boundary (smooth-joint) attenuation rule.
+    pub grain_boundary: GrainBoundary,
+    /// Linear model for contacts created during a test.
+    pub default_contact: DefaultContact,
+}
+
+impl Materials {
+    /// The study's materials.
+    pub fn of(study: &Study) -> Materials {
+        Materials {
+            minerals: study.minerals.clone(),
+            grain_boundary: study.grain_boundary,
+            default_contact: study.default_contact,
+        }
+    }
+}
 
 /// Global multipliers adjusted by calibration (all 1 = Table 3 as printed).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -128,7 +152,7 @@ pub fn pair_index(a: usize, b: usize, n: usize) -> usize {
 
 impl MaterialTable {
     /// Table 3 times the multipliers.
-    pub fn new(study: &Study, mult: &Multipliers) -> MaterialTable {
+    pub fn new(study: &Materials, mult: &Multipliers) -> MaterialTable {
         let minerals: Vec<GroupValues> = study
             .minerals
             .iter()
@@ -142,8 +166,7 @@ impl MaterialTable {
             })
             .collect();
         let g = &study.grain_boundary;
-        let boundaries = study
-            .boundary_pairs()
+        let boundaries = boundary_pairs(study.minerals.len())
             .into_iter()
             .map(|(a, b)| {
                 let (p, q) = (&minerals[a], &minerals[b]);
@@ -260,7 +283,7 @@ mod tests {
     #[test]
     fn boundary_values_follow_the_attenuation_rule() {
         let s = Study::quick();
-        let t = MaterialTable::new(&s, &Multipliers::default());
+        let t = MaterialTable::new(&Materials::of(&s), &Multipliers::default());
         // AF–Q: 0.65 × (53 + 73)/2 = 40.95 GPa, c = 0.35 × (235 + 475)/2 = 124.25 MPa (physics.md §8).
         let v = t.boundaries[pair_index(0, 2, 4)];
         assert!((v.emod - 40.95e9).abs() < 1e-3);

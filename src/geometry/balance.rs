@@ -14,6 +14,10 @@
 //! so the minerals keep their grain sizes; when no such move improves J, any improving move is
 //! taken. It stops once every relative deviation is within the tolerance or no move improves J.
 
+/// Relative deviation of a mineral fraction the balance aims at [-]: inside the ±3 % that the
+/// geometry checks require, with a margin.
+pub const BALANCE_TOLERANCE: f64 = 0.02;
+
 /// The outcome of [`balance`].
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Balanced {

@@ -45,6 +45,41 @@ impl Mtm {
     }
 }
 
+/// Measured properties of one case.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct TransformStats {
+    /// Target aspect ratio [-].
+    pub aspect_ratio: f64,
+    /// Target orientation [deg].
+    pub orientation_deg: f64,
+    /// Shape statistics of the grains lying wholly inside the UCS specimen.
+    pub shape: super::stats::ShapeSummary,
+    /// Largest relative change of a cell's area under the map [-].
+    pub max_area_change: f64,
+    /// Mineral area fractions inside the UCS specimen [-].
+    pub ucs_fractions: Vec<f64>,
+    /// Mineral area fractions inside the Brazilian disc [-].
+    pub brazilian_fractions: Vec<f64>,
+    /// The same two before the mineral balance [-].
+    pub unbalanced_fractions: [Vec<f64>; 2],
+    /// Grains relabelled by the mineral balance.
+    pub relabelled_grains: usize,
+    /// Grains intersecting the UCS specimen.
+    pub ucs_grains: usize,
+}
+
+/// Clip every grain to a convex region; returns (grain index, clipped polygon) for non-empty ones.
+pub fn clip_all(grains: &[Grain], region: &[Point]) -> Vec<(usize, Vec<Point>)> {
+    grains
+        .iter()
+        .enumerate()
+        .filter_map(|(k, g)| {
+            let c = super::polygon::clip_convex(&g.polygon, region);
+            (c.len() >= 3).then_some((k, c))
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

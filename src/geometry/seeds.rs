@@ -3,7 +3,6 @@
 //! tessellation domain and relaxed until no two discs overlap. Their centres seed the Voronoi cells.
 
 use super::Point;
-use crate::config::Mineral;
 use crate::error::{Error, Result};
 use crate::rng::uniform;
 use rand_chacha::ChaCha8Rng;
@@ -23,10 +22,11 @@ pub struct Seed {
     pub mineral: u8,
 }
 
-/// Draw and relax the seeds over the rectangle `[-hx, hx] × [-hy, hy]` [m]; mineral m gets the
-/// share `shares[m]` of the total seed-disc area.
+/// Draw and relax the seeds over the rectangle `[-hx, hx] × [-hy, hy]` [m]; mineral m draws its
+/// diameters uniformly from `diameters[m]` = (min, max) [m] and gets the share `shares[m]` of the
+/// total seed-disc area.
 pub fn generate(
-    minerals: &[Mineral],
+    diameters: &[(f64, f64)],
     shares: &[f64],
     hx: f64,
     hy: f64,
@@ -34,24 +34,20 @@ pub fn generate(
 ) -> Result<Vec<Seed>> {
     let domain_area = 4.0 * hx * hy;
     let target_total = SEED_PACKING_FRACTION * domain_area;
-    let mut placed = vec![0.0; minerals.len()];
+    let mut placed = vec![0.0; diameters.len()];
     let mut seeds = Vec::new();
     let mut total = 0.0;
     while total < target_total {
         // The mineral furthest below its share gets the next disc: fractions hold at any count.
-        let m = (0..minerals.len())
+        let m = (0..diameters.len())
             .max_by(|&a, &b| {
                 let da = shares[a] - placed[a] / target_total;
                 let db = shares[b] - placed[b] / target_total;
                 da.total_cmp(&db).then(b.cmp(&a))
             })
             .unwrap_or(0);
-        let mi = &minerals[m];
-        let d = uniform(
-            rng,
-            mi.seed_diameter_min,
-            mi.seed_diameter_max.max(mi.seed_diameter_min),
-        );
+        let (lo, hi) = diameters[m];
+        let d = uniform(rng, lo, hi.max(lo));
         let r = 0.5 * d;
         let centre = [uniform(rng, -hx + r, hx - r), uniform(rng, -hy + r, hy - r)];
         let a = std::f64::consts::PI * r * r;

@@ -103,6 +103,32 @@ pub fn cells(sites: &[Point], hx: f64, hy: f64) -> Result<Vec<Cell>> {
     Ok(out)
 }
 
+/// The tessellation of one replica.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct Tessellation {
+    /// Domain half-width [m].
+    pub half_width: f64,
+    /// Domain half-height [m].
+    pub half_height: f64,
+    /// Mineral seed discs.
+    pub seeds: Vec<super::seeds::Seed>,
+    /// Voronoi cells, index = seed index.
+    pub cells: Vec<Cell>,
+}
+
+/// Measured properties.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct TessellationStats {
+    /// Number of cells.
+    pub cells: usize,
+    /// Sum of cell areas over domain area − 1 [-].
+    pub tiling_error: f64,
+    /// Per mineral: seed-disc area fraction [-].
+    pub seed_fractions: Vec<f64>,
+    /// Per mineral: cell area fraction over the whole domain [-].
+    pub cell_fractions: Vec<f64>,
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -54,9 +54,33 @@ pub struct PackStats {
     pub floaters: usize,
 }
 
+/// What packing reads of the study's particles.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SizeLaw {
+    /// Minimum ball radius [m].
+    pub radius_min_m: f64,
+    /// Maximum ball radius [m].
+    pub radius_max_m: f64,
+    /// Target 2D porosity [-].
+    pub porosity: f64,
+    /// Ball density [kg/m³].
+    pub density_kg_m3: f64,
+}
+
+impl From<&Particles> for SizeLaw {
+    fn from(p: &Particles) -> SizeLaw {
+        SizeLaw {
+            radius_min_m: p.radius_min,
+            radius_max_m: p.radius_max(),
+            porosity: p.porosity,
+            density_kg_m3: p.density,
+        }
+    }
+}
+
 /// Pack a `width` × `height` vessel [m].
-pub fn pack(width: f64, height: f64, p: &Particles, rng: &mut ChaCha8Rng) -> Result<Packing> {
-    let (rmin, rmax) = (p.radius_min, p.radius_max());
+pub fn pack(width: f64, height: f64, p: &SizeLaw, rng: &mut ChaCha8Rng) -> Result<Packing> {
+    let (rmin, rmax) = (p.radius_min_m, p.radius_max_m);
     let target = (1.0 - p.porosity) * width * height;
     let mut radii = Vec::new();
     let mut area = 0.0;
@@ -96,7 +120,7 @@ pub fn pack(width: f64, height: f64, p: &Particles, rng: &mut ChaCha8Rng) -> Res
     let scaled: Vec<f64> = radii.iter().map(|r| r * STAGES[0]).collect();
     // Density is irrelevant to the equilibrium reached; use the real one for honest timesteps.
     let mut s = Solver::new(
-        Balls::new(&centres, &scaled, p.density),
+        Balls::new(&centres, &scaled, p.density_kg_m3),
         walls,
         Vec::new(),
         new,
@@ -111,7 +135,7 @@ pub fn pack(width: f64, height: f64, p: &Particles, rng: &mut ChaCha8Rng) -> Res
         let n = s.balls.len();
         for i in 0..n {
             let r = s.balls.radius[i];
-            s.balls.mass[i] = p.density * std::f64::consts::PI * r * r;
+            s.balls.mass[i] = p.density_kg_m3 * std::f64::consts::PI * r * r;
             s.balls.inertia[i] = 0.5 * s.balls.mass[i] * r * r;
         }
         s.rebuild();

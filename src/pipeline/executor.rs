@@ -147,7 +147,12 @@ pub fn resolve(
 
 /// Run a study: compute every cache miss of the implemented stages, then export outputs.
 pub fn run(study: &Study, opts: &Options) -> Result<RunReport> {
+    super::footprint::preflight(study)?;
     let plan = Plan::new(study);
+    // Found now, not after the whole study has computed.
+    for folder in EXPORTS.map(|e| e.1) {
+        writable(&opts.out_root.join(folder).join(&study.name))?;
+    }
     let cache = Cache::new(&opts.cache_dir);
     cache.remove_orphans()?;
     let n = plan.instances.len();
@@ -193,10 +198,7 @@ pub fn run(study: &Study, opts: &Options) -> Result<RunReport> {
     overall.finish_and_clear();
     let mut written = Vec::new();
     let mut removed = Vec::new();
-    for (stage, folder) in [
-        (StageKind::Figures, "figures"),
-        (StageKind::Report, "paper"),
-    ] {
+    for (stage, folder) in EXPORTS {
         if let Some(i) = plan.instances.iter().position(|x| x.stage == stage)
             && let Some(dir) = &dirs[i]
         {
@@ -258,8 +260,7 @@ fn run_one(
         .deps
         .iter()
         .map(|&d| Input {
-            id: plan.instances[d].id.clone(),
-            stage: plan.instances[d].stage,
+            instance: &plan.instances[d],
             dir: dirs[d].clone().expect("upstream has an entry"),
         })
         .collect();
@@ -267,7 +268,6 @@ fn run_one(
     bar.set_message(inst.id.clone());
     bar.enable_steady_tick(std::time::Duration::from_millis(250));
     let ctx = Context {
-        study,
         instance: inst,
         inputs,
         progress,
@@ -298,6 +298,23 @@ fn run_one(
     };
     cache.set_last_record(&study.name, &rec)?;
     Ok((Status::Computed { key, seconds }, Some(entry), damaged))
+}
+
+/// Which stage's outputs are exported into which folder of the out-dir.
+const EXPORTS: [(StageKind, &str); 2] = [
+    (StageKind::Figures, "figures"),
+    (StageKind::Report, "paper"),
+];
+
+/// Make sure `dest` exists and takes a new file (a usage error naming it if not).
+fn writable(dest: &Path) -> Result<()> {
+    let probe = dest.join(format!(".probe.{}.tmp", super::cache::unique()));
+    std::fs::create_dir_all(dest)
+        .and_then(|()| std::fs::write(&probe, b""))
+        .and_then(|()| std::fs::remove_file(&probe))
+        .map_err(|e| Error::Usage {
+            what: format!("output folder {} is not writable: {e}", dest.display()),
+        })
 }
 
 /// Copy an entry's outputs into `dest`, writing only files whose bytes differ and removing files
@@ -352,6 +369,35 @@ fn export(
     Ok(())
 }
 
+/// A JSON output of the study's single instance of `stage`, from the cache (a usage error naming
+/// the instance if it is not cached yet).
+pub fn cached_json<T: serde::de::DeserializeOwned>(
+    study: &Study,
+    cache: &Cache,
+    stage: StageKind,
+    file: &str,
+) -> Result<T> {
+    let (plan, _, dirs) = resolve(study, cache)?;
+    let i = plan
+        .instances
+        .iter()
+        .position(|x| x.stage == stage)
+        .ok_or_else(|| Error::Usage {
+            what: format!("the study has no {} instance", stage.name()),
+        })?;
+    let dir = dirs[i].as_ref().ok_or_else(|| Error::Usage {
+        what: format!(
+            "{} is not in the cache; run `gbm2d run` first",
+            plan.instances[i].id
+        ),
+    })?;
+    let path = dir.join(file);
+    serde_json::from_slice(&std::fs::read(&path).at(&path)?).map_err(|e| Error::CorruptEntry {
+        path,
+        why: e.to_string(),
+    })
+}
+
 /// Compute the single instance of `stage` from cached upstream entries, in memory (nothing is
 /// published). Fails if an upstream instance is not cached yet.
 pub fn compute_in_memory(
@@ -382,14 +428,12 @@ pub fn compute_in_memory(
             ),
         })?;
         inputs.push(Input {
-            id: plan.instances[d].id.clone(),
-            stage: plan.instances[d].stage,
+            instance: &plan.instances[d],
             dir,
         });
     }
     let progress = MultiProgress::with_draw_target(ProgressDrawTarget::hidden());
     let ctx = Context {
-        study,
         instance: inst,
         inputs,
         progress: &progress,
@@ -400,6 +444,7 @@ pub fn compute_in_memory(
 /// Compute one instance by id (a Slurm array task): its upstream must be cached; a cached instance
 /// is left alone. Same lock and atomic publish as `run`.
 pub fn run_instance(study: &Study, opts: &Options, id: &str) -> Result<Status> {
+    super::footprint::preflight(study)?;
     let cache = Cache::new(&opts.cache_dir);
     let (plan, statuses, dirs) = resolve(study, &cache)?;
     let i = plan.find(id).ok_or_else(|| Error::Usage {

@@ -9,7 +9,8 @@
 //! * `stage` and `stage_version`: the stage's name and its `VERSION`, bumped by hand whenever the
 //!   stage's output for the same inputs would change (a physics fix, a new output file);
 //! * `instance`: the instance id (case and replica labels);
-//! * `params`: the part of the study the stage reads, with sorted keys, floats written in their
+//! * `params`: the part of the study the stage reads — its `Stage::params`, which is also all
+//!   that its `run` receives of the study (see [`stage`]) — with sorted keys, floats written in their
 //!   shortest round-trip form (so the bits are exact), units in the names;
 //! * `upstream`: for each upstream instance it reads, the **digest of that instance's outputs**,
 //!   not its key — early cutoff: an upstream rerun that produces identical bytes does not
@@ -38,6 +39,8 @@
 
 pub mod cache;
 pub mod executor;
+pub mod footprint;
+pub mod instance;
 pub mod key;
 pub mod plan;
 pub mod slurm;
@@ -46,7 +49,9 @@ pub mod stages;
 
 pub use cache::Cache;
 pub use executor::{
-    Options, RunReport, compute_in_memory, resolve, run, run_instance, run_with_upstream, status,
+    Options, RunReport, cached_json, compute_in_memory, resolve, run, run_instance,
+    run_with_upstream, status,
 };
-pub use plan::{Instance, Plan};
+pub use instance::{Case, Instance, SpecimenKind};
+pub use plan::Plan;
 pub use stage::{StageKind, Status};

@@ -1,80 +1,10 @@
 //! The plan: every stage instance of a study (per case and replica) with its parameters and
 //! upstream instances, in an order where upstream always comes first.
 
+use super::instance::{Case, Instance, SpecimenKind, confining_label};
 use super::stage::StageKind;
 use crate::config::Study;
-use serde::{Deserialize, Serialize};
-use serde_json::{Value, json};
-
-/// Which specimen a case uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum SpecimenKind {
-    /// 50 × 100 mm rectangle (by default).
-    Ucs,
-    /// Disc.
-    Brazilian,
-}
-
-impl SpecimenKind {
-    /// Label.
-    pub fn label(self) -> &'static str {
-        match self {
-            SpecimenKind::Ucs => "ucs",
-            SpecimenKind::Brazilian => "brazilian",
-        }
-    }
-}
-
-/// A grain-geometry case: aspect ratio and orientation.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Case {
-    /// Aspect ratio R [-].
-    pub aspect_ratio: f64,
-    /// Orientation θ as written [deg].
-    pub orientation_deg: f64,
-}
-
-impl Case {
-    /// The isotropic calibration case (R = 1, θ = 0).
-    pub const ISOTROPIC: Case = Case {
-        aspect_ratio: 1.0,
-        orientation_deg: 0.0,
-    };
-
-    /// Label such as `R2.00-th030`.
-    pub fn label(&self) -> String {
-        let r = if (self.aspect_ratio * 100.0).fract() == 0.0 {
-            format!("R{:.2}", self.aspect_ratio)
-        } else {
-            format!("R{}", self.aspect_ratio)
-        };
-        let t = if self.orientation_deg.fract() == 0.0 {
-            format!("th{:03}", self.orientation_deg as i64)
-        } else {
-            format!("th{}", self.orientation_deg)
-        };
-        format!("{r}-{t}")
-    }
-}
-
-/// One stage instance.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Instance {
-    /// Stage.
-    pub stage: StageKind,
-    /// Id, e.g. `transform/R2.00-th030/r0`.
-    pub id: String,
-    /// Replica, where the stage has one.
-    pub replica: Option<u32>,
-    /// Case, where the stage has one.
-    pub case: Option<Case>,
-    /// Specimen, where the stage has one.
-    pub specimen: Option<SpecimenKind>,
-    /// Canonical parameters (what the stage reads of the study).
-    pub params: Value,
-    /// Upstream instances (indices into the plan).
-    pub deps: Vec<usize>,
-}
+use serde::Serialize;
 
 /// All instances of a study.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -99,9 +29,11 @@ pub fn tessellation_domain(study: &Study) -> (f64, f64) {
 }
 
 impl Plan {
-    /// Expand a study into its instances.
+    /// Expand a study into its instances; each instance's params are its stage's
+    /// [`Stage::params`](super::stage::Stage::params) of the study.
     pub fn new(study: &Study) -> Plan {
         let mut b = Builder {
+            study,
             instances: Vec::new(),
         };
         let cases: Vec<Case> = study
@@ -115,61 +47,43 @@ impl Plan {
                 })
             })
             .collect();
-        let (hx, hy) = tessellation_domain(study);
-        let minerals: Vec<Value> = study
-            .minerals
-            .iter()
-            .map(|m| {
-                json!({"short": m.short, "area_fraction": m.area_fraction,
-                       "seed_diameter_min_m": m.seed_diameter_min, "seed_diameter_max_m": m.seed_diameter_max})
-            })
-            .collect();
-        let p = &study.particles;
-        let sp = &study.specimen;
         let mut figure_deps = Vec::new();
         let mut assembled_iso = Vec::new();
         let mut assembled_cases = Vec::new();
         for r in 0..study.replicas {
+            let at = At {
+                replica: Some(r),
+                ..At::default()
+            };
             let tess = b.add(
                 StageKind::Tessellate,
                 format!("tessellate/r{r}"),
-                Some(r),
-                None,
-                None,
-                json!({"seed": study.seed, "replica": r, "minerals": minerals,
-                       "domain_half_width_m": hx, "domain_half_height_m": hy}),
+                at,
                 vec![],
             );
             let mut packs = Vec::new();
             for kind in [SpecimenKind::Ucs, SpecimenKind::Brazilian] {
-                let (w, h) = match kind {
-                    SpecimenKind::Ucs => (sp.ucs_width, sp.ucs_height),
-                    SpecimenKind::Brazilian => (sp.brazilian_diameter, sp.brazilian_diameter),
-                };
                 packs.push(b.add(
                     StageKind::Pack,
                     format!("pack/{}/r{r}", kind.label()),
-                    Some(r),
-                    None,
-                    Some(kind),
-                    json!({"seed": study.seed, "replica": r, "vessel_width_m": w, "vessel_height_m": h,
-                           "radius_min_m": p.radius_min, "radius_ratio": p.radius_ratio,
-                           "porosity": p.porosity, "density_kg_m3": p.density}),
+                    At {
+                        specimen: Some(kind),
+                        ..at
+                    },
                     vec![],
                 ));
             }
             let mut all_cases = vec![Case::ISOTROPIC];
             all_cases.extend(cases.iter().copied().filter(|c| *c != Case::ISOTROPIC));
             for case in all_cases {
+                let at = At {
+                    case: Some(case),
+                    ..at
+                };
                 let tr = b.add(
                     StageKind::Transform,
                     format!("transform/{}/r{r}", case.label()),
-                    Some(r),
-                    Some(case),
-                    None,
-                    json!({"aspect_ratio": case.aspect_ratio, "orientation_deg": case.orientation_deg,
-                           "ucs_width_m": sp.ucs_width, "ucs_height_m": sp.ucs_height,
-                           "brazilian_diameter_m": sp.brazilian_diameter}),
+                    at,
                     vec![tess],
                 );
                 let kinds: &[SpecimenKind] = if case == Case::ISOTROPIC {
@@ -182,12 +96,10 @@ impl Plan {
                     let a = b.add(
                         StageKind::Assemble,
                         format!("assemble/{}-{}/r{r}", kind.label(), case.label()),
-                        Some(r),
-                        Some(case),
-                        Some(kind),
-                        json!({"specimen": kind.label(), "seed": study.seed, "installation_gap_ratio": p.installation_gap_ratio,
-                               "ucs_width_m": sp.ucs_width, "ucs_height_m": sp.ucs_height,
-                               "brazilian_diameter_m": sp.brazilian_diameter}),
+                        At {
+                            specimen: Some(kind),
+                            ..at
+                        },
                         vec![tr, pack],
                     );
                     if case == Case::ISOTROPIC && r == 0 {
@@ -209,25 +121,16 @@ impl Plan {
                 figure_deps.extend(&packs);
             }
         }
-        let calibration = json!({"targets": study.calibration, "loading": study.loading,
-            "minerals": study.minerals, "grain_boundary": study.grain_boundary,
-            "default_contact": study.default_contact, "density_kg_m3": p.density});
         let calibrate = b.add(
             StageKind::Calibrate,
             "calibrate".into(),
-            None,
-            None,
-            None,
-            calibration,
+            At::default(),
             assembled_iso.clone(),
         );
         let rate = b.add(
             StageKind::RateCheck,
             "rate_check".into(),
-            None,
-            None,
-            None,
-            json!({"loading": study.loading, "density_kg_m3": p.density}),
+            At::default(),
             vec![assembled_iso[0], calibrate],
         );
         figure_deps.extend([calibrate, rate]);
@@ -235,33 +138,34 @@ impl Plan {
         for &s3 in &study.confining_stresses {
             biaxials.push(b.add(
                 StageKind::Biaxial,
-                format!("biaxial/s{:.1}MPa", s3 * 1e-6),
-                None,
-                None,
-                None,
-                json!({"confining_stress_pa": s3, "loading": study.loading, "density_kg_m3": p.density}),
+                format!("biaxial/{}", confining_label(s3)),
+                At {
+                    confining_stress: Some(s3),
+                    ..At::default()
+                },
                 vec![assembled_iso[0], calibrate],
             ));
         }
         let mut fit_deps = biaxials;
         for (case, r, a) in assembled_cases {
+            let at = At {
+                replica: Some(r),
+                case: Some(case),
+                ..At::default()
+            };
             let ucs = b.add(
                 StageKind::Ucs,
                 format!("ucs/{}/r{r}", case.label()),
-                Some(r),
-                Some(case),
-                Some(SpecimenKind::Ucs),
-                json!({"loading": study.loading}),
+                At {
+                    specimen: Some(SpecimenKind::Ucs),
+                    ..at
+                },
                 vec![a, calibrate],
             );
             let cl = b.add(
                 StageKind::Classify,
                 format!("classify/{}/r{r}", case.label()),
-                Some(r),
-                Some(case),
-                None,
-                json!({"rose_bin_width_deg": study.analysis.rose_bin_width_deg,
-                       "ucs_width_m": sp.ucs_width, "ucs_height_m": sp.ucs_height}),
+                at,
                 vec![ucs],
             );
             fit_deps.extend([ucs, cl]);
@@ -269,33 +173,18 @@ impl Plan {
                 figure_deps.extend([ucs, cl]);
             }
         }
-        let fit = b.add(
-            StageKind::Fit,
-            "fit".into(),
-            None,
-            None,
-            None,
-            json!({"aspect_ratios": study.sweep.aspect_ratios, "orientations_deg": study.sweep.orientations_deg}),
-            fit_deps,
-        );
+        let fit = b.add(StageKind::Fit, "fit".into(), At::default(), fit_deps);
         figure_deps.push(fit);
         let figures = b.add(
             StageKind::Figures,
             "figures".into(),
-            None,
-            None,
-            None,
-            json!({"minerals": study.minerals.iter().map(|m| json!({"name": m.name, "short": m.short})).collect::<Vec<_>>(),
-                   "aspect_ratios": study.sweep.aspect_ratios, "orientations_deg": study.sweep.orientations_deg}),
+            At::default(),
             figure_deps,
         );
         b.add(
             StageKind::Report,
             "report".into(),
-            None,
-            None,
-            None,
-            json!({"study": study.name, "template_sha256": crate::pipeline::key::hex_digest(crate::report::TEMPLATE.as_bytes())}),
+            At::default(),
             // Every instance: the provenance appendix lists each one's key.
             (0..figures + 1).collect(),
         );
@@ -310,31 +199,34 @@ impl Plan {
     }
 }
 
-struct Builder {
+/// Where an instance sits in the study's design.
+#[derive(Debug, Clone, Copy, Default)]
+struct At {
+    replica: Option<u32>,
+    case: Option<Case>,
+    specimen: Option<SpecimenKind>,
+    confining_stress: Option<f64>,
+}
+
+struct Builder<'a> {
+    study: &'a Study,
     instances: Vec<Instance>,
 }
 
-impl Builder {
-    #[allow(clippy::too_many_arguments)]
-    fn add(
-        &mut self,
-        stage: StageKind,
-        id: String,
-        replica: Option<u32>,
-        case: Option<Case>,
-        specimen: Option<SpecimenKind>,
-        params: Value,
-        deps: Vec<usize>,
-    ) -> usize {
-        self.instances.push(Instance {
+impl Builder<'_> {
+    fn add(&mut self, stage: StageKind, id: String, at: At, deps: Vec<usize>) -> usize {
+        let mut inst = Instance {
             stage,
             id,
-            replica,
-            case,
-            specimen,
-            params,
+            replica: at.replica,
+            case: at.case,
+            specimen: at.specimen,
+            confining_stress: at.confining_stress,
+            params: serde_json::Value::Null,
             deps,
-        });
+        };
+        inst.params = stage.params(self.study, &inst);
+        self.instances.push(inst);
         self.instances.len() - 1
     }
 }

@@ -1,9 +1,15 @@
 //! The stage interface and the router over the closed set of stages.
+//!
+//! A stage never sees the study: [`Stage::params`] takes from it what the stage reads, the plan
+//! hashes exactly that into the instance's key, and [`Stage::run`] gets those params back (from the
+//! same JSON value) together with its upstream inputs. A stage therefore cannot read a field its
+//! key does not hold.
 
 use super::cache::Outputs;
-use super::plan::Instance;
+use super::instance::{Case, Instance, SpecimenKind};
 use crate::config::Study;
 use crate::error::{Error, Result};
+use serde::Serialize;
 use serde::de::DeserializeOwned;
 use std::path::PathBuf;
 
@@ -13,59 +19,87 @@ pub trait Stage {
     const NAME: &'static str;
     /// Bumped by hand whenever the outputs for the same inputs would change.
     const VERSION: u32;
-    /// Compute the outputs from the inputs.
-    fn run(ctx: &Context) -> Result<Outputs>;
+    /// Everything the stage reads of the study (hashed into the key).
+    type Params: Serialize + DeserializeOwned;
+    /// The params of one instance.
+    fn params(study: &Study, at: &Instance) -> Self::Params;
+    /// Compute the outputs from the params and the upstream inputs.
+    fn run(p: &Self::Params, ctx: &Context) -> Result<Outputs>;
 }
 
 /// One upstream instance as seen by a running stage.
 #[derive(Debug, Clone)]
-pub struct Input {
-    /// Upstream instance id.
-    pub id: String,
-    /// Its stage.
-    pub stage: StageKind,
+pub struct Input<'a> {
+    /// The upstream instance (its case, specimen, replica, ...).
+    pub instance: &'a Instance,
     /// Its verified cache entry directory.
     pub dir: PathBuf,
 }
 
-/// Everything a running stage may read.
+/// Everything a running stage may read besides its params.
 pub struct Context<'a> {
-    /// The study.
-    pub study: &'a Study,
     /// The instance being computed.
     pub instance: &'a Instance,
     /// Its upstream instances, in plan order.
-    pub inputs: Vec<Input>,
+    pub inputs: Vec<Input<'a>>,
     /// Progress display.
     pub progress: &'a indicatif::MultiProgress,
 }
 
 impl Context<'_> {
     /// Upstream inputs of one stage.
-    pub fn inputs_of(&self, stage: StageKind) -> impl Iterator<Item = &Input> {
-        self.inputs.iter().filter(move |i| i.stage == stage)
+    pub fn inputs_of(&self, stage: StageKind) -> impl Iterator<Item = &Input<'_>> {
+        self.inputs
+            .iter()
+            .filter(move |i| i.instance.stage == stage)
+    }
+
+    fn missing(&self, what: String) -> Error {
+        Error::Upstream {
+            stage: self.instance.stage.name(),
+            file: what,
+            what: "missing upstream instance".into(),
+        }
     }
 
     /// The single upstream input of a stage.
-    pub fn input(&self, stage: StageKind) -> Result<&Input> {
-        self.inputs_of(stage).next().ok_or_else(|| Error::Upstream {
-            stage: self.instance.stage.name(),
-            file: stage.name().into(),
-            what: "missing upstream instance".into(),
+    pub fn input(&self, stage: StageKind) -> Result<&Input<'_>> {
+        self.inputs_of(stage)
+            .next()
+            .ok_or_else(|| self.missing(stage.name().into()))
+    }
+
+    /// The upstream instance of `stage` for exactly this case, specimen and replica (`None` where
+    /// the upstream instance has none).
+    pub fn select(
+        &self,
+        stage: StageKind,
+        case: Option<Case>,
+        specimen: Option<SpecimenKind>,
+        replica: Option<u32>,
+    ) -> Option<&Input<'_>> {
+        self.inputs_of(stage).find(|i| {
+            let u = i.instance;
+            u.case == case && u.specimen == specimen && u.replica == replica
         })
     }
 
-    /// The upstream instance of `stage` for one case (and specimen, where the stage has one).
-    pub fn case_input(
+    /// [`Context::select`], failing with the upstream stage and case named when it is missing.
+    pub fn require(
         &self,
         stage: StageKind,
-        case: super::plan::Case,
-        kind: Option<super::plan::SpecimenKind>,
-    ) -> Option<&Input> {
-        self.inputs.iter().find(|i| {
-            i.stage == stage
-                && i.id.contains(&case.label())
-                && kind.is_none_or(|k| i.id.contains(&format!("{}-", k.label())))
+        case: Option<Case>,
+        specimen: Option<SpecimenKind>,
+        replica: Option<u32>,
+    ) -> Result<&Input<'_>> {
+        self.select(stage, case, specimen, replica).ok_or_else(|| {
+            self.missing(format!(
+                "{} {} {} r{}",
+                stage.name(),
+                case.map(|c| c.label()).unwrap_or_default(),
+                specimen.map_or("", |k| k.label()),
+                replica.map(|r| r.to_string()).unwrap_or_default()
+            ))
         })
     }
 
@@ -73,7 +107,7 @@ impl Context<'_> {
     pub fn read(&self, input: &Input, file: &str) -> Result<Vec<u8>> {
         std::fs::read(input.dir.join(file)).map_err(|e| Error::Upstream {
             stage: self.instance.stage.name(),
-            file: format!("{}/{file}", input.id),
+            file: format!("{}/{file}", input.instance.id),
             what: e.to_string(),
         })
     }
@@ -83,10 +117,23 @@ impl Context<'_> {
         let bytes = self.read(input, file)?;
         serde_json::from_slice(&bytes).map_err(|e| Error::Upstream {
             stage: self.instance.stage.name(),
-            file: format!("{}/{file}", input.id),
+            file: format!("{}/{file}", input.instance.id),
             what: e.to_string(),
         })
     }
+}
+
+/// A stage's params as the key's JSON value, and back.
+fn to_params<P: Serialize>(p: P) -> serde_json::Value {
+    serde_json::to_value(p).expect("stage params serialize")
+}
+
+fn from_params<P: DeserializeOwned>(ctx: &Context) -> Result<P> {
+    serde_json::from_value(ctx.instance.params.clone()).map_err(|e| Error::Upstream {
+        stage: ctx.instance.stage.name(),
+        file: format!("{} params", ctx.instance.id),
+        what: e.to_string(),
+    })
 }
 
 /// Serialize a value as a JSON output (deterministic bytes).
@@ -119,9 +166,14 @@ macro_rules! stages {
                 match self { $(StageKind::$kind => <$ty as Stage>::VERSION,)* }
             }
 
-            /// Run the stage.
+            /// The stage's params of one instance, as hashed into its key.
+            pub fn params(self, study: &Study, at: &Instance) -> serde_json::Value {
+                match self { $(StageKind::$kind => to_params(<$ty as Stage>::params(study, at)),)* }
+            }
+
+            /// Run the stage on its instance's params.
             pub fn run(self, ctx: &Context) -> Result<Outputs> {
-                match self { $(StageKind::$kind => <$ty as Stage>::run(ctx),)* }
+                match self { $(StageKind::$kind => <$ty as Stage>::run(&from_params(ctx)?, ctx),)* }
             }
         }
     };

@@ -14,9 +14,9 @@ fn tiny() -> Study {
 fn cells_tile_the_domain_and_the_mtm_recovers_r_and_theta() {
     let s = tiny();
     let (hx, hy) = (40e-3, 30e-3);
-    let shares: Vec<f64> = s.minerals.iter().map(|m| m.area_fraction).collect();
+    let shares = s.area_fractions();
     let mut rng = gbm2d::rng::stream(1, "tessellate", "", 0);
-    let sd = seeds::generate(&s.minerals, &shares, hx, hy, &mut rng).unwrap();
+    let sd = seeds::generate(&s.seed_diameters(), &shares, hx, hy, &mut rng).unwrap();
     // Relaxed seeds do not overlap (to 1e-4 of the smallest radius).
     for (i, a) in sd.iter().enumerate() {
         for b in &sd[i + 1..] {
@@ -50,7 +50,7 @@ fn packing_reaches_porosity_and_equilibrium_and_is_deterministic() {
     let s = tiny();
     let pack = |replica| {
         let mut rng = gbm2d::rng::stream(s.seed, "pack", "ucs", replica);
-        gbm2d::packing::pack::pack(20e-3, 40e-3, &s.particles, &mut rng).unwrap()
+        gbm2d::packing::pack::pack(20e-3, 40e-3, &(&s.particles).into(), &mut rng).unwrap()
     };
     let a = pack(0);
     assert!(
@@ -73,7 +73,7 @@ fn packing_reaches_porosity_and_equilibrium_and_is_deterministic() {
 
 #[test]
 fn mineral_fractions_inside_every_specimen_of_the_quick_study_are_within_3_percent() {
-    use gbm2d::pipeline::stages::transform::TransformStats;
+    use gbm2d::geometry::mtm::TransformStats;
     use gbm2d::pipeline::{resolve, run_instance};
     let study = Study::quick();
     let crate::common::Scratch { opts, cache, .. } = &crate::common::scratch();

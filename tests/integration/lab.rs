@@ -3,7 +3,7 @@
 //! calibration.
 
 use gbm2d::config::Study;
-use gbm2d::contact::assignment::{MaterialTable, Multipliers};
+use gbm2d::contact::assignment::{MaterialTable, Materials, Multipliers};
 use gbm2d::geometry::mtm::{Mtm, transform_cells};
 use gbm2d::geometry::{seeds, voronoi};
 use gbm2d::packing::AssembledSpecimen;
@@ -15,10 +15,10 @@ fn specimen(w: f64, h: f64, rmin: f64) -> (Study, AssembledSpecimen) {
     let mut s = Study::quick();
     s.particles.radius_min = rmin;
     let mut rng = gbm2d::rng::stream(3, "pack", "lab", 0);
-    let packing = gbm2d::packing::pack::pack(w, h, &s.particles, &mut rng).unwrap();
+    let packing = gbm2d::packing::pack::pack(w, h, &(&s.particles).into(), &mut rng).unwrap();
     let (hx, hy) = (0.5 * w + 4e-3, 0.5 * h + 4e-3);
-    let shares: Vec<f64> = s.minerals.iter().map(|m| m.area_fraction).collect();
-    let sd = seeds::generate(&s.minerals, &shares, hx, hy, &mut rng).unwrap();
+    let shares = s.area_fractions();
+    let sd = seeds::generate(&s.seed_diameters(), &shares, hx, hy, &mut rng).unwrap();
     let cells = voronoi::cells(&sd.iter().map(|x| x.centre).collect::<Vec<_>>(), hx, hy).unwrap();
     let grains = transform_cells(
         &cells,
@@ -57,7 +57,7 @@ fn ucs(
 fn platen_stress_equals_the_stress_summed_across_a_horizontal_cut() {
     let (study, spec) = specimen(20e-3, 40e-3, 0.5e-3);
     let table = MaterialTable::new(
-        &study,
+        &Materials::of(&study),
         &Multipliers {
             tensile: 5.0,
             ..Multipliers::default()
@@ -96,7 +96,7 @@ fn platen_stress_equals_the_stress_summed_across_a_horizontal_cut() {
 #[test]
 fn the_test_stops_at_the_first_damaged_sample_below_70_percent_of_the_peak() {
     let (study, spec) = specimen(20e-3, 40e-3, 0.8e-3);
-    let table = MaterialTable::new(&study, &Multipliers::default());
+    let table = MaterialTable::new(&Materials::of(&study), &Multipliers::default());
     let (run, _, _) = ucs(&spec, &table, &study.loading);
     assert_eq!(run.stop, StopReason::PostPeak);
     let peak = run.samples[run.peak].force;
@@ -122,9 +122,9 @@ fn the_test_stops_at_the_first_damaged_sample_below_70_percent_of_the_peak() {
 
 #[test]
 fn the_quick_study_calibration_meets_modulus_and_tensile_strength_and_names_what_it_misses() {
+    use gbm2d::calibration::Calibrated;
     use gbm2d::calibration::{deviations, inside_tolerance};
     use gbm2d::pipeline::run_with_upstream;
-    use gbm2d::pipeline::stages::calibrate::Calibrated;
     // The calibrate instance of the embedded quick study and everything it depends on (~2 min).
     let study = Study::quick();
     let crate::common::Scratch { opts, .. } = &crate::common::scratch();

@@ -2,6 +2,7 @@
 //! physics checks of the engine.
 
 mod common;
+mod contract;
 mod geometry;
 mod lab;
 mod physics;

@@ -274,7 +274,107 @@ fn every_class_of_bad_study_file_gets_exit_2_and_names_the_field() {
             "(`porosity`): duplicate key",
         ),
         ("porosity = 0.14", "porosity = [0.14", ", column "),
+        (
+            "name = \"plagioclase\"",
+            "name = \"alkali feldspar\"",
+            "minerals[1].name = alkali feldspar: must be unique",
+        ),
+        (
+            "short = \"Pl\"",
+            "short = \"AF\"",
+            "minerals[1].short = AF: must be unique",
+        ),
+        ("short = \"Pl\"", "short = \"\"", "minerals[1].short"),
+        (
+            "density_kg_m3 = 2650.0",
+            "density_kg_m3 = 1e-3",
+            "particles.density_kg_m3 = 0.001: must be in [500, 25000]",
+        ),
+        (
+            "ramp_steps = 2000",
+            "ramp_steps = 9000000000000000000",
+            "loading.ramp_steps = 9000000000000000000: must be <= 10000000",
+        ),
+        (
+            "seed_diameter_max_mm = 4.0",
+            "seed_diameter_max_mm = 4.0e6",
+            "minerals[0].seed_diameter_max_mm = 4000000: larger than the specimen",
+        ),
+        (
+            "[0.0, 30.0]",
+            "[30.0, 30.0]",
+            "sweep.orientations_deg[1] = 30: duplicate value",
+        ),
+        (
+            "[5.0, 10.0, 20.0]",
+            "[5.0, 10.0, 5.0]",
+            "biaxial.confining_stresses_mpa[2] = 5: duplicate value",
+        ),
+        (
+            "[5.0, 10.0, 20.0]",
+            "[5.0]",
+            "needs at least two confining stresses",
+        ),
+        ("[0.0, 30.0]", "[]", "sweep.orientations_deg = []"),
+        ("[0.0, 30.0]", "[0.0, \"30\"]", "sweep.orientations_deg"),
+        ("seed = 20240001", "seed = -1", "seed"),
+        ("name = \"tiny\"", "name = \"a/b\"", "name = \"a/b\""),
+        ("replicas = 1", "replicas = 5000", "replicas = 5000"),
+        (
+            "local_damping = 0.7",
+            "local_damping = 1.0",
+            "loading.local_damping = 1: must be in [0, 1)",
+        ),
+        (
+            "stop_fraction = 0.7",
+            "stop_fraction = 1.5",
+            "loading.stop_fraction = 1.5",
+        ),
+        (
+            "platen_velocity_m_s = 0.1",
+            "platen_velocity_m_s = 5.0",
+            "loading.platen_velocity_m_s = 5: must be <= 1 m/s",
+        ),
+        (
+            "fj_elements = 4 ",
+            "fj_elements = 9 ",
+            "minerals[0].fj_elements = 9",
+        ),
+        (
+            "fj_friction_angle_deg = 10.0  #",
+            "fj_friction_angle_deg = 95.0  #",
+            "minerals[0].fj_friction_angle_deg = 95",
+        ),
+        ("[analysis]", "[analysis]\nbogus = 1", "bogus"),
+        ("[biaxial]", "[bogus_section]\n[biaxial]", "bogus_section"),
+        ("ucs_mpa = 200.0\n", "", "missing field `ucs_mpa`"),
+        (
+            "radius_min_mm = 0.8",
+            "radius_min_mm = 5.0",
+            "particles.radius_min_mm = 5: too coarse",
+        ),
+        (
+            "rose_bin_width_deg = 10.0",
+            "rose_bin_width_deg = 7.0",
+            "analysis.rose_bin_width_deg = 7: must divide 180",
+        ),
+        (
+            "required = []",
+            "required = [\"T99\"]",
+            "verification.required[0] = T99",
+        ),
+        (
+            "max_iterations = 6",
+            "max_iterations = 0",
+            "calibration.max_iterations = 0",
+        ),
+        (
+            "young_modulus_tolerance_gpa = 5.8",
+            "young_modulus_tolerance_gpa = -5.8",
+            "calibration.young_modulus_tolerance_gpa = -5.8",
+        ),
     ];
+    assert!(cases.len() >= 30, "{} classes", cases.len());
     for (from, to, expect) in cases {
         assert!(TINY.contains(from), "{from}");
         std::fs::write(d.path().join("bad.toml"), TINY.replacen(from, to, 1)).unwrap();
@@ -299,6 +399,31 @@ fn every_class_of_bad_study_file_gets_exit_2_and_names_the_field() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("unknown stage \"nosuchstage\""));
     let o = gbm2d(d.path(), &["run", "missing.toml"]);
     assert_eq!(o.status.code(), Some(2));
+    // Valid but larger than this machine can hold (~1e9 balls): refused before anything runs,
+    // naming the field and the estimate.
+    std::fs::write(
+        d.path().join("huge.toml"),
+        TINY.replacen("radius_min_mm = 0.8", "radius_min_mm = 0.0008", 1),
+    )
+    .unwrap();
+    let o = gbm2d(d.path(), &["run", "huge.toml"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("particles.radius_min_mm") && err.contains("balls in the largest specimen"),
+        "{err}"
+    );
+    assert!(!d.path().join("pipeline/.cache").exists());
+    // An out-dir that cannot take files is found before anything is computed.
+    std::fs::write(d.path().join("not-a-dir"), "").unwrap();
+    let o = gbm2d(d.path(), &["run", "tiny.toml", "--out-dir", "not-a-dir"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("not-a-dir/figures/tiny is not writable"),
+        "{err}"
+    );
+    assert!(!d.path().join("pipeline/.cache").exists());
     // Bad command lines: a worker count of 0 or one the machine cannot hold, a cache "directory"
     // that is a file.
     for jobs in ["0", "100000"] {

@@ -1,50 +1,67 @@
 //! assemble: grain assignment and the bonded contact network of one case's specimen.
 
+use crate::config::Study;
 use crate::error::Result;
 use crate::export::vtk;
 use crate::geometry::mtm::Grain;
 use crate::packing::Packing;
 use crate::packing::assemble::{Outline, assemble};
 use crate::pipeline::cache::Outputs;
-use crate::pipeline::plan::SpecimenKind;
 use crate::pipeline::stage::{Context, Stage, StageKind, json};
+use crate::pipeline::{Instance, SpecimenKind};
+use serde::{Deserialize, Serialize};
 
 /// The stage.
 pub struct Assemble;
 
+/// What the stage reads of the study.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Params {
+    /// Master seed.
+    pub seed: u64,
+    /// Replica.
+    pub replica: u32,
+    /// Names the random stream: `<specimen>-<case>`.
+    pub stream: String,
+    /// The specimen outline the packing is trimmed to.
+    pub outline: Outline,
+    /// Installation gap g_i as a fraction of min(R1, R2) [-].
+    pub installation_gap_ratio: f64,
+}
+
 impl Stage for Assemble {
     const NAME: &'static str = "assemble";
     const VERSION: u32 = 2;
+    type Params = Params;
 
-    fn run(ctx: &Context) -> Result<Outputs> {
+    fn params(study: &Study, at: &Instance) -> Params {
+        let sp = &study.specimen;
+        let kind = at.specimen.expect("assemble instances have a specimen");
+        Params {
+            seed: study.seed,
+            replica: at.replica.unwrap_or(0),
+            stream: format!(
+                "{}-{}",
+                kind.label(),
+                at.case.map(|c| c.label()).unwrap_or_default()
+            ),
+            outline: match kind {
+                SpecimenKind::Ucs => Outline::Rectangle(sp.ucs_width, sp.ucs_height),
+                SpecimenKind::Brazilian => Outline::Disc(sp.brazilian_diameter),
+            },
+            installation_gap_ratio: study.particles.installation_gap_ratio,
+        }
+    }
+
+    fn run(p: &Params, ctx: &Context) -> Result<Outputs> {
         let grains: Vec<Grain> = ctx.read_json(ctx.input(StageKind::Transform)?, "grains.json")?;
         let packing: Packing = ctx.read_json(ctx.input(StageKind::Pack)?, "packing.json")?;
-        let sp = &ctx.study.specimen;
-        let outline = match ctx
-            .instance
-            .specimen
-            .expect("assemble instances have a specimen")
-        {
-            SpecimenKind::Ucs => Outline::Rectangle(sp.ucs_width, sp.ucs_height),
-            SpecimenKind::Brazilian => Outline::Disc(sp.brazilian_diameter),
-        };
-        let inst = ctx.instance;
-        let label = format!(
-            "{}-{}",
-            inst.specimen.map_or("", |k| k.label()),
-            inst.case.map(|c| c.label()).unwrap_or_default()
-        );
-        let mut rng = crate::rng::stream(
-            ctx.study.seed,
-            Self::NAME,
-            &label,
-            inst.replica.unwrap_or(0),
-        );
+        let mut rng = crate::rng::stream(p.seed, Self::NAME, &p.stream, p.replica);
         let s = assemble(
             &grains,
             &packing,
-            outline,
-            ctx.study.particles.installation_gap_ratio,
+            p.outline,
+            p.installation_gap_ratio,
             &mut rng,
         )?;
         Ok(Outputs::from([

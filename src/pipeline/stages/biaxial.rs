@@ -1,35 +1,59 @@
 //! biaxial: one confined compression test of the calibrated isotropic model at one confining
 //! stress; the fit stage turns the set into the model's own friction angle.
 
-use super::calibrate::{Calibrated, history_csv};
+use crate::calibration::Calibrated;
+use crate::config::{Loading, Study};
 use crate::error::Result;
 use crate::packing::AssembledSpecimen;
+use crate::pipeline::Instance;
 use crate::pipeline::cache::Outputs;
 use crate::pipeline::stage::{Context, Stage, StageKind, json};
 use crate::protocol::biaxial;
+use crate::protocol::history_csv;
+use serde::{Deserialize, Serialize};
 
 /// The stage.
 pub struct Biaxial;
+
+/// What the stage reads of the study.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Params {
+    /// Confining stress σ3 [Pa].
+    pub confining_stress_pa: f64,
+    /// Loading protocol.
+    pub loading: Loading,
+    /// Ball density [kg/m³].
+    pub density_kg_m3: f64,
+}
 
 impl Stage for Biaxial {
     const NAME: &'static str = "biaxial";
     const VERSION: u32 = 2;
 
-    fn run(ctx: &Context) -> Result<Outputs> {
+    type Params = Params;
+
+    fn params(study: &Study, at: &Instance) -> Params {
+        Params {
+            confining_stress_pa: at
+                .confining_stress
+                .expect("biaxial instances have a confining stress"),
+            loading: study.loading,
+            density_kg_m3: study.particles.density,
+        }
+    }
+
+    fn run(p: &Params, ctx: &Context) -> Result<Outputs> {
         let spec: AssembledSpecimen =
             ctx.read_json(ctx.input(StageKind::Assemble)?, "specimen.json")?;
         let cal: Calibrated = ctx.read_json(ctx.input(StageKind::Calibrate)?, "calibrated.json")?;
-        let sigma3 = ctx.instance.params["confining_stress_pa"]
-            .as_f64()
-            .unwrap_or(0.0);
         let bar = ctx.progress.add(indicatif::ProgressBar::new_spinner());
         bar.set_prefix(ctx.instance.id.clone());
         let (run, summary) = biaxial::run(
             &spec,
             &cal.table,
-            &ctx.study.loading,
-            ctx.study.particles.density,
-            sigma3,
+            &p.loading,
+            p.density_kg_m3,
+            p.confining_stress_pa,
             &bar,
         )?;
         bar.finish_and_clear();

@@ -3,81 +3,63 @@
 //! evaluation trace, the measured sensitivity matrix, and the histories of the chosen evaluation's
 //! UCS and Brazilian tests.
 
-use crate::calibration::{self, Measured, Outcome, Role, Sensitivity, Step, unmet, within};
-use crate::contact::assignment::{MaterialTable, Multipliers};
+use crate::calibration::{self, Calibrated, Measured, Outcome, Role, unmet, within};
+use crate::config::{Calibration, Loading, Study};
+use crate::contact::assignment::{MaterialTable, Materials, Multipliers};
 use crate::error::Result;
 use crate::packing::AssembledSpecimen;
 use crate::pipeline::cache::Outputs;
 use crate::pipeline::stage::{Context, Stage, StageKind, json};
+use crate::pipeline::{Case, Instance, SpecimenKind};
 use crate::protocol::brazilian::{self, BrazilianSummary};
 use crate::protocol::uniaxial::{self, UcsSummary};
-use crate::protocol::{PlatenRun, Sample};
+use crate::protocol::{PlatenRun, history_csv};
 use serde::{Deserialize, Serialize};
 
 /// The stage.
 pub struct Calibrate;
 
-/// The calibrate stage's result.
+/// What the stage reads of the study.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct Calibrated {
-    /// Multipliers every later stage uses.
-    pub multipliers: Multipliers,
-    /// The micro-parameters they give.
-    pub table: MaterialTable,
-    /// Evaluation chosen.
-    pub chosen: u32,
-    /// All targets inside their tolerance.
-    pub converged: bool,
-    /// Targets not reached, with how far off they are.
-    pub unmet: Vec<String>,
-    /// Per target: reached, or why not (from the sensitivities).
-    pub explanation: Vec<String>,
-    /// Measured sensitivity of every probed parameter.
-    pub sensitivities: Vec<Sensitivity>,
-    /// The chosen evaluation's UCS test.
-    pub ucs: UcsSummary,
-    /// The chosen evaluation's Brazilian test.
-    pub brazilian: BrazilianSummary,
-    /// Every evaluation.
-    pub trace: Vec<Step>,
-}
-
-/// A test history as CSV (SI units).
-pub fn history_csv(samples: &[Sample], area: f64) -> Vec<u8> {
-    let mut s = String::from("step,time_s,axial_strain,lateral_strain,stress_pa,cracks\n");
-    for x in samples {
-        s.push_str(&format!(
-            "{},{:e},{:e},{:e},{:e},{}\n",
-            x.step,
-            x.time,
-            x.axial_strain,
-            x.lateral_strain,
-            x.force / area,
-            x.cracks
-        ));
-    }
-    s.into_bytes()
+pub struct Params {
+    /// Table 2 targets and tolerances, iteration budget.
+    pub targets: Calibration,
+    /// Loading protocol.
+    pub loading: Loading,
+    /// Ball density [kg/m³].
+    pub density_kg_m3: f64,
+    /// Table 3 and the grain-boundary and default-contact rules.
+    pub materials: Materials,
 }
 
 impl Stage for Calibrate {
     const NAME: &'static str = "calibrate";
     const VERSION: u32 = 3;
 
-    fn run(ctx: &Context) -> Result<Outputs> {
-        let study = ctx.study;
-        let find = |kind: &str| {
-            ctx.inputs_of(StageKind::Assemble)
-                .find(|i| i.id.contains(kind))
-                .ok_or_else(|| crate::Error::Upstream {
-                    stage: Self::NAME,
-                    file: kind.into(),
-                    what: "missing".into(),
-                })
+    type Params = Params;
+
+    fn params(study: &Study, _: &Instance) -> Params {
+        Params {
+            targets: study.calibration,
+            loading: study.loading,
+            density_kg_m3: study.particles.density,
+            materials: Materials::of(study),
+        }
+    }
+
+    fn run(p: &Params, ctx: &Context) -> Result<Outputs> {
+        let specimen = |kind| {
+            ctx.require(
+                StageKind::Assemble,
+                Some(Case::ISOTROPIC),
+                Some(kind),
+                Some(0),
+            )
+            .and_then(|i| ctx.read_json::<AssembledSpecimen>(i, "specimen.json"))
         };
-        let ucs_spec: AssembledSpecimen = ctx.read_json(find("assemble/ucs-")?, "specimen.json")?;
-        let braz_spec: AssembledSpecimen =
-            ctx.read_json(find("assemble/brazilian-")?, "specimen.json")?;
-        let targets = &study.calibration;
+        let ucs_spec = specimen(SpecimenKind::Ucs)?;
+        let braz_spec = specimen(SpecimenKind::Brazilian)?;
+        let targets = &p.targets;
         let (outcome, mut runs): (
             Outcome,
             Vec<(PlatenRun, UcsSummary, PlatenRun, BrazilianSummary)>,
@@ -87,7 +69,7 @@ impl Stage for Calibrate {
                 Role::Probe(p) => format!("probe {}", p.name()),
                 Role::Step(level) => format!("level-{level} step"),
             };
-            let table = MaterialTable::new(study, m);
+            let table = MaterialTable::new(&p.materials, m);
             let bars = ["UCS", "Brazilian"].map(|test| {
                 let bar = ctx.progress.add(indicatif::ProgressBar::new_spinner());
                 bar.set_prefix(format!("calibrate ({what}): {test}"));
@@ -96,24 +78,8 @@ impl Stage for Calibrate {
             // The two tests are independent and each is deterministic whatever the thread
             // count, so running them side by side changes no result.
             let (ucs, braz) = rayon::join(
-                || {
-                    uniaxial::run(
-                        &ucs_spec,
-                        &table,
-                        &study.loading,
-                        study.particles.density,
-                        &bars[0],
-                    )
-                },
-                || {
-                    brazilian::run(
-                        &braz_spec,
-                        &table,
-                        &study.loading,
-                        study.particles.density,
-                        &bars[1],
-                    )
-                },
+                || uniaxial::run(&ucs_spec, &table, &p.loading, p.density_kg_m3, &bars[0]),
+                || brazilian::run(&braz_spec, &table, &p.loading, p.density_kg_m3, &bars[1]),
             );
             bars.iter().for_each(|b| b.finish_and_clear());
             let ((ucs_run, ucs, _), (braz_run, braz)) = (ucs?, braz?);
@@ -130,7 +96,7 @@ impl Stage for Calibrate {
         let chosen = outcome.trace[c];
         let out = Calibrated {
             multipliers: chosen.multipliers,
-            table: MaterialTable::new(study, &chosen.multipliers),
+            table: MaterialTable::new(&p.materials, &chosen.multipliers),
             chosen: chosen.iteration,
             converged: within(&chosen.measured, targets),
             unmet: unmet(&chosen.measured, targets),

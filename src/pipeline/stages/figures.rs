@@ -1,28 +1,52 @@
 //! figures: every figure and table the implemented stages can feed, as SVG (+ CSV), plus the
 //! per-case grain polygons (text, DXF) and specimens (VTK) of replica 0.
 
-use super::tessellate::Tessellation;
-use super::transform::{TransformStats, clip_all};
-use crate::error::{Error, Result};
+use crate::config::{Calibration, Specimen, Study, Sweep};
+use crate::error::Result;
 use crate::geometry::Point;
-use crate::geometry::mtm::Grain;
+use crate::geometry::mtm::{Grain, TransformStats, clip_all};
 use crate::geometry::polygon::rectangle;
+use crate::geometry::voronoi::Tessellation;
 use crate::packing::assemble::AssemblyStats;
 use crate::packing::{AssembledSpecimen, BondKind, Packing};
 use crate::pipeline::cache::Outputs;
-use crate::pipeline::plan::{Case, SpecimenKind};
 use crate::pipeline::stage::{Context, Stage, StageKind};
+use crate::pipeline::{Case, Instance, SpecimenKind};
 use crate::plot::maps::{Legend, Panel, figure};
+use serde::{Deserialize, Serialize};
 
 /// The stage.
 pub struct Figures;
+
+/// A mineral's names.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct MineralName {
+    /// Full name.
+    pub name: String,
+    /// Short label.
+    pub short: String,
+}
+
+/// What the figures read of the study (their titles, axes, windows and target bands).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Params {
+    /// Specimen dimensions.
+    pub specimen: Specimen,
+    /// Mineral names, index = mineral id.
+    pub minerals: Vec<MineralName>,
+    /// The sweep.
+    pub sweep: Sweep,
+    /// Table 2 targets and tolerances.
+    pub calibration: Calibration,
+    /// Platen velocity [m/s].
+    pub platen_velocity_m_s: f64,
+}
 
 fn polys(c: &[(u8, Vec<Point>)]) -> Vec<(u8, &[Point])> {
     c.iter().map(|(m, p)| (*m, p.as_slice())).collect()
 }
 
-fn ucs_window(ctx: &Context) -> (f64, f64, f64, f64) {
-    let s = &ctx.study.specimen;
+fn ucs_window(s: &Specimen) -> (f64, f64, f64, f64) {
     (
         -0.5 * s.ucs_width,
         0.5 * s.ucs_width,
@@ -35,19 +59,33 @@ impl Stage for Figures {
     const NAME: &'static str = "figures";
     const VERSION: u32 = 9;
 
-    fn run(ctx: &Context) -> Result<Outputs> {
-        let names: Vec<String> = ctx.study.minerals.iter().map(|m| m.name.clone()).collect();
+    type Params = Params;
+
+    fn params(study: &Study, _: &Instance) -> Params {
+        Params {
+            specimen: study.specimen,
+            minerals: study
+                .minerals
+                .iter()
+                .map(|m| MineralName {
+                    name: m.name.clone(),
+                    short: m.short.clone(),
+                })
+                .collect(),
+            sweep: study.sweep.clone(),
+            calibration: study.calibration,
+            platen_velocity_m_s: study.loading.platen_velocity,
+        }
+    }
+
+    fn run(p: &Params, ctx: &Context) -> Result<Outputs> {
+        let names: Vec<String> = p.minerals.iter().map(|m| m.name.clone()).collect();
         let legend = Legend {
             minerals: &names,
             contacts: false,
         };
-        let missing = |what: &str| Error::Upstream {
-            stage: Self::NAME,
-            file: what.into(),
-            what: "missing".into(),
-        };
         let mut out = Outputs::new();
-        let window = ucs_window(ctx);
+        let window = ucs_window(&p.specimen);
         let tess: Tessellation =
             ctx.read_json(ctx.input(StageKind::Tessellate)?, "tessellation.json")?;
         let region = rectangle(window.1 - window.0, window.3 - window.2);
@@ -71,8 +109,7 @@ impl Stage for Figures {
             }
         }
         let iso_grains: Vec<Grain> = ctx.read_json(
-            ctx.case_input(StageKind::Transform, Case::ISOTROPIC, None)
-                .ok_or_else(|| missing("transform iso"))?,
+            ctx.require(StageKind::Transform, Some(Case::ISOTROPIC), None, Some(0))?,
             "grains.json",
         )?;
         let clip = |g: &[Grain]| {
@@ -109,9 +146,8 @@ impl Stage for Figures {
         );
 
         // Fig 5: MTM steps for the largest aspect ratio.
-        let rmax = ctx.study.sweep.largest_aspect_ratio();
-        let theta = ctx
-            .study
+        let rmax = p.sweep.largest_aspect_ratio();
+        let theta = p
             .sweep
             .orientations_deg
             .iter()
@@ -137,7 +173,7 @@ impl Stage for Figures {
             (stretched, format!("(b) stretched, R = {rmax}")),
             (rotated, format!("(c) rotated, θ = {theta}°")),
         ] {
-            if let Some(i) = ctx.case_input(StageKind::Transform, c, None) {
+            if let Some(i) = ctx.select(StageKind::Transform, Some(c), None, Some(0)) {
                 let g: Vec<Grain> = ctx.read_json(i, "grains.json")?;
                 kept.push((label, clip(&g)));
             }
@@ -163,27 +199,25 @@ impl Stage for Figures {
 
         // Fig 6 and 7: packing, grain assignment, specimen and contact types (isotropic case).
         let pack: Packing = ctx.read_json(
-            ctx.inputs_of(StageKind::Pack)
-                .find(|i| i.id.contains("/ucs/"))
-                .ok_or_else(|| missing("pack ucs"))?,
+            ctx.require(StageKind::Pack, None, Some(SpecimenKind::Ucs), Some(0))?,
             "packing.json",
         )?;
         let ucs: AssembledSpecimen = ctx.read_json(
-            ctx.case_input(
+            ctx.require(
                 StageKind::Assemble,
-                Case::ISOTROPIC,
+                Some(Case::ISOTROPIC),
                 Some(SpecimenKind::Ucs),
-            )
-            .ok_or_else(|| missing("assemble ucs"))?,
+                Some(0),
+            )?,
             "specimen.json",
         )?;
         let braz: AssembledSpecimen = ctx.read_json(
-            ctx.case_input(
+            ctx.require(
                 StageKind::Assemble,
-                Case::ISOTROPIC,
+                Some(Case::ISOTROPIC),
                 Some(SpecimenKind::Brazilian),
-            )
-            .ok_or_else(|| missing("assemble brazilian"))?,
+                Some(0),
+            )?,
             "specimen.json",
         )?;
         let coloured = |s: &AssembledSpecimen| -> Vec<(Point, f64, Option<u8>)> {
@@ -194,7 +228,7 @@ impl Stage for Figures {
                 .map(|((c, r), m)| (*c, *r, Some(*m)))
                 .collect()
         };
-        let bd = ctx.study.specimen.brazilian_diameter;
+        let bd = p.specimen.brazilian_diameter;
         let fig6 = [
             Panel {
                 title: "(a) packed discs".into(),
@@ -266,27 +300,28 @@ impl Stage for Figures {
         let mut rows = String::from(
             "aspect_ratio,orientation_deg,measured_aspect_ratio,measured_orientation_deg,mean_cell_aspect_ratio,cells_measured,max_area_change",
         );
-        for m in &ctx.study.minerals {
+        for m in &p.minerals {
             rows.push_str(&format!(",fraction_{}", m.short));
         }
-        for m in &ctx.study.minerals {
+        for m in &p.minerals {
             rows.push_str(&format!(",fraction_{}_before_balance", m.short));
         }
         rows.push_str(",relabelled_grains,balls,flat_joints,smooth_joints,mean_coordination,unassigned_balls,normal_crossed_edge,normal_nearest_shared_edge,normal_nearest_edge\n");
-        for &r in &ctx.study.sweep.aspect_ratios {
-            for &t in &ctx.study.sweep.orientations_deg {
+        for &r in &p.sweep.aspect_ratios {
+            for &t in &p.sweep.orientations_deg {
                 let c = Case {
                     aspect_ratio: r,
                     orientation_deg: t,
                 };
-                let tr = ctx
-                    .case_input(StageKind::Transform, c, None)
-                    .ok_or_else(|| missing("transform case"))?;
+                let tr = ctx.require(StageKind::Transform, Some(c), None, Some(0))?;
                 let g: Vec<Grain> = ctx.read_json(tr, "grains.json")?;
                 let st: TransformStats = ctx.read_json(tr, "stats.json")?;
-                let asm = ctx
-                    .case_input(StageKind::Assemble, c, Some(SpecimenKind::Ucs))
-                    .ok_or_else(|| missing("assemble case"))?;
+                let asm = ctx.require(
+                    StageKind::Assemble,
+                    Some(c),
+                    Some(SpecimenKind::Ucs),
+                    Some(0),
+                )?;
                 let a: AssemblyStats = ctx.read_json(asm, "stats.json")?;
                 rows.push_str(&format!(
                     "{r},{t},{},{},{},{},{:e}",
@@ -335,7 +370,7 @@ impl Stage for Figures {
                 ..Panel::default()
             });
         }
-        let cols = ctx.study.sweep.orientations_deg.len().min(6);
+        let cols = p.sweep.orientations_deg.len().min(6);
         out.insert(
             "fig10_grain_maps.svg".into(),
             figure(
@@ -347,8 +382,8 @@ impl Stage for Figures {
             .into_bytes(),
         );
         out.insert("table_geometry.csv".into(), rows.into_bytes());
-        super::lab_figures::add(ctx, &mut out)?;
-        super::study_figures::add(ctx, &mut out)?;
+        super::lab_figures::add(p, ctx, &mut out)?;
+        super::study_figures::add(p, ctx, &mut out)?;
         Ok(out)
     }
 }

@@ -1,291 +1,37 @@
-//! fit: UCS(θ) per aspect ratio (mean ± sd over replicas), critical angles from a local quadratic
-//! around each minimum (sd from the per-replica estimates), a quadratic fit of critical angle vs R,
-//! linear fits of UCS_max and UCS_min vs R and of UCS vs R per θ; the sweep table as CSV and Parquet.
+//! fit: the sweep's statistics and fits ([`crate::analysis::sweep`]) over every UCS test and its
+//! classification, and the biaxial tests; the sweep table as CSV and Parquet.
 
-use super::classify::Classification;
-use crate::analysis::fit::{LinearFit, QuadraticFit, critical_angle, linear, mean_sd, quadratic};
-use crate::error::{Error, Result};
+use crate::analysis::sweep::{CaseRow, fit, sweep_table};
+use crate::config::Study;
+use crate::error::Result;
+use crate::pipeline::Instance;
 use crate::pipeline::cache::Outputs;
 use crate::pipeline::stage::{Context, Stage, StageKind, json};
-use crate::protocol::uniaxial::UcsSummary;
-use serde::{Deserialize, Serialize};
 
 /// The stage.
 pub struct Fit;
-
-/// One UCS test of the sweep.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct CaseRow {
-    /// Aspect ratio [-].
-    pub aspect_ratio: f64,
-    /// Orientation [deg].
-    pub orientation_deg: f64,
-    /// Replica.
-    pub replica: u32,
-    /// Test summary.
-    pub ucs: UcsSummary,
-    /// Cracks.
-    pub classification: Classification,
-}
-
-/// Statistics of one aspect ratio.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct PerAspectRatio {
-    /// Aspect ratio [-].
-    pub aspect_ratio: f64,
-    /// Orientations, ascending [deg].
-    pub orientations_deg: Vec<f64>,
-    /// Mean UCS per orientation [Pa].
-    pub ucs_mean: Vec<f64>,
-    /// Sample sd of the UCS per orientation (0 for one replica) [Pa].
-    pub ucs_sd: Vec<f64>,
-    /// Critical angle of the mean curve [deg].
-    pub critical_angle_deg: Option<f64>,
-    /// Sd of the per-replica critical angles [deg].
-    pub critical_angle_sd_deg: Option<f64>,
-    /// Largest mean UCS [Pa] and its orientation [deg].
-    pub ucs_max: (f64, f64),
-    /// Smallest mean UCS [Pa] and its orientation [deg].
-    pub ucs_min: (f64, f64),
-}
-
-/// The fit stage's result.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct FitResult {
-    /// Every test.
-    pub cases: Vec<CaseRow>,
-    /// Per aspect ratio, ascending.
-    pub per_aspect_ratio: Vec<PerAspectRatio>,
-    /// Critical angle vs R (needs 3 aspect ratios).
-    pub critical_angle_vs_r: Option<QuadraticFit>,
-    /// UCS_max vs R (needs 2).
-    pub ucs_max_vs_r: Option<LinearFit>,
-    /// UCS_min vs R.
-    pub ucs_min_vs_r: Option<LinearFit>,
-    /// Per orientation: UCS (mean over replicas) vs R.
-    pub ucs_vs_r: Vec<(f64, Option<LinearFit>)>,
-    /// Biaxial tests of the calibrated isotropic model.
-    pub biaxial: Vec<crate::protocol::biaxial::BiaxialSummary>,
-    /// The model's friction angle from their envelope [deg].
-    pub friction_angle_deg: Option<f64>,
-    /// The model's cohesion from their envelope [Pa].
-    pub cohesion: Option<f64>,
-    /// σ1 vs σ3 fit.
-    pub envelope: Option<LinearFit>,
-}
-
-fn sorted(mut v: Vec<f64>) -> Vec<f64> {
-    v.sort_by(f64::total_cmp);
-    v.dedup();
-    v
-}
-
-/// Fit a set of case rows and biaxial tests.
-pub fn fit(
-    cases: Vec<CaseRow>,
-    biaxial: Vec<crate::protocol::biaxial::BiaxialSummary>,
-) -> FitResult {
-    let env = crate::protocol::biaxial::envelope(&biaxial);
-    let rs = sorted(cases.iter().map(|c| c.aspect_ratio).collect());
-    let ths = sorted(cases.iter().map(|c| c.orientation_deg).collect());
-    let replicas = sorted(cases.iter().map(|c| c.replica as f64).collect());
-    let ucs_of = |r: f64, t: f64, rep: Option<u32>| -> Vec<f64> {
-        cases
-            .iter()
-            .filter(|c| {
-                c.aspect_ratio == r && c.orientation_deg == t && rep.is_none_or(|k| c.replica == k)
-            })
-            .map(|c| c.ucs.peak_stress)
-            .collect()
-    };
-    let mut per = Vec::new();
-    for &r in &rs {
-        let t: Vec<f64> = ths
-            .iter()
-            .copied()
-            .filter(|&t| !ucs_of(r, t, None).is_empty())
-            .collect();
-        let stats: Vec<(f64, f64)> = t.iter().map(|&t| mean_sd(&ucs_of(r, t, None))).collect();
-        let mean: Vec<f64> = stats.iter().map(|s| s.0).collect();
-        let per_rep: Vec<f64> = replicas
-            .iter()
-            .filter_map(|&k| {
-                let u: Vec<f64> = t
-                    .iter()
-                    .map(|&t| {
-                        ucs_of(r, t, Some(k as u32))
-                            .first()
-                            .copied()
-                            .unwrap_or(f64::NAN)
-                    })
-                    .collect();
-                critical_angle(&t, &u)
-            })
-            .collect();
-        let arg = |better: fn(f64, f64) -> bool| {
-            let mut k = 0;
-            for i in 1..mean.len() {
-                if better(mean[i], mean[k]) {
-                    k = i;
-                }
-            }
-            (
-                mean.get(k).copied().unwrap_or(f64::NAN),
-                t.get(k).copied().unwrap_or(f64::NAN),
-            )
-        };
-        per.push(PerAspectRatio {
-            aspect_ratio: r,
-            critical_angle_deg: critical_angle(&t, &mean),
-            critical_angle_sd_deg: (per_rep.len() > 1).then(|| mean_sd(&per_rep).1),
-            ucs_max: arg(|a, b| a > b),
-            ucs_min: arg(|a, b| a < b),
-            ucs_sd: stats.iter().map(|s| s.1).collect(),
-            ucs_mean: mean,
-            orientations_deg: t,
-        });
-    }
-    let crit: Vec<(f64, f64)> = per
-        .iter()
-        .filter_map(|p| p.critical_angle_deg.map(|c| (p.aspect_ratio, c)))
-        .collect();
-    let xs: Vec<f64> = per.iter().map(|p| p.aspect_ratio).collect();
-    let ucs_vs_r = ths
-        .iter()
-        .map(|&t| {
-            let pts: Vec<(f64, f64)> = rs
-                .iter()
-                .filter_map(|&r| {
-                    let u = ucs_of(r, t, None);
-                    (!u.is_empty()).then(|| (r, mean_sd(&u).0))
-                })
-                .collect();
-            (
-                t,
-                linear(
-                    &pts.iter().map(|p| p.0).collect::<Vec<_>>(),
-                    &pts.iter().map(|p| p.1).collect::<Vec<_>>(),
-                ),
-            )
-        })
-        .collect();
-    FitResult {
-        critical_angle_vs_r: quadratic(
-            &crit.iter().map(|p| p.0).collect::<Vec<_>>(),
-            &crit.iter().map(|p| p.1).collect::<Vec<_>>(),
-        ),
-        ucs_max_vs_r: linear(&xs, &per.iter().map(|p| p.ucs_max.0).collect::<Vec<_>>()),
-        ucs_min_vs_r: linear(&xs, &per.iter().map(|p| p.ucs_min.0).collect::<Vec<_>>()),
-        ucs_vs_r,
-        per_aspect_ratio: per,
-        cases,
-        friction_angle_deg: env.map(|e| e.0.to_degrees()),
-        cohesion: env.map(|e| e.1),
-        envelope: env.map(|e| e.2),
-        biaxial,
-    }
-}
-
-/// The sweep table (one row per case and replica) as CSV and Parquet bytes.
-pub fn sweep_table(cases: &[CaseRow]) -> Result<(Vec<u8>, Vec<u8>)> {
-    use polars::prelude::*;
-    let col = |f: &dyn Fn(&CaseRow) -> f64| cases.iter().map(f).collect::<Vec<f64>>();
-    let cnt =
-        |f: &dyn Fn(&CaseRow) -> usize| cases.iter().map(|c| f(c) as u64).collect::<Vec<u64>>();
-    let mut df = DataFrame::new_infer_height(vec![
-        Column::new("aspect_ratio".into(), col(&|c| c.aspect_ratio)),
-        Column::new("orientation_deg".into(), col(&|c| c.orientation_deg)),
-        Column::new(
-            "replica".into(),
-            cases.iter().map(|c| c.replica).collect::<Vec<u32>>(),
-        ),
-        Column::new("ucs_mpa".into(), col(&|c| c.ucs.peak_stress * 1e-6)),
-        Column::new(
-            "young_modulus_gpa".into(),
-            col(&|c| c.ucs.young_modulus * 1e-9),
-        ),
-        Column::new("poisson_ratio".into(), col(&|c| c.ucs.poisson_ratio)),
-        Column::new("peak_strain".into(), col(&|c| c.ucs.peak_strain)),
-        Column::new(
-            "intra_tension".into(),
-            cnt(&|c| c.classification.at_stop.intra_tension),
-        ),
-        Column::new(
-            "intra_shear".into(),
-            cnt(&|c| c.classification.at_stop.intra_shear),
-        ),
-        Column::new(
-            "inter_tension".into(),
-            cnt(&|c| c.classification.at_stop.inter_tension),
-        ),
-        Column::new(
-            "inter_shear".into(),
-            cnt(&|c| c.classification.at_stop.inter_shear),
-        ),
-        Column::new(
-            "cracks_at_peak".into(),
-            cnt(&|c| c.classification.at_peak.total()),
-        ),
-        Column::new(
-            "dominant_direction_deg".into(),
-            col(&|c| c.classification.dominant_deg.unwrap_or(f64::NAN)),
-        ),
-    ])
-    .map_err(|e| Error::Output {
-        file: "sweep table".into(),
-        what: e.to_string(),
-    })?;
-    let mut csv = Vec::new();
-    CsvWriter::new(&mut csv)
-        .finish(&mut df)
-        .map_err(|e| Error::Output {
-            file: "sweep.csv".into(),
-            what: e.to_string(),
-        })?;
-    let mut pq = Vec::new();
-    ParquetWriter::new(&mut pq)
-        .finish(&mut df)
-        .map_err(|e| Error::Output {
-            file: "sweep.parquet".into(),
-            what: e.to_string(),
-        })?;
-    Ok((csv, pq))
-}
 
 impl Stage for Fit {
     const NAME: &'static str = "fit";
     const VERSION: u32 = 2;
 
-    fn run(ctx: &Context) -> Result<Outputs> {
+    /// The fit reads nothing of the study: its cases are its upstream instances.
+    type Params = ();
+
+    fn params(_: &Study, _: &Instance) {}
+
+    fn run(_: &(), ctx: &Context) -> Result<Outputs> {
         let mut cases = Vec::new();
         for u in ctx.inputs_of(StageKind::Ucs) {
-            let case_label = u.id.split('/').nth(1).unwrap_or_default();
-            let replica: u32 =
-                u.id.rsplit("/r")
-                    .next()
-                    .and_then(|r| r.parse().ok())
-                    .unwrap_or(0);
-            let cl = ctx
-                .inputs_of(StageKind::Classify)
-                .find(|c| c.id == format!("classify/{case_label}/r{replica}"))
-                .ok_or_else(|| Error::Upstream {
-                    stage: Self::NAME,
-                    file: u.id.clone(),
-                    what: "no classification".into(),
-                })?;
-            let summary: UcsSummary = ctx.read_json(u, "summary.json")?;
-            let classification: Classification = ctx.read_json(cl, "classification.json")?;
-            let (r, t) = parse_label(case_label).ok_or_else(|| Error::Upstream {
-                stage: Self::NAME,
-                file: u.id.clone(),
-                what: "bad case label".into(),
-            })?;
+            let at = u.instance;
+            let case = at.case.expect("ucs instances have a case");
+            let cl = ctx.require(StageKind::Classify, Some(case), None, at.replica)?;
             cases.push(CaseRow {
-                aspect_ratio: r,
-                orientation_deg: t,
-                replica,
-                ucs: summary,
-                classification,
+                aspect_ratio: case.aspect_ratio,
+                orientation_deg: case.orientation_deg,
+                replica: at.replica.unwrap_or(0),
+                ucs: ctx.read_json(u, "summary.json")?,
+                classification: ctx.read_json(cl, "classification.json")?,
             });
         }
         let mut biaxial = Vec::new();
@@ -300,10 +46,4 @@ impl Stage for Fit {
             ("sweep.parquet".to_string(), pq),
         ]))
     }
-}
-
-/// (R, θ) from a case label such as `R2.00-th030`.
-pub fn parse_label(label: &str) -> Option<(f64, f64)> {
-    let (r, t) = label.strip_prefix('R')?.split_once("-th")?;
-    Some((r.parse().ok()?, t.parse().ok()?))
 }

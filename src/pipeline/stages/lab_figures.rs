@@ -2,38 +2,28 @@
 //! loading), Fig 11 (stress–strain curves), Table 2 (macro properties) and Table 3
 //! (micro-parameters actually used).
 
-use super::calibrate::Calibrated;
+use super::figures::Params;
+use crate::calibration::Calibrated;
 use crate::calibration::Parameter;
+use crate::config::boundary_pairs;
 use crate::error::Result;
 use crate::geometry::Point;
 use crate::geometry::polygon::{disc, rectangle};
 use crate::pipeline::cache::Outputs;
-use crate::pipeline::plan::Case;
 use crate::pipeline::stage::{Context, StageKind};
+use crate::pipeline::{Case, SpecimenKind};
 use crate::plot::curves::{Chart, Series, figure, palette};
 use crate::plot::maps::{self, Legend, Panel};
 use crate::plot::table::Table;
+use crate::protocol::parse_history;
 use crate::units::{to_gpa, to_mpa};
-
-/// Parse a history CSV written by [`super::calibrate::history_csv`]: (ε_a, ε_l, σ [Pa]) rows.
-pub fn parse_history(bytes: &[u8]) -> Vec<(f64, f64, f64)> {
-    String::from_utf8_lossy(bytes)
-        .lines()
-        .skip(1)
-        .filter_map(|l| {
-            let f: Vec<f64> = l.split(',').filter_map(|x| x.parse().ok()).collect();
-            (f.len() >= 5).then(|| (f[2], f[3], f[4]))
-        })
-        .collect()
-}
 
 fn fmt(v: f64, digits: usize) -> String {
     format!("{v:.digits$}")
 }
 
 /// Add Figs 8, 9, 11 and Tables 2, 3 to `out`.
-pub fn add(ctx: &Context, out: &mut Outputs) -> Result<()> {
-    let study = ctx.study;
+pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
     let cal_input = ctx.input(StageKind::Calibrate)?;
     let cal: Calibrated = ctx.read_json(cal_input, "calibrated.json")?;
     let t = &study.calibration;
@@ -190,7 +180,7 @@ pub fn add(ctx: &Context, out: &mut Outputs) -> Result<()> {
                 "(a) UCS {:.0} × {:.0} mm, platens ±{} m/s",
                 w * 1e3,
                 h * 1e3,
-                study.loading.platen_velocity
+                study.platen_velocity_m_s
             ),
             window: (-0.5 * h, 0.5 * h, -0.5 * h - m, 0.5 * h + m),
             polygons: vec![(2, rect.as_slice())],
@@ -244,7 +234,7 @@ pub fn add(ctx: &Context, out: &mut Outputs) -> Result<()> {
             aspect_ratio: rmax,
             orientation_deg: theta,
         };
-        if let Some(i) = ctx.case_input(StageKind::Ucs, c, None) {
+        if let Some(i) = ctx.select(StageKind::Ucs, Some(c), Some(SpecimenKind::Ucs), Some(0)) {
             push(
                 format!("θ = {theta}°"),
                 &parse_history(&ctx.read(i, "history.csv")?),
@@ -404,7 +394,7 @@ pub fn add(ctx: &Context, out: &mut Outputs) -> Result<()> {
             fmt(tab.installation[k].radius_multiplier, 2),
         ]);
     }
-    for (g, (a, bb)) in study.boundary_pairs().into_iter().enumerate() {
+    for (g, (a, bb)) in boundary_pairs(study.minerals.len()).into_iter().enumerate() {
         let v = &tab.boundaries[g];
         rows.push(vec![
             format!(
@@ -455,7 +445,7 @@ pub fn add(ctx: &Context, out: &mut Outputs) -> Result<()> {
     );
 
     // Loading-rate check.
-    let rc: super::rate_check::RateCheckResult =
+    let rc: crate::protocol::uniaxial::RateCheckResult =
         ctx.read_json(ctx.input(StageKind::RateCheck)?, "rate_check.json")?;
     let row = |v: f64, s: &crate::protocol::uniaxial::UcsSummary| {
         vec![

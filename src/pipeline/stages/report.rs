@@ -2,15 +2,19 @@
 //! `timings.csv` (wall times and git revision, kept out of the report so that its bytes depend on
 //! the results only and `gbm2d report --check` can compare them).
 
-use super::calibrate::Calibrated;
-use super::fit::FitResult;
-use super::rate_check::RateCheckResult;
-use super::transform::{BALANCE_TOLERANCE, TransformStats};
+use crate::analysis::sweep::FitResult;
 use crate::analysis::trends::{Evidence, evaluate};
+use crate::calibration::Calibrated;
+use crate::config::Study;
 use crate::error::Result;
+use crate::geometry::balance::BALANCE_TOLERANCE;
+use crate::geometry::mtm::TransformStats;
 use crate::pipeline::cache::{MANIFEST, Manifest, Outputs};
 use crate::pipeline::key::hex_digest;
 use crate::pipeline::stage::{Context, Stage, StageKind};
+use crate::pipeline::{Case, Instance, SpecimenKind};
+use crate::protocol::uniaxial::RateCheckResult;
+use serde::{Deserialize, Serialize};
 use serde_json::json;
 use std::collections::BTreeMap;
 
@@ -63,19 +67,37 @@ fn frozen_text(cal: &Calibrated) -> String {
 }
 
 /// Digest of the study as validated (SI values, canonical JSON).
-pub fn study_digest(study: &crate::config::Study) -> String {
+pub fn study_digest(study: &Study) -> String {
     hex_digest(
         &serde_json::to_vec(&serde_json::to_value(study).expect("studies serialize"))
             .expect("values serialize"),
     )
 }
 
+/// What the stage reads: the whole study (it prints the study's digest) and its template.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Params {
+    /// The study as validated.
+    pub study: Study,
+    /// sha256 of the report template.
+    pub template_sha256: String,
+}
+
 impl Stage for Report {
     const NAME: &'static str = "report";
     const VERSION: u32 = 6;
 
-    fn run(ctx: &Context) -> Result<Outputs> {
-        let s = ctx.study;
+    type Params = Params;
+
+    fn params(study: &Study, _: &Instance) -> Params {
+        Params {
+            study: study.clone(),
+            template_sha256: hex_digest(crate::report::TEMPLATE.as_bytes()),
+        }
+    }
+
+    fn run(p: &Params, ctx: &Context) -> Result<Outputs> {
+        let s = &p.study;
         let cal: Calibrated = ctx.read_json(ctx.input(StageKind::Calibrate)?, "calibrated.json")?;
         let rate: RateCheckResult =
             ctx.read_json(ctx.input(StageKind::RateCheck)?, "rate_check.json")?;
@@ -105,10 +127,10 @@ impl Stage for Report {
         let mut timings = String::from("instance,key,wall_seconds,tool_version,git_revision\n");
         for i in &ctx.inputs {
             let m: Manifest = ctx.read_json(i, MANIFEST)?;
-            instances.push(json!({"id": i.id, "key": m.key}));
+            instances.push(json!({"id": i.instance.id, "key": m.key}));
             timings.push_str(&format!(
                 "{},{},{:.3},{},{}\n",
-                i.id,
+                i.instance.id,
                 m.key,
                 m.wall_seconds,
                 m.tool_version,
@@ -135,11 +157,7 @@ impl Stage for Report {
                 .fold(0.0, f64::max)
         };
         let (mut relabelled, mut before, mut after) = (0usize, 0.0f64, 0.0f64);
-        for i in ctx
-            .inputs
-            .iter()
-            .filter(|i| i.stage == StageKind::Transform)
-        {
+        for i in ctx.inputs_of(StageKind::Transform) {
             let st: TransformStats = ctx.read_json(i, "stats.json")?;
             relabelled = relabelled.max(st.relabelled_grains);
             before = st
@@ -154,13 +172,12 @@ impl Stage for Report {
         }
         // Resolution of the calibration specimen: balls per grain and the flat-joint share of bonds.
         let iso: crate::packing::AssembledSpecimen = ctx.read_json(
-            ctx.inputs_of(StageKind::Assemble)
-                .find(|i| i.id == "assemble/ucs-R1.00-th000/r0")
-                .ok_or_else(|| crate::Error::Upstream {
-                    stage: Self::NAME,
-                    file: "assemble/ucs-R1.00-th000/r0".into(),
-                    what: "missing".into(),
-                })?,
+            ctx.require(
+                StageKind::Assemble,
+                Some(Case::ISOTROPIC),
+                Some(SpecimenKind::Ucs),
+                Some(0),
+            )?,
             "specimen.json",
         )?;
         let grains = iso

@@ -1,19 +1,20 @@
 //! Figures of the orientation study (issue 6): Figs 12–20 and 22–24 from the fit, the UCS
 //! histories, the crack catalogs and the classifications.
 
-use super::classify::Classification;
-use super::fit::FitResult;
-use super::lab_figures::parse_history;
+use super::figures::Params;
+use crate::analysis::classify::Classification;
+use crate::analysis::sweep::FitResult;
 use crate::error::Result;
 use crate::geometry::Point;
 use crate::geometry::mtm::Grain;
 use crate::geometry::polygon::rectangle;
 use crate::pipeline::cache::Outputs;
-use crate::pipeline::plan::Case;
 use crate::pipeline::stage::{Context, StageKind};
+use crate::pipeline::{Case, SpecimenKind};
 use crate::plot::curves::{Chart, Series, figure, palette};
 use crate::plot::maps::{self, Legend, Panel};
 use crate::plot::rose::{self, RosePanel};
+use crate::protocol::parse_history;
 use crate::record::BreakEvent;
 use crate::units::to_mpa;
 
@@ -24,8 +25,7 @@ type MineralPolygons = Vec<(u8, Vec<Point>)>;
 pub const ROSE_ORIENTATIONS: [f64; 5] = [0.0, 10.0, 45.0, 60.0, 90.0];
 
 /// Add the study figures to `out`.
-pub fn add(ctx: &Context, out: &mut Outputs) -> Result<()> {
-    let study = ctx.study;
+pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
     let fit: FitResult = ctx.read_json(ctx.input(StageKind::Fit)?, "fit.json")?;
     out.insert(
         "table_sweep.csv".into(),
@@ -119,7 +119,7 @@ pub fn add(ctx: &Context, out: &mut Outputs) -> Result<()> {
                 aspect_ratio: r,
                 orientation_deg: t,
             };
-            if let Some(i) = ctx.case_input(StageKind::Ucs, c, None) {
+            if let Some(i) = ctx.select(StageKind::Ucs, Some(c), Some(SpecimenKind::Ucs), Some(0)) {
                 let h = parse_history(&ctx.read(i, "history.csv")?);
                 series.push(Series::line(
                     format!("θ = {t}°"),
@@ -308,7 +308,7 @@ pub fn add(ctx: &Context, out: &mut Outputs) -> Result<()> {
             aspect_ratio: rmax,
             orientation_deg: t,
         };
-        let Some(u) = ctx.case_input(StageKind::Ucs, c, None) else {
+        let Some(u) = ctx.select(StageKind::Ucs, Some(c), Some(SpecimenKind::Ucs), Some(0)) else {
             continue;
         };
         let cracks: Vec<BreakEvent> = ctx.read_json(u, "cracks.json")?;
@@ -357,10 +357,10 @@ pub fn add(ctx: &Context, out: &mut Outputs) -> Result<()> {
             });
         }
         if t == 30.0 || t == 60.0 {
-            let tr = ctx.case_input(StageKind::Transform, c, None);
+            let tr = ctx.select(StageKind::Transform, Some(c), None, Some(0));
             if let Some(tr) = tr {
                 let g: Vec<Grain> = ctx.read_json(tr, "grains.json")?;
-                let clipped = super::transform::clip_all(&g, &region)
+                let clipped = crate::geometry::mtm::clip_all(&g, &region)
                     .into_iter()
                     .map(|(k, p)| (g[k].mineral, p))
                     .collect();
@@ -537,7 +537,7 @@ pub fn add(ctx: &Context, out: &mut Outputs) -> Result<()> {
         )?
         .into_bytes(),
     );
-    let ext = |f: &dyn Fn(&super::fit::PerAspectRatio) -> f64| {
+    let ext = |f: &dyn Fn(&crate::analysis::sweep::PerAspectRatio) -> f64| {
         fit.per_aspect_ratio
             .iter()
             .map(|p| (p.aspect_ratio, to_mpa(f(p))))

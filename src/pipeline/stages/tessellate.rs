@@ -1,8 +1,11 @@
 //! tessellate: mineral seed discs → Voronoi cells labelled with their seed's mineral.
 
+use crate::config::Study;
 use crate::error::Result;
 use crate::geometry::polygon::area;
+use crate::geometry::voronoi::{Tessellation, TessellationStats};
 use crate::geometry::{seeds, voronoi};
+use crate::pipeline::Instance;
 use crate::pipeline::cache::Outputs;
 use crate::pipeline::plan::tessellation_domain;
 use crate::pipeline::stage::{Context, Stage, json};
@@ -11,30 +14,21 @@ use serde::{Deserialize, Serialize};
 /// The stage.
 pub struct Tessellate;
 
-/// The tessellation of one replica.
+/// What the stage reads of the study.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct Tessellation {
+pub struct Params {
+    /// Master seed.
+    pub seed: u64,
+    /// Replica.
+    pub replica: u32,
+    /// Per mineral: target area fraction [-].
+    pub area_fractions: Vec<f64>,
+    /// Per mineral: seed-diameter range (min, max) [m].
+    pub seed_diameters_m: Vec<(f64, f64)>,
     /// Domain half-width [m].
-    pub half_width: f64,
+    pub domain_half_width_m: f64,
     /// Domain half-height [m].
-    pub half_height: f64,
-    /// Mineral seed discs.
-    pub seeds: Vec<seeds::Seed>,
-    /// Voronoi cells, index = seed index.
-    pub cells: Vec<voronoi::Cell>,
-}
-
-/// Measured properties.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct TessellationStats {
-    /// Number of cells.
-    pub cells: usize,
-    /// Sum of cell areas over domain area − 1 [-].
-    pub tiling_error: f64,
-    /// Per mineral: seed-disc area fraction [-].
-    pub seed_fractions: Vec<f64>,
-    /// Per mineral: cell area fraction over the whole domain [-].
-    pub cell_fractions: Vec<f64>,
+    pub domain_half_height_m: f64,
 }
 
 /// Iterations of the seed-share correction.
@@ -55,30 +49,42 @@ impl Stage for Tessellate {
     const NAME: &'static str = "tessellate";
     const VERSION: u32 = 2;
 
-    fn run(ctx: &Context) -> Result<Outputs> {
-        let study = ctx.study;
-        let replica = ctx.instance.replica.unwrap_or(0);
+    type Params = Params;
+
+    fn params(study: &Study, at: &Instance) -> Params {
         let (hx, hy) = tessellation_domain(study);
-        let mut rng = crate::rng::stream(study.seed, Self::NAME, "", replica);
-        let n = study.minerals.len();
-        let targets: Vec<f64> = study.minerals.iter().map(|m| m.area_fraction).collect();
+        Params {
+            seed: study.seed,
+            replica: at.replica.unwrap_or(0),
+            area_fractions: study.area_fractions(),
+            seed_diameters_m: study.seed_diameters(),
+            domain_half_width_m: hx,
+            domain_half_height_m: hy,
+        }
+    }
+
+    fn run(p: &Params, _: &Context) -> Result<Outputs> {
+        let (hx, hy) = (p.domain_half_width_m, p.domain_half_height_m);
+        let mut rng = crate::rng::stream(p.seed, Self::NAME, "", p.replica);
+        let targets = &p.area_fractions;
+        let n = targets.len();
         // Voronoi cells do not inherit the seed-disc area fractions (small seeds are numerous and
         // each gets a cell sized by its spacing, not its disc), so the seed-area shares are
         // corrected until the *cell* area fractions match the targets.
         let mut shares = targets.clone();
         let mut best: Option<(f64, Vec<seeds::Seed>, Vec<voronoi::Cell>)> = None;
         for _ in 0..SHARE_ITERATIONS {
-            let seeds = seeds::generate(&study.minerals, &shares, hx, hy, &mut rng)?;
+            let seeds = seeds::generate(&p.seed_diameters_m, &shares, hx, hy, &mut rng)?;
             let sites: Vec<_> = seeds.iter().map(|s| s.centre).collect();
             let cells = voronoi::cells(&sites, hx, hy)?;
             let fr = cell_fractions(&seeds, &cells, n);
             let err = fr
                 .iter()
-                .zip(&targets)
+                .zip(targets)
                 .map(|(a, b)| (a - b).abs())
                 .fold(0.0, f64::max);
             let better = best.as_ref().is_none_or(|b| err < b.0);
-            for ((s, t), f) in shares.iter_mut().zip(&targets).zip(&fr) {
+            for ((s, t), f) in shares.iter_mut().zip(targets).zip(&fr) {
                 *s *= if *f > 0.0 { t / f } else { 2.0 };
             }
             let total: f64 = shares.iter().sum();

@@ -2,61 +2,39 @@
 //! mineral balance inside both specimen outlines, statistics, and the grain geometry as plain
 //! polygon text and DXF for PFC users.
 
-use super::tessellate::Tessellation;
+use crate::config::{Specimen, Study};
 use crate::error::Result;
 use crate::export::{dxf, polygon_text};
-use crate::geometry::balance::{Targets, balance};
-use crate::geometry::mtm::{Grain, Mtm, transform_cells};
-use crate::geometry::polygon::{area, clip_convex, disc, rectangle};
-use crate::geometry::stats::{ShapeSummary, summarize};
+use crate::geometry::balance::{BALANCE_TOLERANCE, Targets, balance};
+use crate::geometry::mtm::{Grain, Mtm, TransformStats, clip_all, transform_cells};
+use crate::geometry::polygon::{area, disc, rectangle};
+use crate::geometry::stats::summarize;
+use crate::geometry::voronoi::Tessellation;
 use crate::pipeline::cache::Outputs;
 use crate::pipeline::stage::{Context, Stage, StageKind, json};
+use crate::pipeline::{Case, Instance};
 use serde::{Deserialize, Serialize};
 
 /// The stage.
 pub struct Transform;
 
-/// Measured properties of one case.
+/// What the stage reads of the study.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct TransformStats {
-    /// Target aspect ratio [-].
-    pub aspect_ratio: f64,
-    /// Target orientation [deg].
-    pub orientation_deg: f64,
-    /// Shape statistics of the grains lying wholly inside the UCS specimen.
-    pub shape: ShapeSummary,
-    /// Largest relative change of a cell's area under the map [-].
-    pub max_area_change: f64,
-    /// Mineral area fractions inside the UCS specimen [-].
-    pub ucs_fractions: Vec<f64>,
-    /// Mineral area fractions inside the Brazilian disc [-].
-    pub brazilian_fractions: Vec<f64>,
-    /// The same two before the mineral balance [-].
-    pub unbalanced_fractions: [Vec<f64>; 2],
-    /// Grains relabelled by the mineral balance.
-    pub relabelled_grains: usize,
-    /// Grains intersecting the UCS specimen.
-    pub ucs_grains: usize,
+pub struct Params {
+    /// The case.
+    pub case: Case,
+    /// Specimen outlines the grains are clipped to and balanced in.
+    pub specimen: Specimen,
+    /// Per mineral: short label written into the grain files.
+    pub shorts: Vec<String>,
+    /// Per mineral: target area fraction [-].
+    pub area_fractions: Vec<f64>,
+    /// Per mineral: seed-diameter range (min, max) [m].
+    pub seed_diameters_m: Vec<(f64, f64)>,
 }
 
 /// Sides of the polygon standing in for the Brazilian disc when clipping.
 const DISC_SIDES: usize = 512;
-
-/// Relative deviation of a mineral fraction the balance aims at [-]: inside the ±3 % that the
-/// geometry checks require, with a margin.
-pub const BALANCE_TOLERANCE: f64 = 0.02;
-
-/// Clip every grain to a convex region; returns (grain index, clipped polygon) for non-empty ones.
-pub fn clip_all(grains: &[Grain], region: &[[f64; 2]]) -> Vec<(usize, Vec<[f64; 2]>)> {
-    grains
-        .iter()
-        .enumerate()
-        .filter_map(|(k, g)| {
-            let c = clip_convex(&g.polygon, region);
-            (c.len() >= 3).then_some((k, c))
-        })
-        .collect()
-}
 
 /// Area of every grain inside a clipped outline [m²] (0 outside).
 fn areas_inside(grains: &[Grain], clipped: &[(usize, Vec<[f64; 2]>)]) -> Vec<f64> {
@@ -71,8 +49,20 @@ impl Stage for Transform {
     const NAME: &'static str = "transform";
     const VERSION: u32 = 2;
 
-    fn run(ctx: &Context) -> Result<Outputs> {
-        let case = ctx.instance.case.expect("transform instances have a case");
+    type Params = Params;
+
+    fn params(study: &Study, at: &Instance) -> Params {
+        Params {
+            case: at.case.expect("transform instances have a case"),
+            specimen: study.specimen,
+            shorts: study.minerals.iter().map(|m| m.short.clone()).collect(),
+            area_fractions: study.area_fractions(),
+            seed_diameters_m: study.seed_diameters(),
+        }
+    }
+
+    fn run(p: &Params, ctx: &Context) -> Result<Outputs> {
+        let case = p.case;
         let t: Tessellation =
             ctx.read_json(ctx.input(StageKind::Tessellate)?, "tessellation.json")?;
         let map = Mtm::new(case.aspect_ratio, case.orientation_deg.to_radians());
@@ -84,24 +74,18 @@ impl Stage for Transform {
             .zip(&grains)
             .map(|(c, g)| (area(&g.polygon) / area(&c.vertices) - 1.0).abs())
             .fold(0.0, f64::max);
-        let sp = &ctx.study.specimen;
+        let sp = &p.specimen;
         let rect = rectangle(sp.ucs_width, sp.ucs_height);
         let ucs = clip_all(&grains, &rect);
         let braz = clip_all(&grains, &disc(0.5 * sp.brazilian_diameter, DISC_SIDES));
-        let m = &ctx.study.minerals;
-        let targets: Vec<f64> = m.iter().map(|x| x.area_fraction).collect();
-        let ranges: Vec<(f64, f64)> = m
-            .iter()
-            .map(|x| (x.seed_diameter_min, x.seed_diameter_max))
-            .collect();
         let diameters: Vec<f64> = t.seeds.iter().map(|s| 2.0 * s.radius).collect();
         let balanced = balance(
             &mut minerals,
             &diameters,
             &[areas_inside(&grains, &ucs), areas_inside(&grains, &braz)],
             &Targets {
-                fractions: &targets,
-                diameter_ranges: &ranges,
+                fractions: &p.area_fractions,
+                diameter_ranges: &p.seed_diameters_m,
                 tolerance: BALANCE_TOLERANCE,
             },
         );
@@ -128,12 +112,7 @@ impl Stage for Transform {
             relabelled_grains: balanced.relabelled,
             ucs_grains: ucs.len(),
         };
-        let shorts: Vec<&str> = ctx
-            .study
-            .minerals
-            .iter()
-            .map(|m| m.short.as_str())
-            .collect();
+        let shorts: Vec<&str> = p.shorts.iter().map(String::as_str).collect();
         let clipped: Vec<(u8, Vec<[f64; 2]>)> = ucs
             .iter()
             .map(|(k, p)| (grains[*k].mineral, p.clone()))

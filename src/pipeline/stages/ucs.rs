@@ -2,34 +2,58 @@
 //! the stress–strain–lateral-strain history, the summary, the crack catalog and VTK snapshots of
 //! balls and cracks at the peak and at the stop.
 
-use super::calibrate::{Calibrated, history_csv};
+use crate::calibration::Calibrated;
+use crate::config::{Loading, Study};
 use crate::error::Result;
 use crate::export::vtk;
 use crate::packing::AssembledSpecimen;
+use crate::pipeline::Instance;
 use crate::pipeline::cache::Outputs;
 use crate::pipeline::stage::{Context, Stage, StageKind, json};
+use crate::protocol::history_csv;
 use crate::protocol::uniaxial;
+use serde::{Deserialize, Serialize};
 
 /// The stage.
 pub struct Ucs;
+
+/// What a platen test of a calibrated specimen reads of the study (the ucs and rate-check stages).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Params {
+    /// Loading protocol.
+    pub loading: Loading,
+    /// Ball density [kg/m³].
+    pub density_kg_m3: f64,
+}
+
+impl Params {
+    /// The study's loading and density.
+    pub fn of(study: &Study) -> Params {
+        Params {
+            loading: study.loading,
+            density_kg_m3: study.particles.density,
+        }
+    }
+}
 
 impl Stage for Ucs {
     const NAME: &'static str = "ucs";
     const VERSION: u32 = 2;
 
-    fn run(ctx: &Context) -> Result<Outputs> {
+    type Params = Params;
+
+    fn params(study: &Study, _: &Instance) -> Params {
+        Params::of(study)
+    }
+
+    fn run(p: &Params, ctx: &Context) -> Result<Outputs> {
         let spec: AssembledSpecimen =
             ctx.read_json(ctx.input(StageKind::Assemble)?, "specimen.json")?;
         let cal: Calibrated = ctx.read_json(ctx.input(StageKind::Calibrate)?, "calibrated.json")?;
         let bar = ctx.progress.add(indicatif::ProgressBar::new_spinner());
         bar.set_prefix(ctx.instance.id.clone());
-        let (run, summary, _) = uniaxial::run(
-            &spec,
-            &cal.table,
-            &ctx.study.loading,
-            ctx.study.particles.density,
-            &bar,
-        )?;
+        let (run, summary, _) =
+            uniaxial::run(&spec, &cal.table, &p.loading, p.density_kg_m3, &bar)?;
         bar.finish_and_clear();
         let width = uniaxial::spec_width(&spec);
         Ok(Outputs::from([
