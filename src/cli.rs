@@ -43,7 +43,8 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Remove temporary files and stale locks; with --keep, every entry the given studies do not use.
+    /// Remove what interrupted writers left (temporaries, stale locks); with --keep, every entry the
+    /// given studies do not use.
     Gc {
         /// Studies whose entries to keep (the rest is removed).
         #[arg(long)]

@@ -43,10 +43,57 @@ struct RawBiaxial {
     confining_stresses_mpa: Vec<f64>,
 }
 
+impl RawBiaxial {
+    /// The `[biaxial]` section, SI: two or more distinct confining stresses.
+    fn validate(&self, c: &Checker) -> Result<Vec<f64>> {
+        let mut confining_stresses = Vec::new();
+        for (i, &v) in self.confining_stresses_mpa.iter().enumerate() {
+            confining_stresses.push(mpa(
+                c.positive(&format!("biaxial.confining_stresses_mpa[{i}]"), v)?
+            ));
+            if self.confining_stresses_mpa[..i].contains(&v) {
+                return Err(c.fail(
+                    &format!("biaxial.confining_stresses_mpa[{i}]"),
+                    v,
+                    "duplicate value",
+                ));
+            }
+        }
+        if confining_stresses.len() < 2 {
+            return Err(c.fail(
+                "biaxial.confining_stresses_mpa",
+                confining_stresses.len(),
+                "needs at least two confining stresses for an envelope",
+            ));
+        }
+        Ok(confining_stresses)
+    }
+}
+
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 struct RawVerification {
     required: Vec<String>,
+}
+
+impl RawVerification {
+    /// The `[verification]` section: trend ids T1 … T14.
+    fn validate(&self, c: &Checker) -> Result<Vec<String>> {
+        for (i, t) in self.required.iter().enumerate() {
+            let ok = t
+                .strip_prefix('T')
+                .and_then(|n| n.parse::<u32>().ok())
+                .is_some_and(|n| (1..=14).contains(&n));
+            if !ok {
+                return Err(c.fail(
+                    &format!("verification.required[{i}]"),
+                    t,
+                    "must name a trend T1 … T14",
+                ));
+            }
+        }
+        Ok(self.required.clone())
+    }
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -55,12 +102,46 @@ struct RawAnalysis {
     rose_bin_width_deg: f64,
 }
 
+impl RawAnalysis {
+    /// The `[analysis]` section.
+    fn validate(&self, c: &Checker) -> Result<Analysis> {
+        let w = self.rose_bin_width_deg;
+        if !(w.is_finite()
+            && w > 0.0
+            && w <= 90.0
+            && ((180.0 / w) - (180.0 / w).round()).abs() < 1e-9)
+        {
+            return Err(c.fail(
+                "analysis.rose_bin_width_deg",
+                w,
+                "must divide 180 into whole bins (0 < w <= 90)",
+            ));
+        }
+        Ok(Analysis {
+            rose_bin_width_deg: w,
+        })
+    }
+}
+
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 struct RawSpecimen {
     ucs_width_mm: f64,
     ucs_height_mm: f64,
     brazilian_diameter_mm: f64,
+}
+
+impl RawSpecimen {
+    /// The `[specimen]` section, SI.
+    fn validate(&self, c: &Checker) -> Result<Specimen> {
+        Ok(Specimen {
+            ucs_width: mm(c.positive("specimen.ucs_width_mm", self.ucs_width_mm)?),
+            ucs_height: mm(c.positive("specimen.ucs_height_mm", self.ucs_height_mm)?),
+            brazilian_diameter: mm(
+                c.positive("specimen.brazilian_diameter_mm", self.brazilian_diameter_mm)?
+            ),
+        })
+    }
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -73,6 +154,55 @@ struct RawParticles {
     installation_gap_ratio: f64,
     #[serde(default)]
     resolution_limited: bool,
+}
+
+impl RawParticles {
+    /// The `[particles]` section, SI; the largest ball must be small against the specimen.
+    fn validate(&self, c: &Checker, specimen: &Specimen) -> Result<Particles> {
+        let p = self;
+        let radius_min = mm(c.positive("particles.radius_min_mm", p.radius_min_mm)?);
+        if !(p.radius_ratio.is_finite() && p.radius_ratio >= 1.0) {
+            return Err(c.fail(
+                "particles.radius_ratio",
+                p.radius_ratio,
+                "must be >= 1 (R_max / R_min)",
+            ));
+        }
+        let particles = Particles {
+            radius_min,
+            radius_ratio: p.radius_ratio,
+            porosity: c.open_unit("particles.porosity", p.porosity)?,
+            density: {
+                let v = p.density_kg_m3;
+                if !(v.is_finite() && (DENSITY_RANGE.0..=DENSITY_RANGE.1).contains(&v)) {
+                    return Err(c.fail(
+                        "particles.density_kg_m3",
+                        v,
+                        &format!(
+                            "must be in [{}, {}] kg/m³ (a rock's grains)",
+                            DENSITY_RANGE.0, DENSITY_RANGE.1
+                        ),
+                    ));
+                }
+                v
+            },
+            installation_gap_ratio: c
+                .non_negative("particles.installation_gap_ratio", p.installation_gap_ratio)?,
+            resolution_limited: p.resolution_limited,
+        };
+        let smallest_side = specimen
+            .ucs_width
+            .min(specimen.ucs_height)
+            .min(specimen.brazilian_diameter);
+        if particles.radius_max() * 10.0 > smallest_side {
+            return Err(c.fail(
+                "particles.radius_min_mm",
+                p.radius_min_mm,
+                "too coarse: the largest ball must be at most 1/10 of the smallest specimen dimension",
+            ));
+        }
+        Ok(particles)
+    }
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -106,6 +236,106 @@ struct RawMineral {
     fj_radius_multiplier: f64,
 }
 
+/// The `[[minerals]]` tables, SI, checked against one another (unique names, fractions summing to 1)
+/// and against the specimen (a grain must fit inside it).
+fn validate_minerals(c: &Checker, raw: &[RawMineral], smallest_side: f64) -> Result<Vec<Mineral>> {
+    if raw.is_empty() || raw.len() > 16 {
+        return Err(c.fail("minerals", raw.len(), "need 1 to 16 minerals"));
+    }
+    let mut minerals = Vec::with_capacity(raw.len());
+    let mut fraction_sum = 0.0;
+    for (i, m) in raw.iter().enumerate() {
+        let f = |name: &str| format!("minerals[{i}].{name}");
+        if m.short.is_empty() || m.name.is_empty() {
+            return Err(c.fail(&f("short"), &m.short, "name and short must be non-empty"));
+        }
+        if minerals.iter().any(|o: &Mineral| o.short == m.short) {
+            return Err(c.fail(&f("short"), &m.short, "must be unique"));
+        }
+        if minerals.iter().any(|o: &Mineral| o.name == m.name) {
+            return Err(c.fail(&f("name"), &m.name, "must be unique"));
+        }
+        let area_fraction = c.unit_right(&f("area_fraction"), m.area_fraction)?;
+        fraction_sum += area_fraction;
+        let dmin = c.positive(&f("seed_diameter_min_mm"), m.seed_diameter_min_mm)?;
+        let dmax = c.positive(&f("seed_diameter_max_mm"), m.seed_diameter_max_mm)?;
+        if dmax < dmin {
+            return Err(c.fail(
+                &f("seed_diameter_max_mm"),
+                dmax,
+                &format!("must be >= seed_diameter_min_mm ({dmin})"),
+            ));
+        }
+        if mm(dmax) > smallest_side {
+            return Err(c.fail(
+                &f("seed_diameter_max_mm"),
+                dmax,
+                &format!(
+                    "larger than the specimen: a grain must fit inside its smallest dimension ({} mm)",
+                    smallest_side * 1e3
+                ),
+            ));
+        }
+        if !(1..=crate::contact::flat_joint::MAX_ELEMENTS as u32).contains(&m.fj_elements) {
+            return Err(c.fail(&f("fj_elements"), m.fj_elements, "must be in 1..=4"));
+        }
+        minerals.push(Mineral {
+            name: m.name.clone(),
+            short: m.short.clone(),
+            area_fraction,
+            seed_diameter_min: mm(dmin),
+            seed_diameter_max: mm(dmax),
+            fj_emod: gpa(c.positive(&f("fj_emod_gpa"), m.fj_emod_gpa)?),
+            fj_kratio: c.positive(&f("fj_kratio"), m.fj_kratio)?,
+            fj_friction: c.non_negative(&f("fj_friction"), m.fj_friction)?,
+            fj_elements: m.fj_elements,
+            fj_cohesion: mpa(c.non_negative(&f("fj_cohesion_mpa"), m.fj_cohesion_mpa)?),
+            fj_friction_angle: c.angle_deg(
+                &f("fj_friction_angle_deg"),
+                m.fj_friction_angle_deg,
+                90.0,
+            )?,
+            fj_tensile: mpa(c.non_negative(&f("fj_tensile_mpa"), m.fj_tensile_mpa)?),
+            fj_slit_fraction: c.fraction(&f("fj_slit_fraction"), m.fj_slit_fraction)?,
+            fj_gapped_fraction: c.fraction(&f("fj_gapped_fraction"), m.fj_gapped_fraction)?,
+            fj_initial_gap_ratio: c
+                .non_negative(&f("fj_initial_gap_ratio"), m.fj_initial_gap_ratio)?,
+            fj_radius_multiplier: {
+                let v = m.fj_radius_multiplier;
+                if !(v.is_finite() && v > 0.0 && v <= 2.0) {
+                    return Err(c.fail(&f("fj_radius_multiplier"), v, "must be in (0, 2]"));
+                }
+                v
+            },
+        });
+        if m.fj_slit_fraction + m.fj_gapped_fraction > 1.0 {
+            return Err(c.fail(
+                &f("fj_gapped_fraction"),
+                m.fj_gapped_fraction,
+                &format!(
+                    "slit + gapped fractions must be <= 1 (fj_slit_fraction = {})",
+                    m.fj_slit_fraction
+                ),
+            ));
+        }
+        if m.fj_gapped_fraction > 0.0 && m.fj_initial_gap_ratio <= 0.0 {
+            return Err(c.fail(
+                &f("fj_initial_gap_ratio"),
+                m.fj_initial_gap_ratio,
+                "must be > 0 when fj_gapped_fraction > 0 (a gapped joint starts open)",
+            ));
+        }
+    }
+    if (fraction_sum - 1.0).abs() > 1e-6 {
+        return Err(c.fail(
+            "minerals[*].area_fraction",
+            format!("sum {fraction_sum}"),
+            "area fractions must sum to 1 within 1e-6",
+        ));
+    }
+    Ok(minerals)
+}
+
 fn one() -> f64 {
     1.0
 }
@@ -122,6 +352,45 @@ struct RawGrainBoundary {
     sj_dilation_angle_deg: f64,
 }
 
+impl RawGrainBoundary {
+    /// The `[grain_boundary]` section; every boundary friction angle must stay below 90°.
+    fn validate(&self, c: &Checker, minerals: &[Mineral]) -> Result<GrainBoundary> {
+        let g = self;
+        let grain_boundary = GrainBoundary {
+            alpha_emod: c.positive("grain_boundary.alpha_emod", g.alpha_emod)?,
+            alpha_kratio: c.positive("grain_boundary.alpha_kratio", g.alpha_kratio)?,
+            alpha_cohesion: c.non_negative("grain_boundary.alpha_cohesion", g.alpha_cohesion)?,
+            alpha_tensile: c.non_negative("grain_boundary.alpha_tensile", g.alpha_tensile)?,
+            alpha_friction_angle: c.non_negative(
+                "grain_boundary.alpha_friction_angle",
+                g.alpha_friction_angle,
+            )?,
+            sj_friction: c.non_negative("grain_boundary.sj_friction", g.sj_friction)?,
+            sj_dilation_angle: c.angle_deg(
+                "grain_boundary.sj_dilation_angle_deg",
+                g.sj_dilation_angle_deg,
+                90.0,
+            )?,
+        };
+        for (i, m) in minerals.iter().enumerate() {
+            for n in &minerals[i..] {
+                let fa = 0.5 * (m.fj_friction_angle + n.fj_friction_angle) * g.alpha_friction_angle;
+                if fa >= std::f64::consts::FRAC_PI_2 {
+                    return Err(c.fail(
+                        "grain_boundary.alpha_friction_angle",
+                        g.alpha_friction_angle,
+                        &format!(
+                            "gives a {}-{} boundary friction angle >= 90°",
+                            m.short, n.short
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(grain_boundary)
+    }
+}
+
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 struct RawDefaultContact {
@@ -129,11 +398,70 @@ struct RawDefaultContact {
     friction: f64,
 }
 
+impl RawDefaultContact {
+    /// The `[default_contact]` section.
+    fn validate(&self, c: &Checker) -> Result<DefaultContact> {
+        Ok(DefaultContact {
+            kratio: c.positive("default_contact.kratio", self.kratio)?,
+            friction: c.non_negative("default_contact.friction", self.friction)?,
+        })
+    }
+}
+
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 struct RawSweep {
     aspect_ratios: Vec<f64>,
     orientations_deg: Vec<f64>,
+}
+
+impl RawSweep {
+    /// The `[sweep]` section: non-empty, in range, no duplicates.
+    fn validate(&self, c: &Checker) -> Result<Sweep> {
+        let s = self;
+        if s.aspect_ratios.is_empty() {
+            return Err(c.fail(
+                "sweep.aspect_ratios",
+                "[]",
+                "needs at least one aspect ratio",
+            ));
+        }
+        if s.orientations_deg.is_empty() {
+            return Err(c.fail(
+                "sweep.orientations_deg",
+                "[]",
+                "needs at least one orientation",
+            ));
+        }
+        for (i, &a) in s.aspect_ratios.iter().enumerate() {
+            if !(a.is_finite() && (1.0..=10.0).contains(&a)) {
+                return Err(c.fail(
+                    &format!("sweep.aspect_ratios[{i}]"),
+                    a,
+                    "must be in [1, 10]",
+                ));
+            }
+        }
+        let mut orientations = Vec::new();
+        for (i, &o) in s.orientations_deg.iter().enumerate() {
+            orientations.push(c.angle_deg(&format!("sweep.orientations_deg[{i}]"), o, 180.0)?);
+        }
+        for (name, list) in [
+            ("sweep.aspect_ratios", &s.aspect_ratios),
+            ("sweep.orientations_deg", &s.orientations_deg),
+        ] {
+            for (i, v) in list.iter().enumerate() {
+                if list[..i].contains(v) {
+                    return Err(c.fail(&format!("{name}[{i}]"), v, "duplicate value"));
+                }
+            }
+        }
+        Ok(Sweep {
+            aspect_ratios: s.aspect_ratios.clone(),
+            orientations,
+            orientations_deg: s.orientations_deg.clone(),
+        })
+    }
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -145,6 +473,43 @@ struct RawLoading {
     timestep_safety: f64,
     stop_fraction: f64,
     max_axial_strain: f64,
+}
+
+impl RawLoading {
+    /// The `[loading]` section, SI.
+    fn validate(&self, c: &Checker) -> Result<Loading> {
+        let l = self;
+        let loading = Loading {
+            platen_velocity: c.positive("loading.platen_velocity_m_s", l.platen_velocity_m_s)?,
+            ramp_steps: if l.ramp_steps <= MAX_RAMP_STEPS {
+                l.ramp_steps
+            } else {
+                return Err(c.fail(
+                    "loading.ramp_steps",
+                    l.ramp_steps,
+                    &format!("must be <= {MAX_RAMP_STEPS} (the ramp alone would take days)"),
+                ));
+            },
+            local_damping: {
+                let v = l.local_damping;
+                if !(v.is_finite() && (0.0..1.0).contains(&v)) {
+                    return Err(c.fail("loading.local_damping", v, "must be in [0, 1)"));
+                }
+                v
+            },
+            timestep_safety: c.unit_right("loading.timestep_safety", l.timestep_safety)?,
+            stop_fraction: c.open_unit("loading.stop_fraction", l.stop_fraction)?,
+            max_axial_strain: c.open_unit("loading.max_axial_strain", l.max_axial_strain)?,
+        };
+        if loading.platen_velocity > 1.0 {
+            return Err(c.fail(
+                "loading.platen_velocity_m_s",
+                l.platen_velocity_m_s,
+                "must be <= 1 m/s (quasi-static loading)",
+            ));
+        }
+        Ok(loading)
+    }
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -159,6 +524,44 @@ struct RawCalibration {
     tensile_strength_mpa: f64,
     tensile_strength_tolerance_mpa: f64,
     max_iterations: u32,
+}
+
+impl RawCalibration {
+    /// The `[calibration]` section (Table 2 targets), SI.
+    fn validate(&self, c: &Checker) -> Result<Calibration> {
+        let k = self;
+        Ok(Calibration {
+            young_modulus: gpa(c.positive("calibration.young_modulus_gpa", k.young_modulus_gpa)?),
+            young_modulus_tolerance: gpa(c.positive(
+                "calibration.young_modulus_tolerance_gpa",
+                k.young_modulus_tolerance_gpa,
+            )?),
+            poisson_ratio: c.open_unit("calibration.poisson_ratio", k.poisson_ratio)?,
+            poisson_ratio_tolerance: c.positive(
+                "calibration.poisson_ratio_tolerance",
+                k.poisson_ratio_tolerance,
+            )?,
+            ucs: mpa(c.positive("calibration.ucs_mpa", k.ucs_mpa)?),
+            ucs_tolerance: mpa(c.positive("calibration.ucs_tolerance_mpa", k.ucs_tolerance_mpa)?),
+            tensile_strength: mpa(
+                c.positive("calibration.tensile_strength_mpa", k.tensile_strength_mpa)?
+            ),
+            tensile_strength_tolerance: mpa(c.positive(
+                "calibration.tensile_strength_tolerance_mpa",
+                k.tensile_strength_tolerance_mpa,
+            )?),
+            max_iterations: {
+                if !(1..=100).contains(&k.max_iterations) {
+                    return Err(c.fail(
+                        "calibration.max_iterations",
+                        k.max_iterations,
+                        "must be in 1..=100",
+                    ));
+                }
+                k.max_iterations
+            },
+        })
+    }
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -530,339 +933,28 @@ fn validate(r: RawStudy, source: &str) -> Result<Study> {
     if r.replicas == 0 || r.replicas > 1000 {
         return Err(c.fail("replicas", r.replicas, "must be in 1..=1000"));
     }
-    let specimen = Specimen {
-        ucs_width: mm(c.positive("specimen.ucs_width_mm", r.specimen.ucs_width_mm)?),
-        ucs_height: mm(c.positive("specimen.ucs_height_mm", r.specimen.ucs_height_mm)?),
-        brazilian_diameter: mm(c.positive(
-            "specimen.brazilian_diameter_mm",
-            r.specimen.brazilian_diameter_mm,
-        )?),
-    };
-    let p = &r.particles;
-    let radius_min = mm(c.positive("particles.radius_min_mm", p.radius_min_mm)?);
-    if !(p.radius_ratio.is_finite() && p.radius_ratio >= 1.0) {
-        return Err(c.fail(
-            "particles.radius_ratio",
-            p.radius_ratio,
-            "must be >= 1 (R_max / R_min)",
-        ));
-    }
-    let particles = Particles {
-        radius_min,
-        radius_ratio: p.radius_ratio,
-        porosity: c.open_unit("particles.porosity", p.porosity)?,
-        density: {
-            let v = p.density_kg_m3;
-            if !(v.is_finite() && (DENSITY_RANGE.0..=DENSITY_RANGE.1).contains(&v)) {
-                return Err(c.fail(
-                    "particles.density_kg_m3",
-                    v,
-                    &format!(
-                        "must be in [{}, {}] kg/m³ (a rock's grains)",
-                        DENSITY_RANGE.0, DENSITY_RANGE.1
-                    ),
-                ));
-            }
-            v
-        },
-        installation_gap_ratio: c
-            .non_negative("particles.installation_gap_ratio", p.installation_gap_ratio)?,
-        resolution_limited: p.resolution_limited,
-    };
-    let smallest_side = specimen
-        .ucs_width
-        .min(specimen.ucs_height)
-        .min(specimen.brazilian_diameter);
-    if particles.radius_max() * 10.0 > smallest_side {
-        return Err(c.fail(
-            "particles.radius_min_mm",
-            p.radius_min_mm,
-            "too coarse: the largest ball must be at most 1/10 of the smallest specimen dimension",
-        ));
-    }
+    let specimen = r.specimen.validate(&c)?;
+    let particles = r.particles.validate(&c, &specimen)?;
     let domain_margin = mm(c.non_negative(
         "tessellation.domain_margin_mm",
         r.tessellation.domain_margin_mm,
     )?);
 
-    if r.minerals.is_empty() || r.minerals.len() > 16 {
-        return Err(c.fail("minerals", r.minerals.len(), "need 1 to 16 minerals"));
-    }
-    let mut minerals = Vec::with_capacity(r.minerals.len());
-    let mut fraction_sum = 0.0;
-    for (i, m) in r.minerals.iter().enumerate() {
-        let f = |name: &str| format!("minerals[{i}].{name}");
-        if m.short.is_empty() || m.name.is_empty() {
-            return Err(c.fail(&f("short"), &m.short, "name and short must be non-empty"));
-        }
-        if minerals.iter().any(|o: &Mineral| o.short == m.short) {
-            return Err(c.fail(&f("short"), &m.short, "must be unique"));
-        }
-        if minerals.iter().any(|o: &Mineral| o.name == m.name) {
-            return Err(c.fail(&f("name"), &m.name, "must be unique"));
-        }
-        let area_fraction = c.unit_right(&f("area_fraction"), m.area_fraction)?;
-        fraction_sum += area_fraction;
-        let dmin = c.positive(&f("seed_diameter_min_mm"), m.seed_diameter_min_mm)?;
-        let dmax = c.positive(&f("seed_diameter_max_mm"), m.seed_diameter_max_mm)?;
-        if dmax < dmin {
-            return Err(c.fail(
-                &f("seed_diameter_max_mm"),
-                dmax,
-                &format!("must be >= seed_diameter_min_mm ({dmin})"),
-            ));
-        }
-        if mm(dmax) > smallest_side {
-            return Err(c.fail(
-                &f("seed_diameter_max_mm"),
-                dmax,
-                &format!(
-                    "larger than the specimen: a grain must fit inside its smallest dimension ({} mm)",
-                    smallest_side * 1e3
-                ),
-            ));
-        }
-        if !(1..=crate::contact::flat_joint::MAX_ELEMENTS as u32).contains(&m.fj_elements) {
-            return Err(c.fail(&f("fj_elements"), m.fj_elements, "must be in 1..=4"));
-        }
-        minerals.push(Mineral {
-            name: m.name.clone(),
-            short: m.short.clone(),
-            area_fraction,
-            seed_diameter_min: mm(dmin),
-            seed_diameter_max: mm(dmax),
-            fj_emod: gpa(c.positive(&f("fj_emod_gpa"), m.fj_emod_gpa)?),
-            fj_kratio: c.positive(&f("fj_kratio"), m.fj_kratio)?,
-            fj_friction: c.non_negative(&f("fj_friction"), m.fj_friction)?,
-            fj_elements: m.fj_elements,
-            fj_cohesion: mpa(c.non_negative(&f("fj_cohesion_mpa"), m.fj_cohesion_mpa)?),
-            fj_friction_angle: c.angle_deg(
-                &f("fj_friction_angle_deg"),
-                m.fj_friction_angle_deg,
-                90.0,
-            )?,
-            fj_tensile: mpa(c.non_negative(&f("fj_tensile_mpa"), m.fj_tensile_mpa)?),
-            fj_slit_fraction: c.fraction(&f("fj_slit_fraction"), m.fj_slit_fraction)?,
-            fj_gapped_fraction: c.fraction(&f("fj_gapped_fraction"), m.fj_gapped_fraction)?,
-            fj_initial_gap_ratio: c
-                .non_negative(&f("fj_initial_gap_ratio"), m.fj_initial_gap_ratio)?,
-            fj_radius_multiplier: {
-                let v = m.fj_radius_multiplier;
-                if !(v.is_finite() && v > 0.0 && v <= 2.0) {
-                    return Err(c.fail(&f("fj_radius_multiplier"), v, "must be in (0, 2]"));
-                }
-                v
-            },
-        });
-        if m.fj_slit_fraction + m.fj_gapped_fraction > 1.0 {
-            return Err(c.fail(
-                &f("fj_gapped_fraction"),
-                m.fj_gapped_fraction,
-                &format!(
-                    "slit + gapped fractions must be <= 1 (fj_slit_fraction = {})",
-                    m.fj_slit_fraction
-                ),
-            ));
-        }
-        if m.fj_gapped_fraction > 0.0 && m.fj_initial_gap_ratio <= 0.0 {
-            return Err(c.fail(
-                &f("fj_initial_gap_ratio"),
-                m.fj_initial_gap_ratio,
-                "must be > 0 when fj_gapped_fraction > 0 (a gapped joint starts open)",
-            ));
-        }
-    }
-    if (fraction_sum - 1.0).abs() > 1e-6 {
-        return Err(c.fail(
-            "minerals[*].area_fraction",
-            format!("sum {fraction_sum}"),
-            "area fractions must sum to 1 within 1e-6",
-        ));
-    }
-    let g = &r.grain_boundary;
-    let grain_boundary = GrainBoundary {
-        alpha_emod: c.positive("grain_boundary.alpha_emod", g.alpha_emod)?,
-        alpha_kratio: c.positive("grain_boundary.alpha_kratio", g.alpha_kratio)?,
-        alpha_cohesion: c.non_negative("grain_boundary.alpha_cohesion", g.alpha_cohesion)?,
-        alpha_tensile: c.non_negative("grain_boundary.alpha_tensile", g.alpha_tensile)?,
-        alpha_friction_angle: c.non_negative(
-            "grain_boundary.alpha_friction_angle",
-            g.alpha_friction_angle,
-        )?,
-        sj_friction: c.non_negative("grain_boundary.sj_friction", g.sj_friction)?,
-        sj_dilation_angle: c.angle_deg(
-            "grain_boundary.sj_dilation_angle_deg",
-            g.sj_dilation_angle_deg,
-            90.0,
-        )?,
-    };
-    for (i, m) in minerals.iter().enumerate() {
-        for n in &minerals[i..] {
-            let fa = 0.5 * (m.fj_friction_angle + n.fj_friction_angle) * g.alpha_friction_angle;
-            if fa >= std::f64::consts::FRAC_PI_2 {
-                return Err(c.fail(
-                    "grain_boundary.alpha_friction_angle",
-                    g.alpha_friction_angle,
-                    &format!(
-                        "gives a {}-{} boundary friction angle >= 90°",
-                        m.short, n.short
-                    ),
-                ));
-            }
-        }
-    }
-    let default_contact = DefaultContact {
-        kratio: c.positive("default_contact.kratio", r.default_contact.kratio)?,
-        friction: c.non_negative("default_contact.friction", r.default_contact.friction)?,
-    };
-    let s = &r.sweep;
-    if s.aspect_ratios.is_empty() {
-        return Err(c.fail(
-            "sweep.aspect_ratios",
-            "[]",
-            "needs at least one aspect ratio",
-        ));
-    }
-    if s.orientations_deg.is_empty() {
-        return Err(c.fail(
-            "sweep.orientations_deg",
-            "[]",
-            "needs at least one orientation",
-        ));
-    }
-    for (i, &a) in s.aspect_ratios.iter().enumerate() {
-        if !(a.is_finite() && (1.0..=10.0).contains(&a)) {
-            return Err(c.fail(
-                &format!("sweep.aspect_ratios[{i}]"),
-                a,
-                "must be in [1, 10]",
-            ));
-        }
-    }
-    let mut orientations = Vec::new();
-    for (i, &o) in s.orientations_deg.iter().enumerate() {
-        orientations.push(c.angle_deg(&format!("sweep.orientations_deg[{i}]"), o, 180.0)?);
-    }
-    for (name, list) in [
-        ("sweep.aspect_ratios", &s.aspect_ratios),
-        ("sweep.orientations_deg", &s.orientations_deg),
-    ] {
-        for (i, v) in list.iter().enumerate() {
-            if list[..i].contains(v) {
-                return Err(c.fail(&format!("{name}[{i}]"), v, "duplicate value"));
-            }
-        }
-    }
-    let l = &r.loading;
-    let loading = Loading {
-        platen_velocity: c.positive("loading.platen_velocity_m_s", l.platen_velocity_m_s)?,
-        ramp_steps: if l.ramp_steps <= MAX_RAMP_STEPS {
-            l.ramp_steps
-        } else {
-            return Err(c.fail(
-                "loading.ramp_steps",
-                l.ramp_steps,
-                &format!("must be <= {MAX_RAMP_STEPS} (the ramp alone would take days)"),
-            ));
-        },
-        local_damping: {
-            let v = l.local_damping;
-            if !(v.is_finite() && (0.0..1.0).contains(&v)) {
-                return Err(c.fail("loading.local_damping", v, "must be in [0, 1)"));
-            }
-            v
-        },
-        timestep_safety: c.unit_right("loading.timestep_safety", l.timestep_safety)?,
-        stop_fraction: c.open_unit("loading.stop_fraction", l.stop_fraction)?,
-        max_axial_strain: c.open_unit("loading.max_axial_strain", l.max_axial_strain)?,
-    };
-    if loading.platen_velocity > 1.0 {
-        return Err(c.fail(
-            "loading.platen_velocity_m_s",
-            l.platen_velocity_m_s,
-            "must be <= 1 m/s (quasi-static loading)",
-        ));
-    }
-    let k = &r.calibration;
-    let calibration = Calibration {
-        young_modulus: gpa(c.positive("calibration.young_modulus_gpa", k.young_modulus_gpa)?),
-        young_modulus_tolerance: gpa(c.positive(
-            "calibration.young_modulus_tolerance_gpa",
-            k.young_modulus_tolerance_gpa,
-        )?),
-        poisson_ratio: c.open_unit("calibration.poisson_ratio", k.poisson_ratio)?,
-        poisson_ratio_tolerance: c.positive(
-            "calibration.poisson_ratio_tolerance",
-            k.poisson_ratio_tolerance,
-        )?,
-        ucs: mpa(c.positive("calibration.ucs_mpa", k.ucs_mpa)?),
-        ucs_tolerance: mpa(c.positive("calibration.ucs_tolerance_mpa", k.ucs_tolerance_mpa)?),
-        tensile_strength: mpa(
-            c.positive("calibration.tensile_strength_mpa", k.tensile_strength_mpa)?
-        ),
-        tensile_strength_tolerance: mpa(c.positive(
-            "calibration.tensile_strength_tolerance_mpa",
-            k.tensile_strength_tolerance_mpa,
-        )?),
-        max_iterations: {
-            if !(1..=100).contains(&k.max_iterations) {
-                return Err(c.fail(
-                    "calibration.max_iterations",
-                    k.max_iterations,
-                    "must be in 1..=100",
-                ));
-            }
-            k.max_iterations
-        },
-    };
-    let w = r.analysis.rose_bin_width_deg;
-    if !(w.is_finite() && w > 0.0 && w <= 90.0 && ((180.0 / w) - (180.0 / w).round()).abs() < 1e-9)
-    {
-        return Err(c.fail(
-            "analysis.rose_bin_width_deg",
-            w,
-            "must divide 180 into whole bins (0 < w <= 90)",
-        ));
-    }
-    for (i, t) in r.verification.required.iter().enumerate() {
-        let ok = t
-            .strip_prefix('T')
-            .and_then(|n| n.parse::<u32>().ok())
-            .is_some_and(|n| (1..=14).contains(&n));
-        if !ok {
-            return Err(c.fail(
-                &format!("verification.required[{i}]"),
-                t,
-                "must name a trend T1 … T14",
-            ));
-        }
-    }
-    let mut confining_stresses = Vec::new();
-    for (i, &v) in r.biaxial.confining_stresses_mpa.iter().enumerate() {
-        confining_stresses.push(mpa(
-            c.positive(&format!("biaxial.confining_stresses_mpa[{i}]"), v)?
-        ));
-        if r.biaxial.confining_stresses_mpa[..i].contains(&v) {
-            return Err(c.fail(
-                &format!("biaxial.confining_stresses_mpa[{i}]"),
-                v,
-                "duplicate value",
-            ));
-        }
-    }
-    if confining_stresses.len() < 2 {
-        return Err(c.fail(
-            "biaxial.confining_stresses_mpa",
-            confining_stresses.len(),
-            "needs at least two confining stresses for an envelope",
-        ));
-    }
+    let smallest_side = specimen
+        .ucs_width
+        .min(specimen.ucs_height)
+        .min(specimen.brazilian_diameter);
+    let minerals = validate_minerals(&c, &r.minerals, smallest_side)?;
+    // Sections in file order: the first broken rule is the one reported.
     Ok(Study {
-        confining_stresses,
-        required_trends: r.verification.required.clone(),
-        analysis: Analysis {
-            rose_bin_width_deg: w,
-        },
+        grain_boundary: r.grain_boundary.validate(&c, &minerals)?,
+        default_contact: r.default_contact.validate(&c)?,
+        sweep: r.sweep.validate(&c)?,
+        loading: r.loading.validate(&c)?,
+        calibration: r.calibration.validate(&c)?,
+        analysis: r.analysis.validate(&c)?,
+        required_trends: r.verification.validate(&c)?,
+        confining_stresses: r.biaxial.validate(&c)?,
         name: r.name,
         seed: r.seed,
         replicas: r.replicas,
@@ -870,15 +962,6 @@ fn validate(r: RawStudy, source: &str) -> Result<Study> {
         particles,
         domain_margin,
         minerals,
-        grain_boundary,
-        default_contact,
-        sweep: Sweep {
-            aspect_ratios: s.aspect_ratios.clone(),
-            orientations,
-            orientations_deg: s.orientations_deg.clone(),
-        },
-        loading,
-        calibration,
     })
 }
 

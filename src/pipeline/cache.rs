@@ -250,23 +250,11 @@ impl Cache {
         Ok(removed)
     }
 
-    /// Remove temporary directories, stale locks, and (when `keep` is given) every entry whose key
-    /// is not in `keep`. Returns the number of entries and temporary items removed.
+    /// Remove the temporaries of writers that are gone (a running writer's stay), stale locks, and
+    /// (when `keep` is given) every entry whose key is not in `keep`. Returns the number of entries
+    /// and temporary items removed.
     pub fn gc(&self, keep: Option<&std::collections::BTreeSet<String>>) -> Result<(usize, usize)> {
-        let mut tmp_removed = 0;
-        let tmp = self.root.join("tmp");
-        if tmp.exists() {
-            for e in fs::read_dir(&tmp).at(&tmp)? {
-                let p = e.at(&tmp)?.path();
-                if p.is_dir() {
-                    fs::remove_dir_all(&p)
-                } else {
-                    fs::remove_file(&p)
-                }
-                .at(&p)?;
-                tmp_removed += 1;
-            }
-        }
+        let mut tmp_removed = self.remove_orphans()?;
         let locks = self.root.join("locks");
         if locks.exists() {
             for e in fs::read_dir(&locks).at(&locks)? {

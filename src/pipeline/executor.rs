@@ -378,13 +378,7 @@ pub fn cached_json<T: serde::de::DeserializeOwned>(
     file: &str,
 ) -> Result<T> {
     let (plan, _, dirs) = resolve(study, cache)?;
-    let i = plan
-        .instances
-        .iter()
-        .position(|x| x.stage == stage)
-        .ok_or_else(|| Error::Usage {
-            what: format!("the study has no {} instance", stage.name()),
-        })?;
+    let i = plan.single(stage)?;
     let dir = dirs[i].as_ref().ok_or_else(|| Error::Usage {
         what: format!(
             "{} is not in the cache; run `gbm2d run` first",
@@ -406,13 +400,7 @@ pub fn compute_in_memory(
     stage: StageKind,
 ) -> Result<super::cache::Outputs> {
     let (plan, statuses, dirs) = resolve(study, cache)?;
-    let i = plan
-        .instances
-        .iter()
-        .position(|x| x.stage == stage)
-        .ok_or_else(|| Error::Usage {
-            what: format!("the study has no {} instance", stage.name()),
-        })?;
+    let i = plan.single(stage)?;
     let inst = &plan.instances[i];
     let mut inputs = Vec::new();
     for &d in &inst.deps {

@@ -9,9 +9,12 @@ use crate::pipeline::plan::tessellation_domain;
 use std::f64::consts::PI;
 
 /// Peak resident bytes per ball of one running test, contacts, grid, histories and the specimen
-/// file included (measured: `gbm2d bench --balls 40000`, see the README's Performance section).
+/// file included. Measured: the cold quick study peaks at 56 MB of resident memory while its
+/// calibration runs four tests of ~3,000-ball specimens at once, 4.6 kB per ball with the fixed
+/// cost of the process; 4 kB keeps the estimate on the side of not refusing a study that fits.
 pub const BYTES_PER_BALL: f64 = 4096.0;
-/// Resident bytes per Voronoi cell of a tessellation (seeds, cells, clipped grains, JSON).
+/// Resident bytes per Voronoi cell of a tessellation (seeds, cells, clipped grains, JSON); an
+/// estimate of the same order, not measured separately.
 pub const BYTES_PER_SEED: f64 = 4096.0;
 /// Simulations that may be in memory at once per job: calibration runs a UCS and a Brazilian test
 /// of two probes side by side.

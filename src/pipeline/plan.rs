@@ -146,6 +146,7 @@ impl Plan {
                 vec![assembled_iso[0], calibrate],
             ));
         }
+        figure_deps.extend(&biaxials);
         let mut fit_deps = biaxials;
         for (case, r, a) in assembled_cases {
             let at = At {
@@ -191,6 +192,16 @@ impl Plan {
         Plan {
             instances: b.instances,
         }
+    }
+
+    /// Index of the study's single instance of `stage` (calibrate, fit, figures, report, ...).
+    pub fn single(&self, stage: StageKind) -> crate::Result<usize> {
+        self.instances
+            .iter()
+            .position(|x| x.stage == stage)
+            .ok_or_else(|| crate::Error::Usage {
+                what: format!("the study has no {} instance", stage.name()),
+            })
     }
 
     /// Index of an instance by id.

@@ -7,8 +7,10 @@
 
 use super::cache::Outputs;
 use super::instance::{Case, Instance, SpecimenKind};
+use crate::calibration::Calibrated;
 use crate::config::Study;
 use crate::error::{Error, Result};
+use crate::packing::AssembledSpecimen;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 use std::path::PathBuf;
@@ -101,6 +103,27 @@ impl Context<'_> {
                 replica.map(|r| r.to_string()).unwrap_or_default()
             ))
         })
+    }
+
+    /// The assembled calibration specimen (isotropic case, replica 0) of one kind.
+    pub fn calibration_specimen(&self, kind: SpecimenKind) -> Result<AssembledSpecimen> {
+        self.read_json(
+            self.require(
+                StageKind::Assemble,
+                Some(Case::ISOTROPIC),
+                Some(kind),
+                Some(0),
+            )?,
+            "specimen.json",
+        )
+    }
+
+    /// The specimen a platen test loads (its single upstream assembly) and the calibration it uses.
+    pub fn tested_specimen(&self) -> Result<(AssembledSpecimen, Calibrated)> {
+        Ok((
+            self.read_json(self.input(StageKind::Assemble)?, "specimen.json")?,
+            self.read_json(self.input(StageKind::Calibrate)?, "calibrated.json")?,
+        ))
     }
 
     /// Read raw bytes of an upstream output.

@@ -72,10 +72,17 @@ fn candidates(v: &Value) -> Vec<Value> {
     }
 }
 
-/// The valid edited studies for one field, most natural first. An area fraction moves 0.01 to the
-/// next mineral (fractions must sum to 1).
-fn edits(doc: &Value, path: &str, value: &Value) -> Vec<Study> {
+/// The valid edited studies for one field, most natural first: `value` itself when the test study
+/// lacks the field (a quick-study value), then [`candidates`]. An area fraction moves 0.01 to the
+/// next mineral (fractions must sum to 1); a gapped fraction comes with an initial gap (a gapped
+/// joint starts open).
+fn edits(doc: &Value, path: &str, value: &Value, added: bool) -> Vec<Study> {
     let mut tries = Vec::new();
+    if added {
+        let mut d = doc.clone();
+        *at(&mut d, path) = value.clone();
+        tries.push(d);
+    }
     if let (Some(rest), Value::Float(x)) = (path.strip_prefix("minerals["), value)
         && rest.ends_with("].area_fraction")
     {
@@ -91,6 +98,12 @@ fn edits(doc: &Value, path: &str, value: &Value) -> Vec<Study> {
     for c in candidates(value) {
         let mut d = doc.clone();
         *at(&mut d, path) = c;
+        if let Some(m) = path.strip_suffix(".fj_gapped_fraction") {
+            let gap = at(&mut d, &format!("{m}.fj_initial_gap_ratio"));
+            if gap.as_float().is_none_or(|g| g <= 0.0) {
+                *gap = Value::Float(0.05);
+            }
+        }
         tries.push(d);
     }
     let base = Study::parse(&toml::to_string(doc).unwrap(), "tiny.toml").unwrap();
@@ -153,7 +166,8 @@ fn every_field_edit_that_changes_an_instances_outputs_changes_its_key() {
     let mut stale = Vec::new();
     let mut covered = Vec::new();
     for (path, value) in &fields {
-        let Some(after) = edits(&tiny, path, value).iter().find_map(cold) else {
+        let added = extra.iter().any(|(p, _)| p == path);
+        let Some(after) = edits(&tiny, path, value, added).iter().find_map(cold) else {
             uncovered.push(path.clone());
             continue;
         };
@@ -176,10 +190,10 @@ fn every_field_edit_that_changes_an_instances_outputs_changes_its_key() {
         extra.len(),
         covered.join("\n  ")
     );
+    assert!(stale.is_empty(), "stale results:\n{}", stale.join("\n"));
     assert!(
         uncovered.is_empty(),
         "no valid one-field edit: {uncovered:?}"
     );
-    assert!(stale.is_empty(), "stale results:\n{}", stale.join("\n"));
     assert!(covered.len() >= 90, "only {} fields", covered.len());
 }

@@ -171,6 +171,13 @@ fn a_run_removes_temporaries_of_dead_writers_and_keeps_those_of_live_ones() {
         "an orphan of a dead writer survived the run"
     );
     assert!(live.exists(), "a live writer's temporary was removed");
+    // `gbm2d gc` spares it too.
+    std::fs::create_dir_all(&dead).unwrap();
+    ok(d.path(), &["gc"]);
+    assert!(
+        !dead.exists() && live.exists(),
+        "gc: dead {dead:?}, live {live:?}"
+    );
 }
 
 #[test]
@@ -451,7 +458,41 @@ fn status_after_a_run_is_all_hits_and_force_recomputes_one_stage() {
         "{s}"
     );
     assert!(s.lines().all(|l| l.ends_with(": hit")), "{s}");
-    assert!(d.path().join("paper/tiny/report.md").exists());
+    // Every figure the study makes is shown in the report, every link in it resolves, and the
+    // raw test data and the timing summary sit beside figures and report.
+    let report = std::fs::read_to_string(d.path().join("paper/tiny/report.md")).unwrap();
+    let paper = d.path().join("paper/tiny");
+    let mut svgs = 0;
+    for e in std::fs::read_dir(d.path().join("figures/tiny")).unwrap() {
+        let name = e.unwrap().file_name().into_string().unwrap();
+        if name.ends_with(".svg") {
+            svgs += 1;
+            assert!(
+                report.contains(&format!("](../../figures/tiny/{name})")),
+                "{name} is not shown in the report"
+            );
+        }
+    }
+    assert!(svgs >= 20, "{svgs} figures");
+    let links: Vec<&str> = report
+        .split("](")
+        .skip(1)
+        .map(|r| r.split(')').next().unwrap())
+        .collect();
+    assert!(links.len() > svgs, "{links:?}");
+    for l in links {
+        assert!(paper.join(l).is_file(), "broken link {l:?} in report.md");
+    }
+    for f in [
+        "figures/tiny/history_ucs_R2.00-th030.csv",
+        "figures/tiny/ucs_R2.00-th030_peak.vtp",
+        "figures/tiny/ucs_R2.00-th030_stop.vtp",
+        "figures/tiny/history_calibration_brazilian.csv",
+        "figures/tiny/history_biaxial_s20.0MPa.csv",
+        "paper/tiny/timings.md",
+    ] {
+        assert!(d.path().join(f).is_file(), "{f}");
+    }
     let forced = ok(d.path(), &["run", "tiny.toml", "--force", "pack"]);
     assert_eq!(
         computed(&forced),

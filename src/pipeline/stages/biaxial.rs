@@ -1,13 +1,11 @@
 //! biaxial: one confined compression test of the calibrated isotropic model at one confining
 //! stress; the fit stage turns the set into the model's own friction angle.
 
-use crate::calibration::Calibrated;
-use crate::config::{Loading, Study};
+use crate::config::Study;
 use crate::error::Result;
-use crate::packing::AssembledSpecimen;
 use crate::pipeline::Instance;
 use crate::pipeline::cache::Outputs;
-use crate::pipeline::stage::{Context, Stage, StageKind, json};
+use crate::pipeline::stage::{Context, Stage, json};
 use crate::protocol::biaxial;
 use crate::protocol::history_csv;
 use serde::{Deserialize, Serialize};
@@ -20,10 +18,9 @@ pub struct Biaxial;
 pub struct Params {
     /// Confining stress σ3 [Pa].
     pub confining_stress_pa: f64,
-    /// Loading protocol.
-    pub loading: Loading,
-    /// Ball density [kg/m³].
-    pub density_kg_m3: f64,
+    /// Loading and density, as every platen test.
+    #[serde(flatten)]
+    pub test: super::ucs::Params,
 }
 
 impl Stage for Biaxial {
@@ -37,22 +34,19 @@ impl Stage for Biaxial {
             confining_stress_pa: at
                 .confining_stress
                 .expect("biaxial instances have a confining stress"),
-            loading: study.loading,
-            density_kg_m3: study.particles.density,
+            test: super::ucs::Params::of(study),
         }
     }
 
     fn run(p: &Params, ctx: &Context) -> Result<Outputs> {
-        let spec: AssembledSpecimen =
-            ctx.read_json(ctx.input(StageKind::Assemble)?, "specimen.json")?;
-        let cal: Calibrated = ctx.read_json(ctx.input(StageKind::Calibrate)?, "calibrated.json")?;
+        let (spec, cal) = ctx.tested_specimen()?;
         let bar = ctx.progress.add(indicatif::ProgressBar::new_spinner());
         bar.set_prefix(ctx.instance.id.clone());
         let (run, summary) = biaxial::run(
             &spec,
             &cal.table,
-            &p.loading,
-            p.density_kg_m3,
+            &p.test.loading,
+            p.test.density_kg_m3,
             p.confining_stress_pa,
             &bar,
         )?;

@@ -7,10 +7,9 @@ use crate::calibration::{self, Calibrated, Measured, Outcome, Role, unmet, withi
 use crate::config::{Calibration, Loading, Study};
 use crate::contact::assignment::{MaterialTable, Materials, Multipliers};
 use crate::error::Result;
-use crate::packing::AssembledSpecimen;
 use crate::pipeline::cache::Outputs;
-use crate::pipeline::stage::{Context, Stage, StageKind, json};
-use crate::pipeline::{Case, Instance, SpecimenKind};
+use crate::pipeline::stage::{Context, Stage, json};
+use crate::pipeline::{Instance, SpecimenKind};
 use crate::protocol::brazilian::{self, BrazilianSummary};
 use crate::protocol::uniaxial::{self, UcsSummary};
 use crate::protocol::{PlatenRun, history_csv};
@@ -48,17 +47,8 @@ impl Stage for Calibrate {
     }
 
     fn run(p: &Params, ctx: &Context) -> Result<Outputs> {
-        let specimen = |kind| {
-            ctx.require(
-                StageKind::Assemble,
-                Some(Case::ISOTROPIC),
-                Some(kind),
-                Some(0),
-            )
-            .and_then(|i| ctx.read_json::<AssembledSpecimen>(i, "specimen.json"))
-        };
-        let ucs_spec = specimen(SpecimenKind::Ucs)?;
-        let braz_spec = specimen(SpecimenKind::Brazilian)?;
+        let ucs_spec = ctx.calibration_specimen(SpecimenKind::Ucs)?;
+        let braz_spec = ctx.calibration_specimen(SpecimenKind::Brazilian)?;
         let targets = &p.targets;
         let (outcome, mut runs): (
             Outcome,

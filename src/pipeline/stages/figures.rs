@@ -10,6 +10,7 @@ use crate::geometry::voronoi::Tessellation;
 use crate::packing::assemble::AssemblyStats;
 use crate::packing::{AssembledSpecimen, BondKind, Packing};
 use crate::pipeline::cache::Outputs;
+use crate::pipeline::instance::confining_label;
 use crate::pipeline::stage::{Context, Stage, StageKind};
 use crate::pipeline::{Case, Instance, SpecimenKind};
 use crate::plot::maps::{Legend, Panel, figure};
@@ -57,7 +58,7 @@ fn ucs_window(s: &Specimen) -> (f64, f64, f64, f64) {
 
 impl Stage for Figures {
     const NAME: &'static str = "figures";
-    const VERSION: u32 = 9;
+    const VERSION: u32 = 11;
 
     type Params = Params;
 
@@ -202,24 +203,8 @@ impl Stage for Figures {
             ctx.require(StageKind::Pack, None, Some(SpecimenKind::Ucs), Some(0))?,
             "packing.json",
         )?;
-        let ucs: AssembledSpecimen = ctx.read_json(
-            ctx.require(
-                StageKind::Assemble,
-                Some(Case::ISOTROPIC),
-                Some(SpecimenKind::Ucs),
-                Some(0),
-            )?,
-            "specimen.json",
-        )?;
-        let braz: AssembledSpecimen = ctx.read_json(
-            ctx.require(
-                StageKind::Assemble,
-                Some(Case::ISOTROPIC),
-                Some(SpecimenKind::Brazilian),
-                Some(0),
-            )?,
-            "specimen.json",
-        )?;
+        let ucs = ctx.calibration_specimen(SpecimenKind::Ucs)?;
+        let braz = ctx.calibration_specimen(SpecimenKind::Brazilian)?;
         let coloured = |s: &AssembledSpecimen| -> Vec<(Point, f64, Option<u8>)> {
             s.centres
                 .iter()
@@ -360,7 +345,37 @@ impl Stage for Figures {
                     format!("specimen_{label}.vtp"),
                     ctx.read(asm, "specimen.vtp")?,
                 );
+                // The test itself: balls and cracks at the peak and at the stop, and the load
+                // history, so that any curve can be replotted and thresholds computed.
+                if let Some(u) =
+                    ctx.select(StageKind::Ucs, Some(c), Some(SpecimenKind::Ucs), Some(0))
+                {
+                    for (file, name) in [
+                        ("peak.vtp", format!("ucs_{label}_peak.vtp")),
+                        ("stop.vtp", format!("ucs_{label}_stop.vtp")),
+                        ("history.csv", format!("history_ucs_{label}.csv")),
+                    ] {
+                        out.insert(name, ctx.read(u, file)?);
+                    }
+                }
             }
+        }
+        let cal = ctx.input(StageKind::Calibrate)?;
+        for test in ["ucs", "brazilian"] {
+            out.insert(
+                format!("history_calibration_{test}.csv"),
+                ctx.read(cal, &format!("{test}_history.csv"))?,
+            );
+        }
+        for b in ctx.inputs_of(StageKind::Biaxial) {
+            let s3 = b
+                .instance
+                .confining_stress
+                .expect("biaxial instances have one");
+            out.insert(
+                format!("history_biaxial_{}.csv", confining_label(s3)),
+                ctx.read(b, "history.csv")?,
+            );
         }
         for (label, c) in &grids {
             fig10.push(Panel {

@@ -2,13 +2,11 @@
 //! change of the peak stress says whether the study's loading is quasi-static (target: < 2 %).
 
 use super::ucs::Params;
-use crate::calibration::Calibrated;
 use crate::config::Study;
 use crate::error::Result;
-use crate::packing::AssembledSpecimen;
 use crate::pipeline::Instance;
 use crate::pipeline::cache::Outputs;
-use crate::pipeline::stage::{Context, Stage, StageKind, json};
+use crate::pipeline::stage::{Context, Stage, json};
 use crate::protocol::uniaxial::{self, QUASI_STATIC, RateCheckResult};
 
 /// The stage.
@@ -25,9 +23,7 @@ impl Stage for RateCheck {
     }
 
     fn run(p: &Params, ctx: &Context) -> Result<Outputs> {
-        let spec: AssembledSpecimen =
-            ctx.read_json(ctx.input(StageKind::Assemble)?, "specimen.json")?;
-        let cal: Calibrated = ctx.read_json(ctx.input(StageKind::Calibrate)?, "calibrated.json")?;
+        let (spec, cal) = ctx.tested_specimen()?;
         let mut loading = p.loading;
         loading.platen_velocity *= 0.5;
         // Same platen travel during the ramp: twice the steps at half the speed.

@@ -1,6 +1,7 @@
 //! report: `report.md` and a self-contained `report.html` rendered from this run's results, plus
-//! `timings.csv` (wall times and git revision, kept out of the report so that its bytes depend on
-//! the results only and `gbm2d report --check` can compare them).
+//! `timings.csv` and `timings.md` (wall times and git revision, per instance and per stage, kept
+//! out of the report so that its bytes depend on the results only and `gbm2d report --check` can
+//! compare them).
 
 use crate::analysis::sweep::FitResult;
 use crate::analysis::trends::{Evidence, evaluate};
@@ -12,7 +13,7 @@ use crate::geometry::mtm::TransformStats;
 use crate::pipeline::cache::{MANIFEST, Manifest, Outputs};
 use crate::pipeline::key::hex_digest;
 use crate::pipeline::stage::{Context, Stage, StageKind};
-use crate::pipeline::{Case, Instance, SpecimenKind};
+use crate::pipeline::{Instance, SpecimenKind};
 use crate::protocol::uniaxial::RateCheckResult;
 use serde::{Deserialize, Serialize};
 use serde_json::json;
@@ -66,6 +67,33 @@ fn frozen_text(cal: &Calibrated) -> String {
     }
 }
 
+/// The wall times of the instances the report lists, per stage, as Markdown: what the run cost and
+/// with which build (kept beside the report, not in it, so the report's bytes depend on the
+/// results only).
+fn timing_summary(
+    study: &str,
+    per_stage: &BTreeMap<StageKind, (usize, f64)>,
+    revisions: &std::collections::BTreeSet<String>,
+) -> String {
+    let mut s = format!(
+        "# Wall times of study `{study}`\n\nEach instance's wall time when it was computed \
+         (a cached instance keeps the time of the run that computed it), summed per stage; \
+         computed by {}.\n\n| stage | instances | wall time (s) |\n|---|---|---|\n",
+        revisions.iter().cloned().collect::<Vec<_>>().join("; ")
+    );
+    for (stage, (n, t)) in per_stage {
+        s.push_str(&format!("| {} | {n} | {t:.1} |\n", stage.name()));
+    }
+    let (n, t) = per_stage
+        .values()
+        .fold((0, 0.0), |a, &(n, t)| (a.0 + n, a.1 + t));
+    s.push_str(&format!(
+        "| all | {n} | {t:.1} |\n\nStages of one level of the plan run side by side, so the \
+         run's elapsed time is shorter than the sum; the per-instance times are in `timings.csv`.\n"
+    ));
+    s
+}
+
 /// Digest of the study as validated (SI values, canonical JSON).
 pub fn study_digest(study: &Study) -> String {
     hex_digest(
@@ -85,7 +113,7 @@ pub struct Params {
 
 impl Stage for Report {
     const NAME: &'static str = "report";
-    const VERSION: u32 = 6;
+    const VERSION: u32 = 7;
 
     type Params = Params;
 
@@ -125,9 +153,18 @@ impl Stage for Report {
             .collect();
         let mut instances = Vec::new();
         let mut timings = String::from("instance,key,wall_seconds,tool_version,git_revision\n");
+        let mut per_stage: BTreeMap<StageKind, (usize, f64)> = BTreeMap::new();
+        let mut revisions = std::collections::BTreeSet::new();
         for i in &ctx.inputs {
             let m: Manifest = ctx.read_json(i, MANIFEST)?;
             instances.push(json!({"id": i.instance.id, "key": m.key}));
+            let t = per_stage.entry(i.instance.stage).or_default();
+            *t = (t.0 + 1, t.1 + m.wall_seconds);
+            revisions.insert(format!(
+                "gbm2d {} at git revision {}",
+                m.tool_version,
+                m.git_revision.as_deref().unwrap_or("unknown")
+            ));
             timings.push_str(&format!(
                 "{},{},{:.3},{},{}\n",
                 i.instance.id,
@@ -137,6 +174,7 @@ impl Stage for Report {
                 m.git_revision.as_deref().unwrap_or("unknown")
             ));
         }
+        let timings_md = timing_summary(&s.name, &per_stage, &revisions);
         let per_r: Vec<serde_json::Value> = fit
             .per_aspect_ratio
             .iter()
@@ -171,15 +209,7 @@ impl Stage for Report {
                 .fold(after, f64::max);
         }
         // Resolution of the calibration specimen: balls per grain and the flat-joint share of bonds.
-        let iso: crate::packing::AssembledSpecimen = ctx.read_json(
-            ctx.require(
-                StageKind::Assemble,
-                Some(Case::ISOTROPIC),
-                Some(SpecimenKind::Ucs),
-                Some(0),
-            )?,
-            "specimen.json",
-        )?;
+        let iso = ctx.calibration_specimen(SpecimenKind::Ucs)?;
         let grains = iso
             .grain
             .iter()
@@ -254,6 +284,7 @@ impl Stage for Report {
             ("report.md".to_string(), md.into_bytes()),
             ("report.html".to_string(), html.into_bytes()),
             ("timings.csv".to_string(), timings.into_bytes()),
+            ("timings.md".to_string(), timings_md.into_bytes()),
         ]))
     }
 }

@@ -101,7 +101,10 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
     out.insert(
         "fig12_ucs_vs_orientation_and_aspect_ratio.svg".into(),
         figure(
-            "Fig 12: UCS (mean ± 1 sd over replicas)",
+            &match fit.cases.iter().map(|c| c.replica + 1).max().unwrap_or(1) {
+                1 => "Fig 12: UCS (one replica: no error bars)".to_string(),
+                n => format!("Fig 12: UCS (mean ± 1 sd over {n} replicas)"),
+            },
             &charts,
             2,
             560,
@@ -544,12 +547,12 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
             .collect::<Vec<_>>()
     };
     let mut s24 = vec![
-        Series::marked("UCS_max", ext(&|p| p.ucs_max.0), palette(0)),
-        Series::marked("UCS_min", ext(&|p| p.ucs_min.0), palette(1)),
+        Series::marked("max UCS", ext(&|p| p.ucs_max.0), palette(0)),
+        Series::marked("min UCS", ext(&|p| p.ucs_min.0), palette(1)),
     ];
     for (label, f, k) in [
-        ("UCS_max", &fit.ucs_max_vs_r, 0),
-        ("UCS_min", &fit.ucs_min_vs_r, 1),
+        ("max UCS", &fit.ucs_max_vs_r, 0),
+        ("min UCS", &fit.ucs_min_vs_r, 1),
     ] {
         if let Some(l) = f {
             let xs = ext(&|p| p.aspect_ratio);
@@ -574,7 +577,7 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
     out.insert(
         "fig24_ucs_extremes_vs_aspect_ratio.svg".into(),
         figure(
-            "Fig 24: UCS_max and UCS_min vs aspect ratio",
+            "Fig 24: maximum and minimum UCS vs aspect ratio",
             &[Chart {
                 title: if fit.ucs_max_vs_r.is_none() {
                     "(a linear fit needs two aspect ratios)".into()

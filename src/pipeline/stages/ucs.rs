@@ -2,14 +2,12 @@
 //! the stress–strain–lateral-strain history, the summary, the crack catalog and VTK snapshots of
 //! balls and cracks at the peak and at the stop.
 
-use crate::calibration::Calibrated;
 use crate::config::{Loading, Study};
 use crate::error::Result;
 use crate::export::vtk;
-use crate::packing::AssembledSpecimen;
 use crate::pipeline::Instance;
 use crate::pipeline::cache::Outputs;
-use crate::pipeline::stage::{Context, Stage, StageKind, json};
+use crate::pipeline::stage::{Context, Stage, json};
 use crate::protocol::history_csv;
 use crate::protocol::uniaxial;
 use serde::{Deserialize, Serialize};
@@ -47,9 +45,7 @@ impl Stage for Ucs {
     }
 
     fn run(p: &Params, ctx: &Context) -> Result<Outputs> {
-        let spec: AssembledSpecimen =
-            ctx.read_json(ctx.input(StageKind::Assemble)?, "specimen.json")?;
-        let cal: Calibrated = ctx.read_json(ctx.input(StageKind::Calibrate)?, "calibrated.json")?;
+        let (spec, cal) = ctx.tested_specimen()?;
         let bar = ctx.progress.add(indicatif::ProgressBar::new_spinner());
         bar.set_prefix(ctx.instance.id.clone());
         let (run, summary, _) =
