@@ -86,7 +86,8 @@ pub fn density(cracks: &[BreakEvent], width: f64, height: f64, nx: usize, ny: us
 /// Density grid columns across the width (rows follow the specimen's aspect).
 pub const DENSITY_COLUMNS: usize = 10;
 
-/// Roses of one set of cracks.
+/// Roses of one set of cracks, by the drawn segment (inter-granular cracks along their joint:
+/// [`BreakEvent::segment_orientation_deg`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Roses {
     /// All cracks.
@@ -99,8 +100,6 @@ pub struct Roses {
     pub inter_tension: Rose,
     /// Inter-granular shear.
     pub inter_shear: Rose,
-    /// Inter-granular cracks by the joint's direction ẑ×n̂_j instead of the contact's.
-    pub inter_by_joint: Rose,
 }
 
 /// The classification of one case.
@@ -124,23 +123,16 @@ fn roses(cracks: &[BreakEvent], w: f64) -> Roses {
             cracks
                 .iter()
                 .filter(|c| c.law == law && c.mode == mode)
-                .map(BreakEvent::orientation_deg),
+                .map(BreakEvent::segment_orientation_deg),
             w,
         )
     };
     Roses {
-        all: Rose::of(cracks.iter().map(BreakEvent::orientation_deg), w),
+        all: Rose::of(cracks.iter().map(BreakEvent::segment_orientation_deg), w),
         intra_tension: pick(LawKind::FlatJoint, Mode::Tension),
         intra_shear: pick(LawKind::FlatJoint, Mode::Shear),
         inter_tension: pick(LawKind::SmoothJoint, Mode::Tension),
         inter_shear: pick(LawKind::SmoothJoint, Mode::Shear),
-        inter_by_joint: Rose::of(
-            cracks
-                .iter()
-                .filter(|c| c.law == LawKind::SmoothJoint)
-                .map(|c| (-c.joint_normal[0]).atan2(c.joint_normal[1]).to_degrees() + 180.0),
-            w,
-        ),
     }
 }
 

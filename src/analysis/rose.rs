@@ -1,5 +1,8 @@
 //! Orientation histograms of cracks (rose diagrams): crack-segment directions folded into
-//! [0°, 180°) from the x axis, binned by hand (fixed bins, no hash maps: deterministic).
+//! [0°, 180°) from the x axis, binned by hand (fixed bins, no hash maps: deterministic). Bins are
+//! centred on multiples of the bin width, so the loading axis (90°) and the x axis (0°) are bin
+//! centres rather than bin edges (with edges there, a population symmetric about 90° is reported
+//! as dominant at 85° or 95° by whichever side wins by one crack).
 
 use serde::{Deserialize, Serialize};
 
@@ -8,7 +11,7 @@ use serde::{Deserialize, Serialize};
 pub struct Rose {
     /// Bin width [deg].
     pub bin_width_deg: f64,
-    /// Counts per bin, bin k covering [k·w, (k+1)·w).
+    /// Counts per bin, bin k covering [(k − ½)·w, (k + ½)·w), folded (bin 0 holds both ends).
     pub counts: Vec<u32>,
 }
 
@@ -19,7 +22,7 @@ impl Rose {
         let mut counts = vec![0u32; n];
         for a in angles_deg {
             let a = a.rem_euclid(180.0);
-            let k = ((a / 180.0 * n as f64) as usize).min(n - 1);
+            let k = ((a / 180.0 * n as f64 + 0.5) as usize) % n;
             counts[k] += 1;
         }
         Rose {
@@ -35,7 +38,7 @@ impl Rose {
             return None;
         }
         let k = self.counts.iter().position(|&c| c == max)?;
-        Some((k as f64 + 0.5) * self.bin_width_deg)
+        Some(k as f64 * self.bin_width_deg)
     }
 }
 
@@ -45,9 +48,11 @@ mod tests {
 
     #[test]
     fn folds_and_bins_axial_angles() {
-        let r = Rose::of([91.0, 95.0, 271.0, -89.0, 10.0], 10.0);
+        let r = Rose::of([91.0, 86.0, 271.0, -89.0, 10.0, 176.0, 3.0], 10.0);
         assert_eq!(r.counts.len(), 18);
         assert_eq!(r.counts[9], 4);
-        assert_eq!(r.dominant_deg(), Some(95.0));
+        assert_eq!(r.counts[0], 2, "176° and 3° share the bin centred on 0°");
+        assert_eq!(r.counts[1], 1);
+        assert_eq!(r.dominant_deg(), Some(90.0));
     }
 }

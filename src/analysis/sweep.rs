@@ -182,48 +182,57 @@ pub fn fit(
     }
 }
 
-/// The sweep table (one row per case and replica) as CSV and Parquet bytes.
+/// Columns of the sweep table and their units (crack counts are those at the stop).
+pub const SWEEP_COLUMNS: [crate::export::table::Unit; 13] = [
+    ("aspect_ratio", "-"),
+    ("orientation_deg", "deg"),
+    ("replica", "-"),
+    ("ucs_mpa", "MPa"),
+    ("young_modulus_gpa", "GPa"),
+    ("poisson_ratio", "-"),
+    ("peak_strain_percent", "%"),
+    ("intra_tension_at_stop", "count"),
+    ("intra_shear_at_stop", "count"),
+    ("inter_tension_at_stop", "count"),
+    ("inter_shear_at_stop", "count"),
+    ("cracks_at_peak", "count"),
+    ("dominant_direction_deg", "deg"),
+];
+
+/// The sweep table (one row per case and replica, [`SWEEP_COLUMNS`]) as CSV and Parquet bytes.
 pub fn sweep_table(cases: &[CaseRow]) -> Result<(Vec<u8>, Vec<u8>)> {
     use polars::prelude::*;
     let col = |f: &dyn Fn(&CaseRow) -> f64| cases.iter().map(f).collect::<Vec<f64>>();
     let cnt =
         |f: &dyn Fn(&CaseRow) -> usize| cases.iter().map(|c| f(c) as u64).collect::<Vec<u64>>();
+    let n = SWEEP_COLUMNS.map(|c| PlSmallStr::from(c.0));
     let mut df = DataFrame::new_infer_height(vec![
-        Column::new("aspect_ratio".into(), col(&|c| c.aspect_ratio)),
-        Column::new("orientation_deg".into(), col(&|c| c.orientation_deg)),
+        Column::new(n[0].clone(), col(&|c| c.aspect_ratio)),
+        Column::new(n[1].clone(), col(&|c| c.orientation_deg)),
         Column::new(
-            "replica".into(),
+            n[2].clone(),
             cases.iter().map(|c| c.replica).collect::<Vec<u32>>(),
         ),
-        Column::new("ucs_mpa".into(), col(&|c| c.ucs.peak_stress * 1e-6)),
+        Column::new(n[3].clone(), col(&|c| c.ucs.peak_stress * 1e-6)),
+        Column::new(n[4].clone(), col(&|c| c.ucs.young_modulus * 1e-9)),
+        Column::new(n[5].clone(), col(&|c| c.ucs.poisson_ratio)),
+        Column::new(n[6].clone(), col(&|c| 100.0 * c.ucs.peak_strain)),
         Column::new(
-            "young_modulus_gpa".into(),
-            col(&|c| c.ucs.young_modulus * 1e-9),
-        ),
-        Column::new("poisson_ratio".into(), col(&|c| c.ucs.poisson_ratio)),
-        Column::new("peak_strain".into(), col(&|c| c.ucs.peak_strain)),
-        Column::new(
-            "intra_tension".into(),
+            n[7].clone(),
             cnt(&|c| c.classification.at_stop.intra_tension),
         ),
+        Column::new(n[8].clone(), cnt(&|c| c.classification.at_stop.intra_shear)),
         Column::new(
-            "intra_shear".into(),
-            cnt(&|c| c.classification.at_stop.intra_shear),
-        ),
-        Column::new(
-            "inter_tension".into(),
+            n[9].clone(),
             cnt(&|c| c.classification.at_stop.inter_tension),
         ),
         Column::new(
-            "inter_shear".into(),
+            n[10].clone(),
             cnt(&|c| c.classification.at_stop.inter_shear),
         ),
+        Column::new(n[11].clone(), cnt(&|c| c.classification.at_peak.total())),
         Column::new(
-            "cracks_at_peak".into(),
-            cnt(&|c| c.classification.at_peak.total()),
-        ),
-        Column::new(
-            "dominant_direction_deg".into(),
+            n[12].clone(),
             col(&|c| c.classification.dominant_deg.unwrap_or(f64::NAN)),
         ),
     ])
@@ -231,19 +240,5 @@ pub fn sweep_table(cases: &[CaseRow]) -> Result<(Vec<u8>, Vec<u8>)> {
         file: "sweep table".into(),
         what: e.to_string(),
     })?;
-    let mut csv = Vec::new();
-    CsvWriter::new(&mut csv)
-        .finish(&mut df)
-        .map_err(|e| Error::Output {
-            file: "sweep.csv".into(),
-            what: e.to_string(),
-        })?;
-    let mut pq = Vec::new();
-    ParquetWriter::new(&mut pq)
-        .finish(&mut df)
-        .map_err(|e| Error::Output {
-            file: "sweep.parquet".into(),
-            what: e.to_string(),
-        })?;
-    Ok((csv, pq))
+    crate::export::table::csv_and_parquet(&mut df, "sweep table", &SWEEP_COLUMNS)
 }

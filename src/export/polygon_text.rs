@@ -1,16 +1,22 @@
-//! Plain polygon text: one grain per block, `grain <k> mineral <short> vertices <n>` followed by
-//! `x y` lines in metres (counter-clockwise).
+//! Plain polygon text: `#` header lines (units, which grains were dropped), then one grain per
+//! block, `grain <id> mineral <short> vertices <n>` followed by `x y` lines in metres.
 
-/// Write grains (mineral index, polygon [m]).
-pub fn write(grains: &[(u8, Vec<[f64; 2]>)], shorts: &[&str]) -> String {
-    let mut s = String::from("# gbm2d grain polygons; coordinates in m, counter-clockwise\n");
-    for (k, (m, p)) in grains.iter().enumerate() {
+use super::grains::GrainExport;
+
+/// Write the exported grains.
+pub fn write(grains: &GrainExport, shorts: &[&str]) -> String {
+    let mut s = String::new();
+    for line in grains.header() {
+        s.push_str(&format!("# {line}\n"));
+    }
+    for g in &grains.kept {
         s.push_str(&format!(
-            "grain {k} mineral {} vertices {}\n",
-            shorts[*m as usize],
-            p.len()
+            "grain {} mineral {} vertices {}\n",
+            g.id,
+            shorts[g.mineral as usize],
+            g.polygon.len()
         ));
-        for v in p {
+        for v in &g.polygon {
             s.push_str(&format!("{:e} {:e}\n", v[0], v[1]));
         }
     }

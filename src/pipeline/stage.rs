@@ -49,6 +49,16 @@ pub struct Context<'a> {
 }
 
 impl Context<'_> {
+    /// The case and replica of the instance, for file metadata (both are in its key as its id).
+    pub fn case_meta(&self) -> crate::export::vtk::CaseMeta {
+        let case = self.instance.case.unwrap_or(Case::ISOTROPIC);
+        crate::export::vtk::CaseMeta {
+            aspect_ratio: case.aspect_ratio,
+            orientation_deg: case.orientation_deg,
+            replica: self.instance.replica.unwrap_or(0),
+        }
+    }
+
     /// Upstream inputs of one stage.
     pub fn inputs_of(&self, stage: StageKind) -> impl Iterator<Item = &Input<'_>> {
         self.inputs

@@ -3,6 +3,7 @@
 use super::style::{FONT, LABEL_SIZE, TITLE_SIZE};
 use crate::error::{Error, Result};
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 /// One curve.
@@ -17,6 +18,8 @@ pub struct Series {
     pub markers: bool,
     /// ± error per point (drawn as bars), e.g. one standard deviation over replicas.
     pub errors: Option<Vec<f64>>,
+    /// Dashed line (references and markers that are not data).
+    pub dashed: bool,
 }
 
 impl Series {
@@ -28,6 +31,7 @@ impl Series {
             colour,
             markers: false,
             errors: None,
+            dashed: false,
         }
     }
     /// A line with markers.
@@ -38,11 +42,23 @@ impl Series {
             colour,
             markers: true,
             errors: None,
+            dashed: false,
+        }
+    }
+}
+
+impl Series {
+    /// A dashed line without markers.
+    pub fn dashed(label: impl Into<String>, points: Vec<(f64, f64)>, colour: RGBColor) -> Series {
+        Series {
+            dashed: true,
+            ..Series::line(label, points, colour)
         }
     }
 }
 
 /// One chart panel.
+#[derive(Default)]
 pub struct Chart {
     /// Title.
     pub title: String,
@@ -54,6 +70,10 @@ pub struct Chart {
     pub series: Vec<Series>,
     /// Horizontal reference band (lo, hi) and its label, e.g. a target ± tolerance.
     pub band: Option<(f64, f64, String)>,
+    /// x ticks at these values (e.g. the tested angles) instead of evenly spaced ones.
+    pub x_ticks: Option<Vec<f64>>,
+    /// One unit as long across as up (Mohr circles, sketches).
+    pub equal_axes: bool,
 }
 
 fn err(e: impl std::fmt::Display) -> Error {
@@ -133,8 +153,97 @@ fn legend_corner(c: &Chart, x: (f64, f64), y: (f64, f64), plot: (u32, u32)) -> S
     corners[best].0.clone()
 }
 
+/// The round step (1, 2 or 5 × 10^k) giving at most about `n` ticks over [lo, hi].
+fn tick_step(lo: f64, hi: f64, n: usize) -> f64 {
+    let raw = (hi - lo) / n.max(1) as f64;
+    let mag = 10f64.powf(raw.log10().floor());
+    [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * mag)
+        .find(|s| *s >= raw)
+        .unwrap_or(10.0 * mag)
+}
+
+/// The largest round step (1, 2 or 5 × 10^k) that divides every value of `t` (to 1e-6).
+fn dividing_step(t: &[f64]) -> f64 {
+    let divides = |s: f64| t.iter().all(|v| ((v / s) - (v / s).round()).abs() < 1e-6);
+    (-6..=6)
+        .rev()
+        .flat_map(|e| [5.0, 2.0, 1.0].map(|m| m * 10f64.powi(e)))
+        .find(|&s| divides(s))
+        .unwrap_or(1e-6)
+}
+
+/// A tick label with as many decimals as the tick spacing needs and no trailing zeros
+/// ("100", "0.5", "2.5e-5" for tiny values).
+fn tick_label(v: f64, step: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let decimals = (1.0 - step.abs().log10().floor()).clamp(0.0, 12.0) as usize;
+    if decimals > 6 {
+        return format!("{v:.1e}");
+    }
+    let s = format!("{v:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// Runs of consecutive finite points: an undefined value (0/0 share, NaN) breaks the line
+/// instead of being drawn as some number.
+fn finite_runs(points: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
+    let mut runs = vec![Vec::new()];
+    for &p in points {
+        if p.0.is_finite() && p.1.is_finite() {
+            runs.last_mut().expect("one run at least").push(p);
+        } else if !runs.last().expect("one run at least").is_empty() {
+            runs.push(Vec::new());
+        }
+    }
+    runs.retain(|r| !r.is_empty());
+    runs
+}
+
+/// Marker `k` of a chart as pixel offsets of a filled polygon: circle, triangle, square, diamond,
+/// then again (so overlapping series stay distinguishable).
+fn marker_shape(k: usize) -> Vec<(i32, i32)> {
+    match k % 4 {
+        0 => (0..12)
+            .map(|j| {
+                let a = std::f64::consts::TAU * j as f64 / 12.0;
+                (
+                    (4.0 * a.cos()).round() as i32,
+                    (4.0 * a.sin()).round() as i32,
+                )
+            })
+            .collect(),
+        1 => vec![(0, -5), (5, 4), (-5, 4)],
+        2 => vec![(-4, -4), (4, -4), (4, 4), (-4, 4)],
+        _ => vec![(0, -5), (5, 0), (0, 5), (-5, 0)],
+    }
+}
+
+/// The chart layout every panel uses, over the given ranges.
+fn build<'a, 'b>(
+    area: &'a DrawingArea<SVGBackend<'b>, Shift>,
+    title: &str,
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+) -> Result<ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>> {
+    ChartBuilder::on(area)
+        .caption(title, (FONT, TITLE_SIZE))
+        .margin(10)
+        .x_label_area_size(44)
+        .y_label_area_size(64)
+        .build_cartesian_2d(x, y)
+        .map_err(err)
+}
+
 fn draw(area: &DrawingArea<SVGBackend, Shift>, c: &Chart) -> Result<()> {
-    let (x0, x1) = range(c.series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
+    let (mut x0, mut x1) = range(c.series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
     let ys = c.series.iter().flat_map(|s| {
         s.points.iter().enumerate().flat_map(move |(k, p)| {
             let e = s
@@ -146,23 +255,59 @@ fn draw(area: &DrawingArea<SVGBackend, Shift>, c: &Chart) -> Result<()> {
             [p.1 - e, p.1 + e]
         })
     });
-    let (y0, y1) = match &c.band {
+    let (mut y0, mut y1) = match &c.band {
         Some((lo, hi, _)) => range(ys.chain([*lo, *hi])),
         None => range(ys),
     };
-    let mut chart = ChartBuilder::on(area)
-        .caption(&c.title, (FONT, TITLE_SIZE))
-        .margin(10)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(err)?;
+    if c.equal_axes {
+        // Measure the plotting area on a scratch canvas (building draws the caption), then widen
+        // one range so that a unit is as long across as up.
+        let mut scratch = String::new();
+        let (pw, ph) = {
+            let a = SVGBackend::with_string(&mut scratch, area.dim_in_pixel()).into_drawing_area();
+            build(&a, &c.title, x0..x1, y0..y1)?
+                .plotting_area()
+                .dim_in_pixel()
+        };
+        let aspect = ph.max(1) as f64 / pw.max(1) as f64;
+        if aspect > (y1 - y0) / (x1 - x0) {
+            let h = 0.5 * (x1 - x0) * aspect;
+            (y0, y1) = (0.5 * (y0 + y1) - h, 0.5 * (y0 + y1) + h);
+        } else {
+            let h = 0.5 * (y1 - y0) / aspect;
+            (x0, x1) = (0.5 * (x0 + x1) - h, 0.5 * (x0 + x1) + h);
+        }
+    }
+    // Tick steps are round (1, 2, 5 × 10^k); requested x ticks are labelled on a round step that
+    // divides them all, and the other ticks of that step stay unlabelled.
+    let (x_step, x_count) = match c.x_ticks.as_deref() {
+        Some(t) if t.len() > 1 => {
+            let s = dividing_step(t);
+            (s, ((x1 - x0) / s).ceil() as usize + 1)
+        }
+        _ => (tick_step(x0, x1, 6), 6),
+    };
+    let y_step = tick_step(y0, y1, 6);
+    let labelled = |v: f64| {
+        c.x_ticks.as_deref().is_none_or(|t| {
+            t.len() < 2 || t.iter().any(|x| (x - v).abs() <= 1e-9 * (1.0 + x.abs()))
+        })
+    };
+    let mut chart = build(area, &c.title, x0..x1, y0..y1)?;
     chart
         .configure_mesh()
         .x_desc(&c.x_label)
         .y_desc(&c.y_label)
-        .x_labels(6)
+        .x_labels(x_count)
         .y_labels(6)
+        .x_label_formatter(&|v| {
+            if labelled(*v) {
+                tick_label(*v, x_step)
+            } else {
+                String::new()
+            }
+        })
+        .y_label_formatter(&|v| tick_label(*v, y_step))
         .label_style((FONT, LABEL_SIZE))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
@@ -182,21 +327,50 @@ fn draw(area: &DrawingArea<SVGBackend, Shift>, c: &Chart) -> Result<()> {
                 )
             });
     }
+    let mut marked = 0;
     for s in &c.series {
         let colour = s.colour;
-        chart
-            .draw_series(LineSeries::new(
-                s.points.iter().copied(),
-                colour.stroke_width(2),
-            ))
-            .map_err(err)?
-            .label(s.label.clone())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 15, y)], colour.stroke_width(2))
-            });
+        let shape = marked;
+        marked += usize::from(s.markers);
+        let runs = finite_runs(&s.points);
+        for (k, run) in runs.iter().enumerate() {
+            let drawn = if s.dashed {
+                chart.draw_series(DashedLineSeries::new(
+                    run.iter().copied(),
+                    6,
+                    4,
+                    colour.stroke_width(2),
+                ))
+            } else {
+                chart.draw_series(LineSeries::new(run.iter().copied(), colour.stroke_width(2)))
+            }
+            .map_err(err)?;
+            // One legend entry per labelled series, on its first run.
+            if k == 0 && !s.label.is_empty() {
+                let (dashed, markers) = (s.dashed, s.markers);
+                drawn.label(s.label.clone()).legend(move |(x, y)| {
+                    // A solid line is two touching pieces, a dashed one two apart.
+                    let gap = if dashed { 4 } else { 0 };
+                    let mark = if markers {
+                        marker_shape(shape)
+                    } else {
+                        vec![(0, 0)]
+                    };
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (8 - gap / 2, 0)], colour.stroke_width(2))
+                        + PathElement::new(vec![(8 + gap / 2, 0), (16, 0)], colour.stroke_width(2))
+                        + Polygon::new(
+                            mark.into_iter()
+                                .map(|(a, b)| (a + 8, b))
+                                .collect::<Vec<_>>(),
+                            colour.filled(),
+                        )
+                });
+            }
+        }
         if let Some(errors) = &s.errors {
             for (p, e) in s.points.iter().zip(errors) {
-                if *e > 0.0 {
+                if *e > 0.0 && p.1.is_finite() {
                     chart
                         .draw_series(std::iter::once(PathElement::new(
                             vec![(p.0, p.1 - e), (p.0, p.1 + e)],
@@ -208,7 +382,9 @@ fn draw(area: &DrawingArea<SVGBackend, Shift>, c: &Chart) -> Result<()> {
         }
         if s.markers {
             chart
-                .draw_series(s.points.iter().map(|&p| Circle::new(p, 3, colour.filled())))
+                .draw_series(runs.iter().flatten().map(|&p| {
+                    EmptyElement::at(p) + Polygon::new(marker_shape(shape), colour.filled())
+                }))
                 .map_err(err)?;
         }
     }
@@ -259,6 +435,7 @@ mod tests {
                 palette(0),
             )],
             band: None,
+            ..Chart::default()
         };
         // The diagonal crosses the upper-right corner; the upper-left one is empty.
         let corner = legend_corner(&chart, (0.0, 50.0), (0.0, 50.0), (400, 300));

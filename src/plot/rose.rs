@@ -1,5 +1,6 @@
 //! Rose diagrams drawn as wedges (plotters has no polar charts). Axial data: each bin is drawn at
-//! θ and θ + 180°, radius ∝ count, so the diagram is symmetric like the paper's Fig 17.
+//! θ and θ + 180°, radius ∝ √count (equal-area wedges, the rings labelled with the counts they
+//! stand for), so the diagram is symmetric like the paper's Fig 17.
 
 use super::style::{FONT, LABEL_SIZE, TITLE_SIZE};
 use crate::analysis::rose::Rose;
@@ -25,9 +26,46 @@ pub struct RosePanel<'a> {
 pub fn figure(title: &str, panels: &[RosePanel], cols: usize, size: u32) -> Result<String> {
     let cols = cols.max(1);
     let rows = panels.len().div_ceil(cols).max(1);
+    let width = size * cols as u32;
+    // Legend entries (only classes that occur in some panel) flow left to right and wrap at the
+    // figure's edge; they are placed first so that the foot is as tall as its rows.
+    let occurs = |k: usize| {
+        panels.iter().any(|q| {
+            q.roses
+                .get(k)
+                .is_some_and(|r| r.1.counts.iter().any(|&c| c > 0))
+        })
+    };
+    let mut entries: Vec<(String, Option<RGBColor>)> = panels
+        .first()
+        .map(|p| {
+            p.roses
+                .iter()
+                .enumerate()
+                .filter(|(k, _)| occurs(*k))
+                .map(|(_, (label, _, colour))| (label.to_string(), Some(*colour)))
+                .collect()
+        })
+        .unwrap_or_default();
+    entries.push((
+        "wedge area ∝ count; ring labels: cracks per bin".into(),
+        None,
+    ));
+    let (mut x, mut y) = (10, 10);
+    let mut placed = Vec::new();
+    for (label, colour) in entries {
+        let len = 40 + 8 * label.chars().count() as i32;
+        if x + len > width as i32 - 10 && x > 10 {
+            x = 10;
+            y += 22;
+        }
+        placed.push(((x, y), label, colour));
+        x += len;
+    }
+    let foot = (y + 30) as u32;
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (size * cols as u32, size * rows as u32 + 70))
+        let root = SVGBackend::with_string(&mut svg, (width, size * rows as u32 + 40 + foot))
             .into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
         let (head, rest) = root.split_vertically(40);
@@ -80,6 +118,19 @@ pub fn figure(title: &str, panels: &[RosePanel], cols: usize, size: u32) -> Resu
                 .max()
                 .unwrap_or(0)
                 .max(1) as f64;
+            // Radial scale: ring r stands for r² × the largest bin (equal-area wedges).
+            for r in [0.5f64, 1.0] {
+                let a = (-20f64).to_radians();
+                chart
+                    .draw_series(std::iter::once(Text::new(
+                        format!("{:.0}", r * r * max),
+                        (r * a.cos(), r * a.sin()),
+                        (FONT, LABEL_SIZE - 2)
+                            .into_font()
+                            .color(&RGBColor(110, 110, 110)),
+                    )))
+                    .map_err(err)?;
+            }
             for (_, rose, colour) in &p.roses {
                 let w = rose.bin_width_deg.to_radians();
                 for (k, &c) in rose.counts.iter().enumerate() {
@@ -88,7 +139,8 @@ pub fn figure(title: &str, panels: &[RosePanel], cols: usize, size: u32) -> Resu
                     }
                     let r = (c as f64 / max).sqrt(); // equal-area wedges
                     for half in [0.0, std::f64::consts::PI] {
-                        let a0 = k as f64 * w + half;
+                        // Bin k is centred on k·w.
+                        let a0 = (k as f64 - 0.5) * w + half;
                         let mut pts = vec![(0.0, 0.0)];
                         for s in 0..=6 {
                             let a = a0 + w * s as f64 / 6.0;
@@ -104,28 +156,20 @@ pub fn figure(title: &str, panels: &[RosePanel], cols: usize, size: u32) -> Resu
                 }
             }
         }
-        let mut x = 10;
-        if let Some(p) = panels.first() {
-            for (label, _, colour) in &p.roses {
-                foot.draw(&Rectangle::new(
-                    [(x, 10), (x + 14, 24)],
-                    colour.mix(0.55).filled(),
-                ))
+        for ((x, y), label, colour) in placed {
+            let text_x = match colour {
+                Some(c) => {
+                    foot.draw(&Rectangle::new(
+                        [(x, y), (x + 14, y + 14)],
+                        c.mix(0.55).filled(),
+                    ))
+                    .map_err(err)?;
+                    x + 18
+                }
+                None => x,
+            };
+            foot.draw(&Text::new(label, (text_x, y), (FONT, LABEL_SIZE)))
                 .map_err(err)?;
-                foot.draw(&Text::new(
-                    label.to_string(),
-                    (x + 18, 10),
-                    (FONT, LABEL_SIZE),
-                ))
-                .map_err(err)?;
-                x += 40 + 8 * label.len() as i32;
-            }
-            foot.draw(&Text::new(
-                "wedge radius ∝ √count (equal area)",
-                (x + 10, 10),
-                (FONT, LABEL_SIZE),
-            ))
-            .map_err(err)?;
         }
         root.present().map_err(err)?;
     }

@@ -8,21 +8,73 @@ pub mod uniaxial;
 
 pub use platens::{PlatenRun, Sample, StopReason};
 
-/// A test history as CSV (SI units).
-pub fn history_csv(samples: &[Sample], area: f64) -> Vec<u8> {
-    let mut s = String::from("step,time_s,axial_strain,lateral_strain,stress_pa,cracks\n");
-    for x in samples {
-        s.push_str(&format!(
-            "{},{:e},{:e},{:e},{:e},{}\n",
-            x.step,
-            x.time,
-            x.axial_strain,
-            x.lateral_strain,
-            x.force / area,
-            x.cracks
+use crate::error::Result;
+
+/// Columns of a test history and their units.
+pub const HISTORY_COLUMNS: [crate::export::table::Unit; 10] = [
+    ("step", "count"),
+    ("time_s", "s"),
+    ("axial_strain", "-"),
+    ("lateral_strain", "-"),
+    ("stress_pa", "Pa"),
+    ("cracks", "count"),
+    ("intra_tension", "count"),
+    ("intra_shear", "count"),
+    ("inter_tension", "count"),
+    ("inter_shear", "count"),
+];
+
+/// A test history as CSV and Parquet (SI units; [`HISTORY_COLUMNS`]): per sample the window means
+/// of strain and stress (platen force over `area` [m]), and the cracks so far, in all and by class
+/// (intra-granular = flat joint, inter-granular = smooth joint; tension or shear).
+pub fn history_tables(
+    samples: &[Sample],
+    catalog: &[crate::record::BreakEvent],
+    area: f64,
+    file: &str,
+) -> Result<(Vec<u8>, Vec<u8>)> {
+    use crate::contact::{LawKind, Mode};
+    use polars::prelude::{Column, DataFrame};
+    let mut classes = vec![[0u64; 4]; samples.len()];
+    let (mut seen, mut count) = (0, [0u64; 4]);
+    for (x, c) in samples.iter().zip(&mut classes) {
+        for e in &catalog[seen..x.cracks.min(catalog.len())] {
+            let inter = usize::from(e.law == LawKind::SmoothJoint);
+            count[2 * inter + usize::from(e.mode == Mode::Shear)] += 1;
+        }
+        seen = seen.max(x.cracks.min(catalog.len()));
+        *c = count;
+    }
+    let f = |g: &dyn Fn(&Sample) -> f64| samples.iter().map(g).collect::<Vec<f64>>();
+    let n = HISTORY_COLUMNS.map(|c| polars::prelude::PlSmallStr::from(c.0));
+    let mut columns = vec![
+        Column::new(
+            n[0].clone(),
+            samples.iter().map(|x| x.step).collect::<Vec<u64>>(),
+        ),
+        Column::new(n[1].clone(), f(&|x| x.time)),
+        Column::new(n[2].clone(), f(&|x| x.axial_strain)),
+        Column::new(n[3].clone(), f(&|x| x.lateral_strain)),
+        Column::new(n[4].clone(), f(&|x| x.force / area)),
+        Column::new(
+            n[5].clone(),
+            samples
+                .iter()
+                .map(|x| x.cracks as u64)
+                .collect::<Vec<u64>>(),
+        ),
+    ];
+    for k in 0..4 {
+        columns.push(Column::new(
+            n[6 + k].clone(),
+            classes.iter().map(|c| c[k]).collect::<Vec<u64>>(),
         ));
     }
-    s.into_bytes()
+    let mut df = DataFrame::new_infer_height(columns).map_err(|e| crate::error::Error::Output {
+        file: file.into(),
+        what: e.to_string(),
+    })?;
+    crate::export::table::csv_and_parquet(&mut df, file, &HISTORY_COLUMNS)
 }
 
 /// Parse a history CSV written by [`history_csv`]: (ε_a, ε_l, σ [Pa]) rows.

@@ -5,6 +5,7 @@
 //! has pushed little by the end of its ramp) from passing for post-peak softening.
 
 use crate::config::Loading;
+use crate::contact::{ContactLaw, LawKind};
 use crate::error::Result;
 use crate::geometry::Point;
 use crate::model::Wall;
@@ -44,15 +45,34 @@ pub enum StopReason {
     StrainLimit,
 }
 
-/// Ball positions at one moment (for snapshots).
+/// The state of the specimen at one moment (for snapshots).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Snapshot {
     /// Step.
     pub step: u64,
+    /// Model time [s].
+    pub time: f64,
     /// Ball centres [m].
     pub centres: Vec<Point>,
+    /// Ball velocities (half a step behind the centres) [m/s].
+    pub velocities: Vec<Point>,
+    /// Every flat-joint and smooth-joint contact present, in contact order.
+    pub joints: Vec<JointState>,
     /// Cracks at that moment (a prefix of the catalog).
     pub cracks: usize,
+}
+
+/// One joint contact at a snapshot.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct JointState {
+    /// Piece 1 (lower ball id).
+    pub i: u32,
+    /// Piece 2.
+    pub j: u32,
+    /// Flat joint or smooth joint.
+    pub law: LawKind,
+    /// Bonded elements now (a smooth joint has one) [-].
+    pub bonded_elements: u32,
 }
 
 /// The result of a platen test.
@@ -106,7 +126,22 @@ pub fn add_platens(s: &mut Solver, overhang: f64) -> f64 {
 fn snapshot(s: &Solver) -> Snapshot {
     Snapshot {
         step: s.step,
+        time: s.time,
         centres: (0..s.balls.len()).map(|i| s.balls.position(i)).collect(),
+        velocities: (0..s.balls.len())
+            .map(|i| [s.balls.vx[i], s.balls.vy[i]])
+            .collect(),
+        joints: s
+            .contacts
+            .iter()
+            .filter(|c| c.law.kind() != LawKind::Linear)
+            .map(|c| JointState {
+                i: c.i,
+                j: c.j,
+                law: c.law.kind(),
+                bonded_elements: c.law.bonded_elements(),
+            })
+            .collect(),
         cracks: s.breaks.len(),
     }
 }
@@ -330,13 +365,15 @@ pub fn run(
             break reason;
         }
     };
+    // The stop state before the catalog is moved out: its crack prefix is the whole catalog.
+    let at_stop = snapshot(s);
     Ok(PlatenRun {
         samples: watch.samples,
         peak: watch.peak,
         stop,
         cracks: std::mem::take(&mut s.breaks),
         at_peak,
-        at_stop: snapshot(s),
+        at_stop,
         timestep: s.dt,
     })
 }

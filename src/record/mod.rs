@@ -32,12 +32,76 @@ pub struct BreakEvent {
     pub minerals: [u8; 2],
 }
 
+/// A direction folded into [0°, 180°) from the x axis [deg].
+fn folded_deg(d: Point) -> f64 {
+    d[1].atan2(d[0]).to_degrees().rem_euclid(180.0)
+}
+
 impl BreakEvent {
-    /// Crack orientation: the segment direction folded into [0°, 180°) from the x axis [deg].
+    /// Crack orientation: the contact-plane direction folded into [0°, 180°) from the x axis [deg].
     pub fn orientation_deg(&self) -> f64 {
-        self.direction[1]
-            .atan2(self.direction[0])
-            .to_degrees()
-            .rem_euclid(180.0)
+        folded_deg(self.direction)
+    }
+
+    /// Direction of the crack as drawn: a smooth joint's crack lies in its joint plane (ẑ×n̂_j;
+    /// PFC's smooth-joint contact plane is the joint's, so the crack follows the grain edge), a
+    /// flat-joint element's in the contact plane [-].
+    pub fn segment_direction(&self) -> Point {
+        match self.law {
+            LawKind::SmoothJoint => [-self.joint_normal[1], self.joint_normal[0]],
+            LawKind::FlatJoint | LawKind::Linear => self.direction,
+        }
+    }
+
+    /// Orientation of the drawn segment, folded into [0°, 180°) [deg].
+    pub fn segment_orientation_deg(&self) -> f64 {
+        folded_deg(self.segment_direction())
+    }
+
+    /// The two ends of the drawn crack segment, centred at `position`, `length` long [m].
+    pub fn segment(&self) -> (Point, Point) {
+        let d = self.segment_direction();
+        let h = 0.5 * self.length;
+        let p = self.position;
+        (
+            [p[0] - h * d[0], p[1] - h * d[1]],
+            [p[0] + h * d[0], p[1] + h * d[1]],
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_smooth_joint_crack_lies_in_its_joint_plane_and_a_flat_joint_crack_in_the_contact_plane() {
+        let n = [30f64.to_radians().cos(), 30f64.to_radians().sin()];
+        let mut e = BreakEvent {
+            step: 1,
+            time: 0.0,
+            ball1: 0,
+            ball2: 1,
+            law: LawKind::SmoothJoint,
+            mode: Mode::Tension,
+            element: 0,
+            position: [1e-3, 2e-3],
+            direction: [0.0, 1.0],
+            length: 2e-4,
+            joint_normal: n,
+            minerals: [0, 1],
+        };
+        let (a, b) = e.segment();
+        let d = [b[0] - a[0], b[1] - a[1]];
+        assert!(
+            (d[0] * n[0] + d[1] * n[1]).abs() < 1e-18,
+            "segment ⟂ joint normal"
+        );
+        assert!(((d[0].hypot(d[1])) - 2e-4).abs() < 1e-15);
+        assert!((e.segment_orientation_deg() - 120.0).abs() < 1e-9);
+        assert!((e.orientation_deg() - 90.0).abs() < 1e-9);
+        e.law = LawKind::FlatJoint;
+        assert!((e.segment_orientation_deg() - 90.0).abs() < 1e-9);
+        assert_eq!(e.segment().0, [1e-3, 2e-3 - 1e-4]);
     }
 }

@@ -489,10 +489,14 @@ fn status_after_a_run_is_all_hits_and_force_recomputes_one_stage() {
         "figures/tiny/ucs_R2.00-th030_stop.vtp",
         "figures/tiny/history_calibration_brazilian.csv",
         "figures/tiny/history_biaxial_s20.0MPa.csv",
+        "figures/tiny/history_biaxial_s20.0MPa.parquet",
+        "figures/tiny/vtk_codes.json",
         "paper/tiny/timings.md",
     ] {
         assert!(d.path().join(f).is_file(), "{f}");
     }
+    crate::formats::check_exports(d.path(), "R2.00-th030");
+    crate::formats::check_svgs_inside_canvas(&d.path().join("figures/tiny"));
     let forced = ok(d.path(), &["run", "tiny.toml", "--force", "pack"]);
     assert_eq!(
         computed(&forced),

@@ -31,7 +31,7 @@ pub struct Params {
 
 impl Stage for Assemble {
     const NAME: &'static str = "assemble";
-    const VERSION: u32 = 2;
+    const VERSION: u32 = 3;
     type Params = Params;
 
     fn params(study: &Study, at: &Instance) -> Params {
@@ -66,7 +66,10 @@ impl Stage for Assemble {
         )?;
         Ok(Outputs::from([
             ("stats.json".to_string(), json(&s.stats)),
-            ("specimen.vtp".to_string(), vtk::specimen(&s).into_bytes()),
+            (
+                "specimen.vtp".to_string(),
+                vtk::specimen(&s, &ctx.case_meta()).into_bytes(),
+            ),
             ("specimen.json".to_string(), json(&s)),
         ]))
     }

@@ -7,7 +7,7 @@ use crate::pipeline::Instance;
 use crate::pipeline::cache::Outputs;
 use crate::pipeline::stage::{Context, Stage, json};
 use crate::protocol::biaxial;
-use crate::protocol::history_csv;
+use crate::protocol::history_tables;
 use serde::{Deserialize, Serialize};
 
 /// The stage.
@@ -25,7 +25,7 @@ pub struct Params {
 
 impl Stage for Biaxial {
     const NAME: &'static str = "biaxial";
-    const VERSION: u32 = 2;
+    const VERSION: u32 = 3;
 
     type Params = Params;
 
@@ -52,9 +52,11 @@ impl Stage for Biaxial {
         )?;
         bar.finish_and_clear();
         let width = crate::protocol::uniaxial::spec_width(&spec);
+        let (csv, pq) = history_tables(&run.samples, &run.cracks, width, "biaxial history")?;
         Ok(Outputs::from([
             ("biaxial.json".to_string(), json(&summary)),
-            ("history.csv".to_string(), history_csv(&run.samples, width)),
+            ("history.csv".to_string(), csv),
+            ("history.parquet".to_string(), pq),
         ]))
     }
 }

@@ -12,7 +12,7 @@ use crate::pipeline::stage::{Context, Stage, json};
 use crate::pipeline::{Instance, SpecimenKind};
 use crate::protocol::brazilian::{self, BrazilianSummary};
 use crate::protocol::uniaxial::{self, UcsSummary};
-use crate::protocol::{PlatenRun, history_csv};
+use crate::protocol::{PlatenRun, history_tables};
 use serde::{Deserialize, Serialize};
 
 /// The stage.
@@ -33,7 +33,7 @@ pub struct Params {
 
 impl Stage for Calibrate {
     const NAME: &'static str = "calibrate";
-    const VERSION: u32 = 3;
+    const VERSION: u32 = 4;
 
     type Params = Params;
 
@@ -132,18 +132,26 @@ impl Stage for Calibrate {
                 s.parameter, s.probe, s.effect[0], s.effect[1], s.effect[2], s.effect[3], s.frozen
             ));
         }
+        let (ucs_csv, ucs_pq) = history_tables(
+            &ucs_run.samples,
+            &ucs_run.cracks,
+            width,
+            "calibration ucs history",
+        )?;
+        let (braz_csv, braz_pq) = history_tables(
+            &braz_run.samples,
+            &braz_run.cracks,
+            uniaxial::spec_width(&braz_spec),
+            "calibration brazilian history",
+        )?;
         Ok(Outputs::from([
             ("calibrated.json".to_string(), json(&out)),
             ("trace.csv".to_string(), trace_csv.into_bytes()),
             ("sensitivity.csv".to_string(), sens_csv.into_bytes()),
-            (
-                "ucs_history.csv".to_string(),
-                history_csv(&ucs_run.samples, width),
-            ),
-            (
-                "brazilian_history.csv".to_string(),
-                history_csv(&braz_run.samples, uniaxial::spec_width(&braz_spec)),
-            ),
+            ("ucs_history.csv".to_string(), ucs_csv),
+            ("ucs_history.parquet".to_string(), ucs_pq),
+            ("brazilian_history.csv".to_string(), braz_csv),
+            ("brazilian_history.parquet".to_string(), braz_pq),
         ]))
     }
 }

@@ -28,7 +28,7 @@ pub struct Params {
 
 impl Stage for Classify {
     const NAME: &'static str = "classify";
-    const VERSION: u32 = 1;
+    const VERSION: u32 = 2;
 
     type Params = Params;
 

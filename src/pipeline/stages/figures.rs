@@ -1,13 +1,15 @@
 //! figures: every figure and table the implemented stages can feed, as SVG (+ CSV), plus the
-//! per-case grain polygons (text, DXF) and specimens (VTK) of replica 0.
+//! per-case grain polygons (text, DXF: the grains that hold balls, with the balls' grain ids) and
+//! specimens (VTK) of replica 0.
 
 use crate::config::{Calibration, Specimen, Study, Sweep};
 use crate::error::Result;
+use crate::export::grains::{ExportGrain, GrainExport};
+use crate::export::{dxf, polygon_text};
 use crate::geometry::Point;
 use crate::geometry::mtm::{Grain, TransformStats, clip_all};
 use crate::geometry::polygon::rectangle;
 use crate::geometry::voronoi::Tessellation;
-use crate::packing::assemble::AssemblyStats;
 use crate::packing::{AssembledSpecimen, BondKind, Packing};
 use crate::pipeline::cache::Outputs;
 use crate::pipeline::instance::confining_label;
@@ -58,7 +60,7 @@ fn ucs_window(s: &Specimen) -> (f64, f64, f64, f64) {
 
 impl Stage for Figures {
     const NAME: &'static str = "figures";
-    const VERSION: u32 = 11;
+    const VERSION: u32 = 12;
 
     type Params = Params;
 
@@ -84,6 +86,7 @@ impl Stage for Figures {
         let legend = Legend {
             minerals: &names,
             contacts: false,
+            shading: None,
         };
         let mut out = Outputs::new();
         let window = ucs_window(&p.specimen);
@@ -273,6 +276,7 @@ impl Stage for Figures {
         let legend7 = Legend {
             minerals: &names,
             contacts: true,
+            shading: None,
         };
         out.insert(
             "fig07_ldb_granite_model.svg".into(),
@@ -280,6 +284,7 @@ impl Stage for Figures {
         );
 
         // Fig 10: grain maps for every aspect ratio × orientation, and the geometry table.
+        let shorts: Vec<&str> = p.minerals.iter().map(|m| m.short.as_str()).collect();
         let mut fig10 = Vec::new();
         let mut grids = Vec::new();
         let mut rows = String::from(
@@ -307,7 +312,8 @@ impl Stage for Figures {
                     Some(SpecimenKind::Ucs),
                     Some(0),
                 )?;
-                let a: AssemblyStats = ctx.read_json(asm, "stats.json")?;
+                let spec: AssembledSpecimen = ctx.read_json(asm, "specimen.json")?;
+                let a = spec.stats;
                 rows.push_str(&format!(
                     "{r},{t},{},{},{},{},{:e}",
                     st.shape.aspect_ratio,
@@ -333,13 +339,24 @@ impl Stage for Figures {
                 ));
                 grids.push((format!("R = {r}, θ = {t}°"), clip(&g)));
                 let label = c.label();
+                let export = GrainExport::new(
+                    clip_all(&g, &region)
+                        .into_iter()
+                        .map(|(k, polygon)| ExportGrain {
+                            id: k,
+                            mineral: g[k].mineral,
+                            polygon,
+                        })
+                        .collect(),
+                    &spec.grain,
+                );
                 out.insert(
                     format!("grains_{label}.txt"),
-                    ctx.read(tr, "ucs_grains.txt")?,
+                    polygon_text::write(&export, &shorts).into_bytes(),
                 );
                 out.insert(
                     format!("grains_{label}.dxf"),
-                    ctx.read(tr, "ucs_grains.dxf")?,
+                    dxf::write(&export, &shorts).into_bytes(),
                 );
                 out.insert(
                     format!("specimen_{label}.vtp"),
@@ -354,6 +371,7 @@ impl Stage for Figures {
                         ("peak.vtp", format!("ucs_{label}_peak.vtp")),
                         ("stop.vtp", format!("ucs_{label}_stop.vtp")),
                         ("history.csv", format!("history_ucs_{label}.csv")),
+                        ("history.parquet", format!("history_ucs_{label}.parquet")),
                     ] {
                         out.insert(name, ctx.read(u, file)?);
                     }
@@ -362,20 +380,24 @@ impl Stage for Figures {
         }
         let cal = ctx.input(StageKind::Calibrate)?;
         for test in ["ucs", "brazilian"] {
-            out.insert(
-                format!("history_calibration_{test}.csv"),
-                ctx.read(cal, &format!("{test}_history.csv"))?,
-            );
+            for ext in ["csv", "parquet"] {
+                out.insert(
+                    format!("history_calibration_{test}.{ext}"),
+                    ctx.read(cal, &format!("{test}_history.{ext}"))?,
+                );
+            }
         }
         for b in ctx.inputs_of(StageKind::Biaxial) {
             let s3 = b
                 .instance
                 .confining_stress
                 .expect("biaxial instances have one");
-            out.insert(
-                format!("history_biaxial_{}.csv", confining_label(s3)),
-                ctx.read(b, "history.csv")?,
-            );
+            for ext in ["csv", "parquet"] {
+                out.insert(
+                    format!("history_biaxial_{}.{ext}", confining_label(s3)),
+                    ctx.read(b, &format!("history.{ext}"))?,
+                );
+            }
         }
         for (label, c) in &grids {
             fig10.push(Panel {
@@ -385,7 +407,8 @@ impl Stage for Figures {
                 ..Panel::default()
             });
         }
-        let cols = p.sweep.orientations_deg.len().min(6);
+        // Three columns keep the text readable at report width; a large design gets five.
+        let cols = if fig10.len() <= 9 { 3 } else { 5 }.min(fig10.len().max(1));
         out.insert(
             "fig10_grain_maps.svg".into(),
             figure(
@@ -397,6 +420,10 @@ impl Stage for Figures {
             .into_bytes(),
         );
         out.insert("table_geometry.csv".into(), rows.into_bytes());
+        out.insert(
+            "vtk_codes.json".into(),
+            crate::export::vtk::CODES_JSON.as_bytes().to_vec(),
+        );
         super::lab_figures::add(p, ctx, &mut out)?;
         super::study_figures::add(p, ctx, &mut out)?;
         Ok(out)

@@ -50,6 +50,7 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
             y_label: "E (GPa)".into(),
             series: vec![one("model", it(&|s| to_gpa(s.measured.young_modulus)), 0)],
             band: band(t.young_modulus, t.young_modulus_tolerance, 1e-9),
+            ..Chart::default()
         },
         Chart {
             title: "Poisson's ratio".into(),
@@ -57,6 +58,7 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
             y_label: "ν (-)".into(),
             series: vec![one("model", it(&|s| s.measured.poisson_ratio), 1)],
             band: band(t.poisson_ratio, t.poisson_ratio_tolerance, 1.0),
+            ..Chart::default()
         },
         Chart {
             title: "UCS".into(),
@@ -64,6 +66,7 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
             y_label: "UCS (MPa)".into(),
             series: vec![one("model", it(&|s| to_mpa(s.measured.ucs)), 2)],
             band: band(t.ucs, t.ucs_tolerance, 1e-6),
+            ..Chart::default()
         },
         Chart {
             title: "Brazilian tensile strength".into(),
@@ -75,6 +78,7 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
                 3,
             )],
             band: band(t.tensile_strength, t.tensile_strength_tolerance, 1e-6),
+            ..Chart::default()
         },
         Chart {
             title: "micro-parameters (level 1: grains, level 2: boundaries)".into(),
@@ -86,6 +90,7 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
                 .map(|(k, p)| one(p.name(), it(&|s| p.value(&s.multipliers)), k))
                 .collect(),
             band: None,
+            ..Chart::default()
         },
     ];
     out.insert(
@@ -205,6 +210,7 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
             &Legend {
                 minerals: &names,
                 contacts: false,
+                shading: None,
             },
         )?
         .into_bytes(),
@@ -249,6 +255,7 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
             y_label: "axial stress (MPa)".into(),
             series: axial,
             band: None,
+            ..Chart::default()
         },
         Chart {
             title: format!("lateral, R = {rmax}"),
@@ -256,6 +263,7 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
             y_label: "axial stress (MPa)".into(),
             series: lateral,
             band: None,
+            ..Chart::default()
         },
     ];
     out.insert(

@@ -4,6 +4,7 @@
 use super::figures::Params;
 use crate::analysis::classify::Classification;
 use crate::analysis::sweep::FitResult;
+use crate::calibration::Calibrated;
 use crate::error::Result;
 use crate::geometry::Point;
 use crate::geometry::mtm::Grain;
@@ -20,9 +21,6 @@ use crate::units::to_mpa;
 
 /// Clipped grain polygons with their minerals.
 type MineralPolygons = Vec<(u8, Vec<Point>)>;
-
-/// Orientations of the paper's rose diagrams (Fig 17) [deg].
-pub const ROSE_ORIENTATIONS: [f64; 5] = [0.0, 10.0, 45.0, 60.0, 90.0];
 
 /// Add the study figures to `out`.
 pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
@@ -82,20 +80,50 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
             }
         })
         .collect();
+    // The isotropic reference: the calibrated R = 1 specimen's UCS (replica 0).
+    let iso: Calibrated = ctx.read_json(ctx.input(StageKind::Calibrate)?, "calibrated.json")?;
+    let iso_ucs = to_mpa(iso.ucs.peak_stress);
+    let reference = |x: (f64, f64)| {
+        Series::dashed(
+            format!("R = 1 (isotropic, calibration): {iso_ucs:.1} MPa"),
+            vec![(x.0, iso_ucs), (x.1, iso_ucs)],
+            palette(6),
+        )
+    };
+    let mut a = a;
+    a.push(reference((
+        thetas.first().copied().unwrap_or(0.0),
+        thetas.last().copied().unwrap_or(90.0),
+    )));
+    let mut aspect_ratios: Vec<f64> = fit
+        .per_aspect_ratio
+        .iter()
+        .map(|p| p.aspect_ratio)
+        .collect();
+    aspect_ratios.insert(0, 1.0);
+    let mut b = b;
+    for s in &mut b {
+        s.points.insert(0, (1.0, iso_ucs));
+        if let Some(e) = &mut s.errors {
+            e.insert(0, 0.0);
+        }
+    }
     let charts = vec![
         Chart {
             title: "(a) UCS vs grain orientation".into(),
             x_label: "θ (°)".into(),
             y_label: "UCS (MPa)".into(),
             series: a,
-            band: None,
+            x_ticks: Some(thetas.clone()),
+            ..Chart::default()
         },
         Chart {
-            title: "(b) UCS vs aspect ratio".into(),
+            title: "(b) UCS vs aspect ratio (R = 1: the calibration specimen)".into(),
             x_label: "aspect ratio R (-)".into(),
             y_label: "UCS (MPa)".into(),
             series: b,
-            band: None,
+            x_ticks: Some(aspect_ratios),
+            ..Chart::default()
         },
     ];
     out.insert(
@@ -137,6 +165,7 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
             y_label: "axial stress (MPa)".into(),
             series,
             band: None,
+            ..Chart::default()
         });
     }
     out.insert(
@@ -170,8 +199,26 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
             palette(k),
         ));
         if let Some(c) = p.critical_angle_deg.filter(|c| *c <= 30.0) {
-            series.push(Series::line(
-                format!("critical angle {c:.1}° (R = {})", p.aspect_ratio),
+            // Where the sampled minimum sits says how far the quadratic had to reach.
+            let (t_min, _) = p
+                .orientations_deg
+                .iter()
+                .zip(&p.ucs_mean)
+                .fold((f64::NAN, f64::INFINITY), |m, (t, u)| {
+                    if *u < m.1 { (*t, *u) } else { m }
+                });
+            let first = p.orientations_deg.first() == Some(&t_min);
+            let last = p.orientations_deg.last() == Some(&t_min);
+            let edge = if first || last {
+                ", at the end of the sampled range"
+            } else {
+                ""
+            };
+            series.push(Series::dashed(
+                format!(
+                    "R = {}: quadratic minimum {c:.1}° (sampled minimum θ = {t_min}°{edge})",
+                    p.aspect_ratio
+                ),
                 vec![(c, lo), (c, hi)],
                 palette(k),
             ));
@@ -185,8 +232,9 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
                 title: "".into(),
                 x_label: "θ (°)".into(),
                 y_label: "UCS (MPa)".into(),
+                x_ticks: Some(thetas.iter().copied().filter(|t| *t <= 30.0).collect()),
                 series,
-                band: None,
+                ..Chart::default()
             }],
             1,
             640,
@@ -212,6 +260,7 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
     let counts = Chart {
         title: format!("R = {rmax}"),
         x_label: "θ (°)".into(),
+        x_ticks: Some(thetas.clone()),
         y_label: "cracks at the stop (-)".into(),
         band: None,
         series: vec![
@@ -219,6 +268,7 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
             Series::marked("shear", pts(&|c| c.at_stop.shear() as f64), palette(1)),
             Series::marked("total", pts(&|c| c.at_stop.total() as f64), palette(6)),
         ],
+        ..Chart::default()
     };
     out.insert(
         "fig15_crack_counts.svg".into(),
@@ -232,8 +282,9 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
         .into_bytes(),
     );
     let shares = Chart {
-        title: format!("R = {rmax}"),
+        title: format!("R = {rmax} (no point where a share is 0/0)"),
         x_label: "θ (°)".into(),
+        x_ticks: Some(thetas.clone()),
         y_label: "share (%)".into(),
         band: None,
         series: vec![
@@ -258,6 +309,7 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
                 palette(3),
             ),
         ],
+        ..Chart::default()
     };
     out.insert(
         "fig16_intra_inter_shares.svg".into(),
@@ -273,9 +325,8 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
 
     // Fig 17: rose diagrams.
     let mut rose_panels = Vec::new();
-    for (t, c) in rows.iter().filter(|(t, _)| {
-        ROSE_ORIENTATIONS.contains(t) || !rows.iter().any(|(x, _)| ROSE_ORIENTATIONS.contains(x))
-    }) {
+    // Every tested orientation (the paper shows 0, 10, 45, 60 and 90°).
+    for (t, c) in &rows {
         let dom = c
             .dominant_deg
             .map(|d| format!(", dominant {d:.0}°"))
@@ -306,6 +357,13 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
     let mut fig20 = Vec::new();
     let region = rectangle(sp.ucs_width, sp.ucs_height);
     let mut grain_sets: Vec<(f64, MineralPolygons)> = Vec::new();
+    // One shading scale for every panel of Fig 19: the densest cell of any case.
+    let density_max = rows
+        .iter()
+        .flat_map(|(_, c)| c.density.2.iter().copied())
+        .max()
+        .unwrap_or(0)
+        .max(1) as f64;
     for &t in &study.sweep.orientations_deg {
         let c = Case {
             aspect_ratio: rmax,
@@ -318,29 +376,19 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
         let segs: Vec<(Point, Point, bool)> = cracks
             .iter()
             .map(|k| {
-                let h = 0.5 * k.length;
-                (
-                    [
-                        k.position[0] - h * k.direction[0],
-                        k.position[1] - h * k.direction[1],
-                    ],
-                    [
-                        k.position[0] + h * k.direction[0],
-                        k.position[1] + h * k.direction[1],
-                    ],
-                    k.law == crate::contact::LawKind::SmoothJoint,
-                )
+                let (a, b) = k.segment();
+                (a, b, k.law == crate::contact::LawKind::SmoothJoint)
             })
             .collect();
         fig18.push(Panel {
             title: format!("θ = {t}°: {} cracks", cracks.len()),
             window,
             segments: segs.clone(),
+            outline: region.clone(),
             ..Panel::default()
         });
         if let Some(cl) = rows.iter().find(|(x, _)| *x == t).map(|r| r.1) {
             let (nx, ny, grid) = &cl.density;
-            let max = grid.iter().copied().max().unwrap_or(0).max(1) as f64;
             let (dx, dy) = (sp.ucs_width / *nx as f64, sp.ucs_height / *ny as f64);
             let shaded = (0..*ny)
                 .flat_map(|j| (0..*nx).map(move |i| (i, j)))
@@ -348,14 +396,16 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
                     let (x0, y0) = (window.0 + i as f64 * dx, window.2 + j as f64 * dy);
                     (
                         vec![[x0, y0], [x0 + dx, y0], [x0 + dx, y0 + dy], [x0, y0 + dy]],
-                        grid[j * nx + i] as f64 / max,
+                        grid[j * nx + i] as f64 / density_max,
                     )
                 })
                 .collect();
+            let most = grid.iter().copied().max().unwrap_or(0);
             fig19.push(Panel {
-                title: format!("θ = {t}° (max {max:.0} per cell)"),
+                title: format!("θ = {t}° (max {most} per cell)"),
                 window,
                 shaded,
+                outline: region.clone(),
                 ..Panel::default()
             });
         }
@@ -375,13 +425,14 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
     let legend = Legend {
         minerals: &[],
         contacts: true,
+        shading: None,
     };
     out.insert(
         "fig18_failure_patterns.svg".into(),
         maps::figure(
             &format!("Fig 18: cracks at the stop (R = {rmax}; black intra-, red inter-granular)"),
             &fig18,
-            fig18.len().clamp(1, 6),
+            fig18.len().clamp(1, 3),
             &legend,
         )?
         .into_bytes(),
@@ -391,10 +442,11 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
         maps::figure(
             &format!("Fig 19: crack density at the stop (R = {rmax})"),
             &fig19,
-            fig19.len().clamp(1, 6),
+            fig19.len().clamp(1, 3),
             &Legend {
                 minerals: &[],
                 contacts: false,
+                shading: Some((density_max, "cracks per cell")),
             },
         )?
         .into_bytes(),
@@ -430,6 +482,7 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
                 &Legend {
                     minerals: &names,
                     contacts: true,
+                    shading: None,
                 },
             )?
             .into_bytes(),
@@ -439,8 +492,8 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
     // Fig 22: Mohr–Coulomb schematic with the failure plane at 45° − φ/2 from σ1.
     // The model's own φ from its biaxial envelope; the middle of the paper's 40–50° otherwise.
     let (phi_deg, source) = match fit.friction_angle_deg {
-        Some(p) => (p, "the model's φ from its biaxial tests"),
-        None => (45.0, "φ = 45°, the middle of the 40–50° the paper assumes"),
+        Some(p) => (p, "model's φ (biaxial tests)"),
+        None => (45.0, "φ = 45°, the paper's 40–50° (no biaxial tests)"),
     };
     let phi = phi_deg.to_radians();
     let (s1, s3) = (1.0, 0.0);
@@ -458,13 +511,11 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
         (1.1, cohesion + 1.1 * phi.tan()),
     ];
     let mc = Chart {
-        title: format!(
-            "{source}: φ = {phi_deg:.1}°, failure plane at 45° − φ/2 = {:.1}° from σ1",
-            45.0 - 0.5 * phi_deg
-        ),
+        title: format!("{source}: φ = {phi_deg:.1}°"),
         x_label: "normal stress σ / σ1 (-)".into(),
         y_label: "shear stress τ / σ1 (-)".into(),
         band: None,
+        equal_axes: true,
         series: vec![
             Series::line("Mohr circle, uniaxial compression", circle, palette(0)),
             Series::line(
@@ -474,15 +525,59 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
             ),
             Series::marked("failure point: 2α = 90° + φ", vec![tangent], palette(6)),
         ],
+        ..Chart::default()
+    };
+    // (b) the specimen (width 1, height 2) under σ1 with the failure plane through its centre,
+    // at α = 45° − φ/2 from the σ1 axis.
+    let alpha = (45.0 - 0.5 * phi_deg).to_radians();
+    let (px, py) = (0.9 * alpha.sin(), 0.9 * alpha.cos());
+    let arrow = |y0: f64, dir: f64| {
+        vec![
+            (0.0, y0 + 0.45 * dir),
+            (0.0, y0),
+            (-0.08, y0 + 0.12 * dir),
+            (0.0, y0),
+            (0.08, y0 + 0.12 * dir),
+        ]
+    };
+    let sketch = Chart {
+        title: format!(
+            "(b) failure plane at 45° − φ/2 = {:.1}° from σ1",
+            45.0 - 0.5 * phi_deg
+        ),
+        x_label: "x / width (-)".into(),
+        y_label: "y / width (-)".into(),
+        series: vec![
+            Series::line(
+                "specimen",
+                vec![
+                    (-0.5, -1.0),
+                    (0.5, -1.0),
+                    (0.5, 1.0),
+                    (-0.5, 1.0),
+                    (-0.5, -1.0),
+                ],
+                palette(6),
+            ),
+            Series::line("failure plane", vec![(-px, -py), (px, py)], palette(1)),
+            Series::line("σ1", arrow(1.0, 1.0), palette(0)),
+            Series::line("", arrow(-1.0, -1.0), palette(0)),
+        ],
+        equal_axes: true,
+        ..Chart::default()
+    };
+    let mc = Chart {
+        title: format!("(a) {}", mc.title),
+        ..mc
     };
     out.insert(
         "fig22_mohr_coulomb.svg".into(),
         figure(
             "Fig 22: Mohr–Coulomb failure plane under uniaxial compression",
-            &[mc],
-            1,
-            720,
-            420,
+            &[mc, sketch],
+            2,
+            600,
+            460,
         )?
         .into_bytes(),
     );
@@ -519,6 +614,30 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
             palette(1),
         ));
     }
+    if let Some(phi) = fit.friction_angle_deg {
+        // The model's own 45° − φ/2, which T7 compares against.
+        let xs: Vec<f64> = fit
+            .per_aspect_ratio
+            .iter()
+            .map(|p| p.aspect_ratio)
+            .collect();
+        let (lo, hi) = (
+            xs.first().copied().unwrap_or(1.0),
+            xs.last().copied().unwrap_or(2.0),
+        );
+        // A single aspect ratio still gets a visible line.
+        let (lo, hi) = if hi - lo < 0.5 {
+            (lo - 0.25, hi + 0.25)
+        } else {
+            (lo, hi)
+        };
+        let line = 45.0 - 0.5 * phi;
+        s23.push(Series::dashed(
+            format!("model: 45° − φ/2 = {line:.1}° (φ = {phi:.1}° from its biaxial tests)"),
+            vec![(lo, line), (hi, line)],
+            palette(2),
+        ));
+    }
     out.insert(
         "fig23_critical_angle_vs_aspect_ratio.svg".into(),
         figure(
@@ -532,7 +651,8 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
                 x_label: "aspect ratio R (-)".into(),
                 y_label: "critical angle (°)".into(),
                 series: s23,
-                band: Some((20.0, 25.0, "45° − φ/2 for φ = 40–50°".into())),
+                band: Some((20.0, 25.0, "paper: 45° − φ/2 for φ = 40–50°".into())),
+                ..Chart::default()
             }],
             1,
             640,
@@ -588,6 +708,7 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
                 y_label: "UCS (MPa)".into(),
                 series: s24,
                 band: None,
+                ..Chart::default()
             }],
             1,
             640,

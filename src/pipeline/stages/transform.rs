@@ -1,10 +1,9 @@
 //! transform: the MTM stretch and rotation of every cell, clipped views of the specimens, shape
-//! mineral balance inside both specimen outlines, statistics, and the grain geometry as plain
-//! polygon text and DXF for PFC users.
+//! statistics and the mineral balance inside both specimen outlines. (The grain files for PFC users
+//! are written by the figures stage, which knows which grains hold balls.)
 
 use crate::config::{Specimen, Study};
 use crate::error::Result;
-use crate::export::{dxf, polygon_text};
 use crate::geometry::balance::{BALANCE_TOLERANCE, Targets, balance};
 use crate::geometry::mtm::{Grain, Mtm, TransformStats, clip_all, transform_cells};
 use crate::geometry::polygon::{area, disc, rectangle};
@@ -25,8 +24,6 @@ pub struct Params {
     pub case: Case,
     /// Specimen outlines the grains are clipped to and balanced in.
     pub specimen: Specimen,
-    /// Per mineral: short label written into the grain files.
-    pub shorts: Vec<String>,
     /// Per mineral: target area fraction [-].
     pub area_fractions: Vec<f64>,
     /// Per mineral: seed-diameter range (min, max) [m].
@@ -47,7 +44,7 @@ fn areas_inside(grains: &[Grain], clipped: &[(usize, Vec<[f64; 2]>)]) -> Vec<f64
 
 impl Stage for Transform {
     const NAME: &'static str = "transform";
-    const VERSION: u32 = 2;
+    const VERSION: u32 = 3;
 
     type Params = Params;
 
@@ -55,7 +52,6 @@ impl Stage for Transform {
         Params {
             case: at.case.expect("transform instances have a case"),
             specimen: study.specimen,
-            shorts: study.minerals.iter().map(|m| m.short.clone()).collect(),
             area_fractions: study.area_fractions(),
             seed_diameters_m: study.seed_diameters(),
         }
@@ -112,22 +108,9 @@ impl Stage for Transform {
             relabelled_grains: balanced.relabelled,
             ucs_grains: ucs.len(),
         };
-        let shorts: Vec<&str> = p.shorts.iter().map(String::as_str).collect();
-        let clipped: Vec<(u8, Vec<[f64; 2]>)> = ucs
-            .iter()
-            .map(|(k, p)| (grains[*k].mineral, p.clone()))
-            .collect();
         Ok(Outputs::from([
             ("grains.json".to_string(), json(&grains)),
             ("stats.json".to_string(), json(&stats)),
-            (
-                "ucs_grains.txt".to_string(),
-                polygon_text::write(&clipped, &shorts).into_bytes(),
-            ),
-            (
-                "ucs_grains.dxf".to_string(),
-                dxf::write(&clipped, &shorts).into_bytes(),
-            ),
         ]))
     }
 }

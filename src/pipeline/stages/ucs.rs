@@ -1,6 +1,6 @@
 //! ucs: one uniaxial compression test of one case with the calibrated micro-parameters. Outputs
-//! the stress–strain–lateral-strain history, the summary, the crack catalog and VTK snapshots of
-//! balls and cracks at the peak and at the stop.
+//! the stress–strain–lateral-strain history, the summary, the crack catalog and VTK states of
+//! balls, joints and cracks at the peak and at the stop ([`crate::export::vtk::snapshot`]).
 
 use crate::config::{Loading, Study};
 use crate::error::Result;
@@ -8,7 +8,7 @@ use crate::export::vtk;
 use crate::pipeline::Instance;
 use crate::pipeline::cache::Outputs;
 use crate::pipeline::stage::{Context, Stage, json};
-use crate::protocol::history_csv;
+use crate::protocol::history_tables;
 use crate::protocol::uniaxial;
 use serde::{Deserialize, Serialize};
 
@@ -36,7 +36,7 @@ impl Params {
 
 impl Stage for Ucs {
     const NAME: &'static str = "ucs";
-    const VERSION: u32 = 2;
+    const VERSION: u32 = 3;
 
     type Params = Params;
 
@@ -52,17 +52,20 @@ impl Stage for Ucs {
             uniaxial::run(&spec, &cal.table, &p.loading, p.density_kg_m3, &bar)?;
         bar.finish_and_clear();
         let width = uniaxial::spec_width(&spec);
+        let meta = ctx.case_meta();
+        let (csv, pq) = history_tables(&run.samples, &run.cracks, width, "ucs history")?;
         Ok(Outputs::from([
             ("summary.json".to_string(), json(&summary)),
-            ("history.csv".to_string(), history_csv(&run.samples, width)),
+            ("history.csv".to_string(), csv),
+            ("history.parquet".to_string(), pq),
             ("cracks.json".to_string(), json(&run.cracks)),
             (
                 "peak.vtp".to_string(),
-                vtk::snapshot(&spec, &run.at_peak, &run.cracks).into_bytes(),
+                vtk::snapshot(&spec, &run.at_peak, &run.cracks, &meta).into_bytes(),
             ),
             (
                 "stop.vtp".to_string(),
-                vtk::snapshot(&spec, &run.at_stop, &run.cracks).into_bytes(),
+                vtk::snapshot(&spec, &run.at_stop, &run.cracks, &meta).into_bytes(),
             ),
         ]))
     }

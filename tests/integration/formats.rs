@@ -1,0 +1,291 @@
+//! The exported files read back the way other tools read them: VTK XML PolyData by a reader
+//! written against the format (quick-xml events, no gbm2d code), grain polygons as text and DXF
+//! group-code pairs, histories as CSV and Parquet (polars, with the units metadata).
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::Path;
+
+/// One parsed .vtp file: piece sizes, FieldData values, and every DataArray's tokens by
+/// (section, name).
+pub struct Vtp {
+    pub points: usize,
+    pub verts: usize,
+    pub lines: usize,
+    pub field: BTreeMap<String, f64>,
+    pub arrays: BTreeMap<(String, String), (usize, Vec<String>)>,
+}
+
+impl Vtp {
+    pub fn read(path: &Path) -> Vtp {
+        use quick_xml::events::Event;
+        let text = std::fs::read_to_string(path).unwrap();
+        let mut r = quick_xml::Reader::from_str(&text);
+        let (mut section, mut current) = (String::new(), None::<(String, usize)>);
+        let mut v = Vtp {
+            points: 0,
+            verts: 0,
+            lines: 0,
+            field: BTreeMap::new(),
+            arrays: BTreeMap::new(),
+        };
+        let attr = |e: &quick_xml::events::BytesStart, k: &str| {
+            e.try_get_attribute(k)
+                .unwrap()
+                .map(|a| String::from_utf8(a.value.into_owned()).unwrap())
+        };
+        loop {
+            match r.read_event().unwrap() {
+                Event::Start(e) => {
+                    let tag = String::from_utf8(e.name().as_ref().to_vec()).unwrap();
+                    match tag.as_str() {
+                        "Piece" => {
+                            let n = |k| attr(&e, k).unwrap().parse().unwrap();
+                            (v.points, v.verts, v.lines) =
+                                (n("NumberOfPoints"), n("NumberOfVerts"), n("NumberOfLines"));
+                        }
+                        "DataArray" => {
+                            let name = attr(&e, "Name").unwrap_or_else(|| "coordinates".into());
+                            let comps =
+                                attr(&e, "NumberOfComponents").map_or(1, |c| c.parse().unwrap());
+                            current = Some((name, comps));
+                        }
+                        _ => section = tag,
+                    }
+                }
+                Event::Text(t) => {
+                    if let Some((name, comps)) = &current {
+                        let tokens: Vec<String> = t
+                            .decode()
+                            .unwrap()
+                            .split_whitespace()
+                            .map(String::from)
+                            .collect();
+                        if section == "FieldData" {
+                            v.field.insert(name.clone(), tokens[0].parse().unwrap());
+                        } else {
+                            v.arrays
+                                .entry((section.clone(), name.clone()))
+                                .or_insert((*comps, Vec::new()))
+                                .1
+                                .extend(tokens);
+                        }
+                    }
+                }
+                Event::End(e) if e.name().as_ref() == b"DataArray" => current = None,
+                Event::Eof => break,
+                _ => {}
+            }
+        }
+        v
+    }
+
+    pub fn ints(&self, section: &str, name: &str) -> Vec<i64> {
+        self.arrays[&(section.to_string(), name.to_string())]
+            .1
+            .iter()
+            .map(|t| t.parse().unwrap())
+            .collect()
+    }
+
+    /// Every array has one tuple per point or cell, and the topology indexes existing points.
+    pub fn check_sizes(&self) {
+        for ((section, name), (comps, tokens)) in &self.arrays {
+            let tuples = match section.as_str() {
+                "Points" | "PointData" => self.points,
+                "CellData" => self.verts + self.lines,
+                "Verts" => self.verts,
+                "Lines" if name == "connectivity" => 2 * self.lines,
+                "Lines" => self.lines,
+                s => panic!("unexpected section {s}"),
+            };
+            let comps = if section == "Points" { 3 } else { *comps };
+            assert_eq!(tokens.len(), tuples * comps, "{section}/{name}");
+        }
+        for p in self.ints("Lines", "connectivity") {
+            assert!((0..self.points as i64).contains(&p));
+        }
+    }
+}
+
+/// Grain ids of a grains_<case>.txt file.
+fn text_grain_ids(path: &Path) -> BTreeSet<i64> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .filter_map(|l| l.strip_prefix("grain "))
+        .map(|l| l.split_whitespace().next().unwrap().parse().unwrap())
+        .collect()
+}
+
+/// Grain ids of a DXF file's POLYLINE XDATA (group 1071), by tokenising group-code pairs.
+fn dxf_grain_ids(path: &Path) -> (BTreeSet<i64>, usize) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let l: Vec<&str> = text.lines().collect();
+    let pairs: Vec<(i32, &str)> = l
+        .chunks(2)
+        .map(|c| (c[0].trim().parse().unwrap(), c[1]))
+        .collect();
+    let polylines = pairs.iter().filter(|p| **p == (0, "POLYLINE")).count();
+    let ids = pairs
+        .iter()
+        .filter(|p| p.0 == 1071)
+        .map(|p| p.1.parse().unwrap())
+        .collect();
+    (ids, polylines)
+}
+
+/// Checks on a finished tiny-study run in `root` for the case `label`.
+pub fn check_exports(root: &Path, label: &str) {
+    let fig = root.join("figures/tiny");
+    let stop = Vtp::read(&fig.join(format!("ucs_{label}_stop.vtp")));
+    stop.check_sizes();
+    let cell = stop.ints("CellData", "cell");
+    let cracks = cell.iter().filter(|&&c| c == 2).count();
+    assert_eq!(stop.field["cracks"], cracks as f64);
+    assert_eq!(cell.iter().filter(|&&c| c == 0).count(), stop.verts);
+    // The crack count of the stop state is the classify stage's (the sweep table's row).
+    let sweep = std::fs::read_to_string(fig.join("table_sweep.csv")).unwrap();
+    let header: Vec<&str> = sweep.lines().next().unwrap().split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
+    let row: Vec<f64> = sweep
+        .lines()
+        .skip(1)
+        .map(|l| {
+            l.split(',')
+                .map(|x| x.parse().unwrap())
+                .collect::<Vec<f64>>()
+        })
+        .find(|r| {
+            format!(
+                "R{:.2}-th{:03}",
+                r[col("aspect_ratio")],
+                r[col("orientation_deg")]
+            ) == label
+        })
+        .unwrap();
+    let classified: f64 = [
+        "intra_tension_at_stop",
+        "intra_shear_at_stop",
+        "inter_tension_at_stop",
+        "inter_shear_at_stop",
+    ]
+    .iter()
+    .map(|c| row[col(c)])
+    .sum();
+    assert_eq!(cracks as f64, classified);
+    // Ball grain ids, text ids and DXF ids are one set.
+    let balls: BTreeSet<i64> = stop
+        .ints("PointData", "grain")
+        .into_iter()
+        .filter(|&g| g >= 0)
+        .collect();
+    let text = text_grain_ids(&fig.join(format!("grains_{label}.txt")));
+    let (dxf, polylines) = dxf_grain_ids(&fig.join(format!("grains_{label}.dxf")));
+    assert_eq!(balls, text);
+    assert_eq!(text, dxf);
+    assert_eq!(polylines, text.len());
+    // The Parquet history has the CSV's columns and rows, and a unit for every column.
+    use polars::prelude::*;
+    let pq = std::fs::read(fig.join(format!("history_ucs_{label}.parquet"))).unwrap();
+    let mut reader = ParquetReader::new(std::io::Cursor::new(pq.clone()));
+    let units = reader
+        .get_metadata()
+        .unwrap()
+        .key_value_metadata()
+        .clone()
+        .unwrap()
+        .into_iter()
+        .find(|kv| kv.key == "units")
+        .and_then(|kv| kv.value)
+        .unwrap();
+    let units: BTreeMap<String, String> = serde_json::from_str(&units).unwrap();
+    let df = ParquetReader::new(std::io::Cursor::new(pq))
+        .finish()
+        .unwrap();
+    let csv = std::fs::read_to_string(fig.join(format!("history_ucs_{label}.csv"))).unwrap();
+    let csv_columns: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let names: Vec<&str> = df.get_column_names().iter().map(|n| n.as_str()).collect();
+    assert_eq!(names, csv_columns);
+    assert_eq!(df.height(), csv.lines().count() - 1);
+    for n in &names {
+        assert!(units.contains_key(*n), "no unit for {n}");
+    }
+    assert_eq!(df.column("cracks").unwrap().dtype(), &DataType::UInt64);
+}
+
+/// Every SVG in `dir`, laid out by usvg (the renderer of resvg) with the system fonts: every text
+/// element and every drawn shape (legend boxes, wedges, markers) lies inside the canvas (1 px
+/// slack for anti-aliasing), and every figure has laid-out text (so missing fonts cannot make
+/// the check vacuous).
+pub fn check_svgs_inside_canvas(dir: &Path) {
+    // The figures ask for "sans-serif": resolve it as a browser on this machine would, through
+    // fontconfig (fontdb's own default is Arial).
+    let sans = std::process::Command::new("fc-match")
+        .args(["-f", "%{family[0]}", "sans-serif"])
+        .output()
+        .ok()
+        .and_then(|o| String::from_utf8(o.stdout).ok())
+        .filter(|f| !f.is_empty())
+        .unwrap_or_else(|| "DejaVu Sans".into());
+    let fonts = usvg::FontdbResolver::new(move || {
+        let mut db = usvg::fontdb::Database::new();
+        db.load_system_fonts();
+        db.set_sans_serif_family(sans);
+        db
+    });
+    let resolvers = usvg::Resolvers {
+        font: &fonts,
+        ..Default::default()
+    };
+    let mut figures = 0;
+    for e in std::fs::read_dir(dir).unwrap() {
+        let path = e.unwrap().path();
+        if path.extension().is_none_or(|x| x != "svg") {
+            continue;
+        }
+        figures += 1;
+        let text = std::fs::read_to_string(&path).unwrap();
+        let tree = usvg::Tree::from_str(&text, &usvg::Options::default(), &resolvers).unwrap();
+        let (w, h) = (tree.size().width(), tree.size().height());
+        let mut outside = Vec::new();
+        let mut glyphs = 0;
+        let mut stack = vec![tree.root()];
+        while let Some(g) = stack.pop() {
+            for n in g.children() {
+                let (what, bbox) = match n {
+                    usvg::Node::Group(c) => {
+                        stack.push(c);
+                        continue;
+                    }
+                    usvg::Node::Text(t) => {
+                        glyphs += usize::from(!t.flattened().children().is_empty());
+                        let s: String = t.chunks().iter().map(|c| c.text()).collect();
+                        (format!("text {s:?}"), Some(t.abs_bounding_box()))
+                    }
+                    usvg::Node::Path(p) => ("shape".to_string(), p.abs_bounding_box()),
+                    usvg::Node::Image(_) => continue,
+                };
+                if let Some(b) = bbox {
+                    if b.left() < -1.0 || b.top() < -1.0 || b.right() > w + 1.0 || b.bottom() > h + 1.0 {
+                        outside.push(format!(
+                            "{what} at x {:.0}..{:.0}, y {:.0}..{:.0}",
+                            b.left(),
+                            b.right(),
+                            b.top(),
+                            b.bottom()
+                        ));
+                    }
+                }
+            }
+        }
+        assert!(glyphs > 0, "{}: no text laid out (no system fonts?)", path.display());
+        assert!(
+            outside.is_empty(),
+            "{} ({w} × {h} px): {} element(s) outside the canvas, e.g. {:?}",
+            path.display(),
+            outside.len(),
+            &outside[..outside.len().min(5)]
+        );
+    }
+    assert!(figures >= 20, "{figures} figures in {}", dir.display());
+}
