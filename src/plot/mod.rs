@@ -3,6 +3,7 @@
 //! is used, so the bytes are deterministic.
 
 pub mod curves;
+pub mod figures;
 pub mod maps;
 pub mod rose;
 pub mod style;

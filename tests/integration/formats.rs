@@ -265,20 +265,25 @@ pub fn check_svgs_inside_canvas(dir: &Path) {
                     usvg::Node::Path(p) => ("shape".to_string(), p.abs_bounding_box()),
                     usvg::Node::Image(_) => continue,
                 };
-                if let Some(b) = bbox {
-                    if b.left() < -1.0 || b.top() < -1.0 || b.right() > w + 1.0 || b.bottom() > h + 1.0 {
-                        outside.push(format!(
-                            "{what} at x {:.0}..{:.0}, y {:.0}..{:.0}",
-                            b.left(),
-                            b.right(),
-                            b.top(),
-                            b.bottom()
-                        ));
-                    }
+                let out_of_canvas = |b: &usvg::Rect| {
+                    b.left() < -1.0 || b.top() < -1.0 || b.right() > w + 1.0 || b.bottom() > h + 1.0
+                };
+                if let Some(b) = bbox.filter(out_of_canvas) {
+                    outside.push(format!(
+                        "{what} at x {:.0}..{:.0}, y {:.0}..{:.0}",
+                        b.left(),
+                        b.right(),
+                        b.top(),
+                        b.bottom()
+                    ));
                 }
             }
         }
-        assert!(glyphs > 0, "{}: no text laid out (no system fonts?)", path.display());
+        assert!(
+            glyphs > 0,
+            "{}: no text laid out (no system fonts?)",
+            path.display()
+        );
         assert!(
             outside.is_empty(),
             "{} ({w} × {h} px): {} element(s) outside the canvas, e.g. {:?}",

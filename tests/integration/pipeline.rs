@@ -185,8 +185,16 @@ fn a_run_killed_mid_stage_leaves_nothing_a_later_run_accepts() {
     let clean = project();
     ok(clean.path(), &["--quiet", "run", "tiny.toml"]);
     let reference = tree(&clean.path().join("figures"));
+    let report = std::fs::read(clean.path().join("paper/tiny/report.md")).unwrap();
     let d = project();
-    for delay_ms in [150u64, 600, 1200] {
+    // Interrupted by SIGKILL and by Ctrl-C (SIGINT), at different points of the run; the same
+    // command then continues from the cache and ends with the same bytes.
+    for (delay_ms, signal) in [
+        (150u64, "KILL"),
+        (600, "INT"),
+        (1200, "KILL"),
+        (2500, "INT"),
+    ] {
         let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_gbm2d"))
             .current_dir(d.path())
             .args(["--quiet", "run", "tiny.toml"])
@@ -194,7 +202,11 @@ fn a_run_killed_mid_stage_leaves_nothing_a_later_run_accepts() {
             .spawn()
             .unwrap();
         std::thread::sleep(std::time::Duration::from_millis(delay_ms));
-        child.kill().unwrap(); // SIGKILL
+        let sent = std::process::Command::new("kill")
+            .args([format!("-{signal}"), child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(sent.success());
         child.wait().unwrap();
     }
     let o = gbm2d(d.path(), &["run", "tiny.toml"]);
@@ -204,6 +216,10 @@ fn a_run_killed_mid_stage_leaves_nothing_a_later_run_accepts() {
         "a killed run left a damaged entry"
     );
     assert_eq!(tree(&d.path().join("figures")), reference);
+    assert_eq!(
+        std::fs::read(d.path().join("paper/tiny/report.md")).unwrap(),
+        report
+    );
 }
 
 #[test]

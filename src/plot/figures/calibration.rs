@@ -1,33 +1,22 @@
-//! Figures and tables of the laboratory stages: Fig 8 (calibration trace), Fig 9 (specimens and
-//! loading), Fig 11 (stress–strain curves), Table 2 (macro properties) and Table 3
-//! (micro-parameters actually used).
+//! Figures and tables of the calibration: its trace (Fig 8) and measured sensitivities (Fig 8b),
+//! the macro properties (Table 2), the micro-parameters used (Table 3) and the rate check.
 
-use super::figures::Params;
-use crate::calibration::Calibrated;
+use super::{Files, Inputs};
 use crate::calibration::Parameter;
 use crate::config::boundary_pairs;
 use crate::error::Result;
-use crate::geometry::Point;
-use crate::geometry::polygon::{disc, rectangle};
-use crate::pipeline::cache::Outputs;
-use crate::pipeline::stage::{Context, StageKind};
-use crate::pipeline::{Case, SpecimenKind};
 use crate::plot::curves::{Chart, Series, figure, palette};
-use crate::plot::maps::{self, Legend, Panel};
 use crate::plot::table::Table;
-use crate::protocol::parse_history;
 use crate::units::{to_gpa, to_mpa};
 
 fn fmt(v: f64, digits: usize) -> String {
     format!("{v:.digits$}")
 }
 
-/// Add Figs 8, 9, 11 and Tables 2, 3 to `out`.
-pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
-    let cal_input = ctx.input(StageKind::Calibrate)?;
-    let cal: Calibrated = ctx.read_json(cal_input, "calibrated.json")?;
-    let t = &study.calibration;
-
+/// Fig 8: the calibration trace against the Table 2 bands.
+pub fn fig08_calibration(inp: &Inputs, out: &mut Files) -> Result<()> {
+    let cal = &inp.calibrated;
+    let t = &inp.params.calibration;
     // Fig 8: calibration trace.
     let it = |f: &dyn Fn(&crate::calibration::Step) -> f64| -> Vec<(f64, f64)> {
         cal.trace
@@ -104,7 +93,12 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
         )?
         .into_bytes(),
     );
+    Ok(())
+}
 
+/// Fig 8b: the measured sensitivity matrix (SVG and CSV).
+pub fn fig08b_sensitivity(inp: &Inputs, out: &mut Files) -> Result<()> {
+    let cal = &inp.calibrated;
     // Fig 8b: the measured sensitivity matrix.
     let sensitivity = Table {
         title: "Fig 8b: measured sensitivity, one probe per parameter".into(),
@@ -153,124 +147,13 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
         "fig08b_sensitivity.csv".into(),
         sensitivity.csv().into_bytes(),
     );
+    Ok(())
+}
 
-    // Fig 9: specimen geometry and loading.
-    let sp = &study.specimen;
-    let (w, h, d) = (sp.ucs_width, sp.ucs_height, sp.brazilian_diameter);
-    let rect = rectangle(w, h);
-    let circle = disc(0.5 * d, 128);
-    let arrow = |x: f64, y: f64, dy: f64| -> Vec<(Point, Point, bool)> {
-        vec![
-            ([x, y], [x, y + dy], false),
-            ([x, y + dy], [x - 0.03 * dy.abs(), y + 0.7 * dy], false),
-            ([x, y + dy], [x + 0.03 * dy.abs(), y + 0.7 * dy], false),
-        ]
-    };
-    let platens = |half: f64, y: f64| {
-        vec![
-            ([-half, y], [half, y], true),
-            ([-half, -y], [half, -y], true),
-        ]
-    };
-    let mut ucs_segs = platens(0.75 * w, 0.5 * h);
-    ucs_segs.extend(arrow(0.0, 0.5 * h + 0.15 * h, -0.12 * h));
-    ucs_segs.extend(arrow(0.0, -0.5 * h - 0.15 * h, 0.12 * h));
-    let mut br_segs = platens(0.6 * d, 0.5 * d);
-    br_segs.extend(arrow(0.0, 0.5 * d + 0.25 * d, -0.2 * d));
-    br_segs.extend(arrow(0.0, -0.5 * d - 0.25 * d, 0.2 * d));
-    let m = 0.35 * h;
-    let panels = [
-        Panel {
-            title: format!(
-                "(a) UCS {:.0} × {:.0} mm, platens ±{} m/s",
-                w * 1e3,
-                h * 1e3,
-                study.platen_velocity_m_s
-            ),
-            window: (-0.5 * h, 0.5 * h, -0.5 * h - m, 0.5 * h + m),
-            polygons: vec![(2, rect.as_slice())],
-            segments: ucs_segs,
-            ..Panel::default()
-        },
-        Panel {
-            title: format!("(b) Brazilian disc D = {:.0} mm", d * 1e3),
-            window: (-0.5 * h, 0.5 * h, -0.5 * h - m, 0.5 * h + m),
-            polygons: vec![(2, circle.as_slice())],
-            segments: br_segs,
-            ..Panel::default()
-        },
-    ];
-    let names: Vec<String> = vec![];
-    out.insert(
-        "fig09_specimens_and_loading.svg".into(),
-        maps::figure(
-            "Fig 9: specimens and loading (frictionless rigid platens, red)",
-            &panels,
-            2,
-            &Legend {
-                minerals: &names,
-                contacts: false,
-                shading: None,
-            },
-        )?
-        .into_bytes(),
-    );
-
-    // Fig 11: stress–strain curves for the largest aspect ratio, every orientation, plus the
-    // calibrated isotropic model.
-    let rmax = study.sweep.largest_aspect_ratio();
-    let mut axial = Vec::new();
-    let mut lateral = Vec::new();
-    let iso = parse_history(&ctx.read(cal_input, "ucs_history.csv")?);
-    let mut push = |label: String, hist: &[(f64, f64, f64)], k: usize| {
-        axial.push(Series::line(
-            label.clone(),
-            hist.iter().map(|p| (100.0 * p.0, to_mpa(p.2))).collect(),
-            palette(k),
-        ));
-        lateral.push(Series::line(
-            label,
-            hist.iter().map(|p| (100.0 * p.1, to_mpa(p.2))).collect(),
-            palette(k),
-        ));
-    };
-    push("R = 1 (calibration)".into(), &iso, 6);
-    for (k, &theta) in study.sweep.orientations_deg.iter().enumerate() {
-        let c = Case {
-            aspect_ratio: rmax,
-            orientation_deg: theta,
-        };
-        if let Some(i) = ctx.select(StageKind::Ucs, Some(c), Some(SpecimenKind::Ucs), Some(0)) {
-            push(
-                format!("θ = {theta}°"),
-                &parse_history(&ctx.read(i, "history.csv")?),
-                k,
-            );
-        }
-    }
-    let charts = vec![
-        Chart {
-            title: format!("axial, R = {rmax}"),
-            x_label: "axial strain (%)".into(),
-            y_label: "axial stress (MPa)".into(),
-            series: axial,
-            band: None,
-            ..Chart::default()
-        },
-        Chart {
-            title: format!("lateral, R = {rmax}"),
-            x_label: "lateral strain (%)".into(),
-            y_label: "axial stress (MPa)".into(),
-            series: lateral,
-            band: None,
-            ..Chart::default()
-        },
-    ];
-    out.insert(
-        "fig11_stress_strain.svg".into(),
-        figure("Fig 11: stress–strain curves", &charts, 2, 560, 420)?.into_bytes(),
-    );
-
+/// Table 2: experiment vs calibrated model, with a verdict per property.
+pub fn table2_macro_properties(inp: &Inputs, out: &mut Files) -> Result<()> {
+    let cal = &inp.calibrated;
+    let t = &inp.params.calibration;
     // Table 2: macro properties.
     let (u, b) = (&cal.ucs, &cal.brazilian);
     /// One Table 2 row: target ± tolerance (with their digits), the paper's model value, ours.
@@ -375,7 +258,13 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
         "table2_macro_properties.csv".into(),
         table2.csv().into_bytes(),
     );
+    Ok(())
+}
 
+/// Table 3: the micro-parameters actually used.
+pub fn table3_micro_parameters(inp: &Inputs, out: &mut Files) -> Result<()> {
+    let study = &inp.params;
+    let cal = &inp.calibrated;
     // Table 3: micro-parameters actually used.
     let tab = &cal.table;
     let mut rows = Vec::new();
@@ -451,10 +340,13 @@ pub fn add(study: &Params, ctx: &Context, out: &mut Outputs) -> Result<()> {
         "table3_micro_parameters.csv".into(),
         table3.csv().into_bytes(),
     );
+    Ok(())
+}
 
+/// The loading-rate check as a table.
+pub fn table_rate_check(inp: &Inputs, out: &mut Files) -> Result<()> {
     // Loading-rate check.
-    let rc: crate::protocol::uniaxial::RateCheckResult =
-        ctx.read_json(ctx.input(StageKind::RateCheck)?, "rate_check.json")?;
+    let rc = &inp.rate_check;
     let row = |v: f64, s: &crate::protocol::uniaxial::UcsSummary| {
         vec![
             format!("{v}"),
