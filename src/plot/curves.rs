@@ -117,7 +117,7 @@ fn range(v: impl Iterator<Item = f64>) -> (f64, f64) {
 /// The legend corner that covers the fewest data: points along every curve (segments sampled) are
 /// counted inside a box of the legend's rough size at each corner of a plot of `plot` pixels; ties
 /// go to the first of upper right, upper left, lower right, lower left.
-fn legend_corner(c: &Chart, x: (f64, f64), y: (f64, f64), plot: (u32, u32)) -> SeriesLabelPosition {
+fn legend_corner(c: &Chart, x: (f64, f64), y: (f64, f64), plot: (u32, u32)) -> Legend {
     let entries = c.series.len() + usize::from(c.band.is_some());
     let chars = c
         .series
@@ -137,20 +137,41 @@ fn legend_corner(c: &Chart, x: (f64, f64), y: (f64, f64), plot: (u32, u32)) -> S
         (SeriesLabelPosition::LowerLeft, 0.0, 0.0),
     ];
     let mut counts = [0usize; 4];
+    let mut count = |px: f64, py: f64| {
+        for (n, &(_, cx, cy)) in counts.iter_mut().zip(&corners) {
+            *n += usize::from(px >= cx && px <= cx + w && py >= cy && py <= cy + h);
+        }
+    };
     for s in &c.series {
+        // Each point itself (a lone marker is data too), then samples along each segment.
+        for p in &s.points {
+            count((p.0 - x.0) / (x.1 - x.0), (p.1 - y.0) / (y.1 - y.0));
+        }
         for pair in s.points.windows(2) {
             for k in 0..8 {
                 let t = k as f64 / 8.0;
                 let px = ((pair[0].0 + t * (pair[1].0 - pair[0].0)) - x.0) / (x.1 - x.0);
                 let py = ((pair[0].1 + t * (pair[1].1 - pair[0].1)) - y.0) / (y.1 - y.0);
-                for (n, &(_, cx, cy)) in counts.iter_mut().zip(&corners) {
-                    *n += usize::from(px >= cx && px <= cx + w && py >= cy && py <= cy + h);
-                }
+                count(px, py);
             }
         }
     }
     let best = (0..4).min_by_key(|&k| (counts[k], k)).unwrap_or(0);
-    corners[best].0.clone()
+    Legend {
+        corner: corners[best].0.clone(),
+        covers: counts[best],
+        height: h,
+    }
+}
+
+/// Where a chart's legend goes.
+struct Legend {
+    /// The corner.
+    corner: SeriesLabelPosition,
+    /// Data samples it still covers there.
+    covers: usize,
+    /// Its height as a fraction of the plot's [-].
+    height: f64,
 }
 
 /// The round step (1, 2 or 5 × 10^k) giving at most about `n` ticks over [lo, hi].
@@ -259,6 +280,20 @@ fn draw(area: &DrawingArea<SVGBackend, Shift>, c: &Chart) -> Result<()> {
         Some((lo, hi, _)) => range(ys.chain([*lo, *hi])),
         None => range(ys),
     };
+    // When every corner's legend would hide data, raise the top of the y range by the legend's
+    // height and put it there, above the data.
+    let (aw, ah) = area.dim_in_pixel();
+    let caption = if c.title.is_empty() {
+        0
+    } else {
+        TITLE_SIZE + 10
+    };
+    let plot_px = (aw.saturating_sub(84), ah.saturating_sub(64 + caption));
+    let mut legend = legend_corner(c, (x0, x1), (y0, y1), plot_px);
+    if legend.covers > 0 && !c.equal_axes && legend.height < 0.6 {
+        y1 += (y1 - y0) * legend.height / (1.0 - legend.height);
+        legend.corner = SeriesLabelPosition::UpperRight;
+    }
     if c.equal_axes {
         // Measure the plotting area on a scratch canvas (building draws the caption), then widen
         // one range so that a unit is as long across as up.
@@ -388,13 +423,12 @@ fn draw(area: &DrawingArea<SVGBackend, Shift>, c: &Chart) -> Result<()> {
                 .map_err(err)?;
         }
     }
-    let corner = legend_corner(c, (x0, x1), (y0, y1), chart.plotting_area().dim_in_pixel());
     chart
         .configure_series_labels()
         .background_style(WHITE.mix(0.85))
         .border_style(RGBColor(180, 180, 180))
         .label_font((FONT, LABEL_SIZE))
-        .position(corner)
+        .position(legend.corner)
         .draw()
         .map_err(err)?;
     Ok(())
@@ -438,7 +472,19 @@ mod tests {
             ..Chart::default()
         };
         // The diagonal crosses the upper-right corner; the upper-left one is empty.
-        let corner = legend_corner(&chart, (0.0, 50.0), (0.0, 50.0), (400, 300));
-        assert!(matches!(corner, SeriesLabelPosition::UpperLeft));
+        let legend = legend_corner(&chart, (0.0, 50.0), (0.0, 50.0), (400, 300));
+        assert!(matches!(legend.corner, SeriesLabelPosition::UpperLeft));
+        assert_eq!(legend.covers, 0);
+    }
+
+    #[test]
+    fn the_legend_avoids_a_lone_marker() {
+        let chart = Chart {
+            series: vec![Series::marked("one point", vec![(48.0, 48.0)], palette(0))],
+            ..Chart::default()
+        };
+        let legend = legend_corner(&chart, (0.0, 50.0), (0.0, 50.0), (400, 300));
+        assert!(matches!(legend.corner, SeriesLabelPosition::UpperLeft));
+        assert_eq!(legend.covers, 0);
     }
 }

@@ -247,16 +247,24 @@ pub fn fig16_intra_inter_shares(inp: &Inputs, out: &mut Files) -> Result<()> {
                 pts(&|c| 100.0 * (1.0 - c.at_stop.intra_share())),
                 palette(1),
             ),
-            Series::marked(
-                "intra-granular shear / all shear",
-                pts(&|c| 100.0 * c.at_stop.intra_share_of_shear()),
-                palette(2),
-            ),
-            Series::marked(
-                "intra-granular tension / all tension",
-                pts(&|c| 100.0 * c.at_stop.intra_share_of_tension()),
-                palette(3),
-            ),
+            // Shares within one mode are dashed: with almost every crack tensile, the tension
+            // share lies on top of the overall one.
+            Series {
+                dashed: true,
+                ..Series::marked(
+                    "intra-granular shear / all shear",
+                    pts(&|c| 100.0 * c.at_stop.intra_share_of_shear()),
+                    palette(2),
+                )
+            },
+            Series {
+                dashed: true,
+                ..Series::marked(
+                    "intra-granular tension / all tension",
+                    pts(&|c| 100.0 * c.at_stop.intra_share_of_tension()),
+                    palette(3),
+                )
+            },
         ],
         ..Chart::default()
     };
