@@ -30,6 +30,72 @@ fn f(v: f64, d: usize) -> String {
     }
 }
 
+/// `v` with at most `d` decimals and no trailing zeros ("69", "5.8", "1.04").
+fn short(v: f64, d: usize) -> String {
+    let s = f(v, d);
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// Table 2 as rows: property, target ± tolerance, the paper's PFC value, ours, verdict.
+fn table2_rows(
+    t: &crate::config::Calibration,
+    cal: &crate::calibration::Calibrated,
+) -> Vec<serde_json::Value> {
+    let rows = [
+        (
+            "E (GPa)",
+            1e-9,
+            t.young_modulus,
+            t.young_modulus_tolerance,
+            "69.84",
+            cal.ucs.young_modulus,
+            2,
+        ),
+        (
+            "ν (-)",
+            1.0,
+            t.poisson_ratio,
+            t.poisson_ratio_tolerance,
+            "0.25",
+            cal.ucs.poisson_ratio,
+            3,
+        ),
+        (
+            "UCS (MPa)",
+            1e-6,
+            t.ucs,
+            t.ucs_tolerance,
+            "199.08",
+            cal.ucs.peak_stress,
+            1,
+        ),
+        (
+            "σt (MPa)",
+            1e-6,
+            t.tensile_strength,
+            t.tensile_strength_tolerance,
+            "7.43",
+            cal.brazilian.tensile_strength,
+            2,
+        ),
+    ];
+    rows.iter()
+        .map(|&(name, scale, target, tol, paper, ours, digits)| {
+            json!({
+                "name": name,
+                "target": format!("{} ± {}", short(target * scale, 3), short(tol * scale, 3)),
+                "paper": paper,
+                "ours": f(ours * scale, digits),
+                "verdict": if (ours - target).abs() <= tol { "within ±" } else { "outside ±" },
+            })
+        })
+        .collect()
+}
+
 /// "a–b" over the calibration iterations with a finite UCS/σt.
 fn strength_ratio_range(trace: &[crate::calibration::Step]) -> String {
     let r: Vec<f64> = trace
@@ -113,7 +179,7 @@ pub struct Params {
 
 impl Stage for Report {
     const NAME: &'static str = "report";
-    const VERSION: u32 = 7;
+    const VERSION: u32 = 9;
 
     type Params = Params;
 
@@ -247,11 +313,16 @@ impl Stage for Report {
                 "ratio": f(cal.ucs.peak_stress / cal.brazilian.tensile_strength, 1),
                 "e_gpa": f(cal.ucs.young_modulus * 1e-9, 2), "nu": f(cal.ucs.poisson_ratio, 3),
                 "ucs_mpa": f(cal.ucs.peak_stress * 1e-6, 1), "st_mpa": f(cal.brazilian.tensile_strength * 1e-6, 2),
+                "table2": table2_rows(&s.calibration, &cal),
             },
             "rate": {
                 "velocity": rate.velocity, "damping": s.loading.local_damping, "change_percent": f(100.0 * rate.relative_change, 1),
                 "verdict": if rate.quasi_static { "quasi-static: below 2 %" } else { "not quasi-static: 2 % or more" },
-                "caveat": if rate.quasi_static { "" } else { " The strengths below therefore include a loading-rate effect: they exceed the quasi-static strengths of this model and compare only with tests run at the same velocity and resolution." },
+                "caveat": match (rate.quasi_static, rate.relative_change > 0.0) {
+                    (true, _) => "",
+                    (false, true) => " The faster test was the stronger one, so the strengths below include a loading-rate effect: they exceed the quasi-static strengths of this model and compare only with tests run at the same velocity and resolution.",
+                    (false, false) => " The slower test was the stronger one, so the study's velocity does not overstate the strengths below; one specimen cannot tell a rate effect of this size from run-to-run scatter, so compare them only with tests run at the same velocity and resolution.",
+                },
             },
             "results": {
                 "per_r": per_r,

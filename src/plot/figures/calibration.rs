@@ -359,7 +359,7 @@ pub fn table_rate_check(inp: &Inputs, out: &mut Files) -> Result<()> {
     };
     let rate = Table {
         title: format!(
-            "Loading-rate check (calibrated R = 1 model): peak changes by {:+.1} % when the velocity is halved — {}",
+            "Loading-rate check (calibrated R = 1 model): peak at the study's velocity vs at half of it {:+.1} % — {}",
             100.0 * rc.relative_change,
             if rc.quasi_static {
                 "quasi-static (< 2 %)"
