@@ -217,6 +217,20 @@ impl Inputs {
     }
 }
 
+/// A figure of one 640 × 440 px chart under `title`, added to `out` as `file`.
+pub fn single(
+    out: &mut Files,
+    file: &str,
+    title: &str,
+    chart: crate::plot::curves::Chart,
+) -> Result<()> {
+    out.insert(
+        file.into(),
+        crate::plot::curves::figure(title, &[chart], 1, 640, 440)?.into_bytes(),
+    );
+    Ok(())
+}
+
 /// Clipped grain polygons with their minerals.
 pub type MineralPolygons = Vec<(u8, Vec<Point>)>;
 

@@ -1,7 +1,7 @@
 //! Figures of the sweep: UCS against θ and R (Figs 12, 14, 23, 24) and the cracks at the
 //! largest aspect ratio against θ (Figs 15, 16, 17).
 
-use super::{Files, Inputs};
+use super::{Files, Inputs, single};
 use crate::analysis::classify::Classification;
 use crate::error::Result;
 use crate::plot::curves::{Chart, Series, figure, palette};
@@ -164,79 +164,76 @@ pub fn fig14_ucs_0_to_30_deg(inp: &Inputs, out: &mut Files) -> Result<()> {
             ));
         }
     }
-    out.insert(
-        "fig14_ucs_0_to_30_deg.svg".into(),
-        figure(
-            "Fig 14: UCS for θ in 0–30° and the critical angle",
-            &[Chart {
-                title: "".into(),
-                x_label: "θ (°)".into(),
-                y_label: "UCS (MPa)".into(),
-                x_ticks: Some(thetas.iter().copied().filter(|t| *t <= 30.0).collect()),
-                series,
-                ..Chart::default()
-            }],
-            1,
-            640,
-            440,
-        )?
-        .into_bytes(),
-    );
+    single(
+        out,
+        "fig14_ucs_0_to_30_deg.svg",
+        "Fig 14: UCS for θ in 0–30° and the critical angle",
+        Chart {
+            title: "".into(),
+            x_label: "θ (°)".into(),
+            y_label: "UCS (MPa)".into(),
+            x_ticks: Some(thetas.iter().copied().filter(|t| *t <= 30.0).collect()),
+            series,
+            ..Chart::default()
+        },
+    )?;
     Ok(())
+}
+
+/// A chart of crack measures against θ at the largest aspect ratio (replica 0, at the stop).
+fn against_theta(inp: &Inputs, title: String, y_label: &str, series: Vec<Series>) -> Chart {
+    Chart {
+        title,
+        x_label: "θ (°)".into(),
+        x_ticks: Some(inp.tested_orientations()),
+        y_label: y_label.into(),
+        series,
+        ..Chart::default()
+    }
+}
+
+/// (θ, f(classification)) at the largest aspect ratio, replica 0.
+fn per_theta(inp: &Inputs, f: &dyn Fn(&Classification) -> f64) -> Vec<(f64, f64)> {
+    inp.largest_r_classifications()
+        .iter()
+        .map(|(t, c)| (*t, f(c)))
+        .collect()
 }
 
 /// Fig 15: crack counts at the stop vs θ (largest R, replica 0).
 pub fn fig15_crack_counts(inp: &Inputs, out: &mut Files) -> Result<()> {
     let rmax = inp.params.sweep.largest_aspect_ratio();
-    let thetas = inp.tested_orientations();
-    let rows = inp.largest_r_classifications();
-    // Figs 15 and 16: crack counts and shares vs θ (replica 0, largest R, at the stop).
-    let pts = |f: &dyn Fn(&Classification) -> f64| {
-        rows.iter().map(|(t, c)| (*t, f(c))).collect::<Vec<_>>()
-    };
-    let counts = Chart {
-        title: format!("R = {rmax}"),
-        x_label: "θ (°)".into(),
-        x_ticks: Some(thetas.clone()),
-        y_label: "cracks at the stop (-)".into(),
-        band: None,
-        series: vec![
+    let pts = |f: &dyn Fn(&Classification) -> f64| per_theta(inp, f);
+    let chart = against_theta(
+        inp,
+        format!("R = {rmax}"),
+        "cracks at the stop (-)",
+        vec![
             Series::marked("tension", pts(&|c| c.at_stop.tension() as f64), palette(0)),
             Series::marked("shear", pts(&|c| c.at_stop.shear() as f64), palette(1)),
             Series::marked("total", pts(&|c| c.at_stop.total() as f64), palette(6)),
         ],
-        ..Chart::default()
-    };
-    out.insert(
-        "fig15_crack_counts.svg".into(),
-        figure(
-            "Fig 15: crack counts vs grain orientation",
-            &[counts],
-            1,
-            640,
-            440,
-        )?
-        .into_bytes(),
     );
-    Ok(())
+    single(
+        out,
+        "fig15_crack_counts.svg",
+        "Fig 15: crack counts vs grain orientation",
+        chart,
+    )
 }
 
 /// Fig 16: intra- and inter-granular shares vs θ (largest R, replica 0).
 pub fn fig16_intra_inter_shares(inp: &Inputs, out: &mut Files) -> Result<()> {
     let rmax = inp.params.sweep.largest_aspect_ratio();
-    let thetas = inp.tested_orientations();
-    let rows = inp.largest_r_classifications();
-    // Fig 16: intra- vs inter-granular shares.
-    let pts = |f: &dyn Fn(&Classification) -> f64| {
-        rows.iter().map(|(t, c)| (*t, f(c))).collect::<Vec<_>>()
-    };
-    let shares = Chart {
-        title: format!("R = {rmax} (no point where a share is 0/0)"),
-        x_label: "θ (°)".into(),
-        x_ticks: Some(thetas.clone()),
-        y_label: "share (%)".into(),
-        band: None,
-        series: vec![
+    let pts = |f: &dyn Fn(&Classification) -> f64| per_theta(inp, f);
+    // Shares within one mode are dashed: with almost every crack tensile, the tension share lies
+    // on top of the overall one.
+    let dashed = |s: Series| Series { dashed: true, ..s };
+    let chart = against_theta(
+        inp,
+        format!("R = {rmax} (no point where a share is 0/0)"),
+        "share (%)",
+        vec![
             Series::marked(
                 "intra-granular / all",
                 pts(&|c| 100.0 * c.at_stop.intra_share()),
@@ -247,39 +244,24 @@ pub fn fig16_intra_inter_shares(inp: &Inputs, out: &mut Files) -> Result<()> {
                 pts(&|c| 100.0 * (1.0 - c.at_stop.intra_share())),
                 palette(1),
             ),
-            // Shares within one mode are dashed: with almost every crack tensile, the tension
-            // share lies on top of the overall one.
-            Series {
-                dashed: true,
-                ..Series::marked(
-                    "intra-granular shear / all shear",
-                    pts(&|c| 100.0 * c.at_stop.intra_share_of_shear()),
-                    palette(2),
-                )
-            },
-            Series {
-                dashed: true,
-                ..Series::marked(
-                    "intra-granular tension / all tension",
-                    pts(&|c| 100.0 * c.at_stop.intra_share_of_tension()),
-                    palette(3),
-                )
-            },
+            dashed(Series::marked(
+                "intra-granular shear / all shear",
+                pts(&|c| 100.0 * c.at_stop.intra_share_of_shear()),
+                palette(2),
+            )),
+            dashed(Series::marked(
+                "intra-granular tension / all tension",
+                pts(&|c| 100.0 * c.at_stop.intra_share_of_tension()),
+                palette(3),
+            )),
         ],
-        ..Chart::default()
-    };
-    out.insert(
-        "fig16_intra_inter_shares.svg".into(),
-        figure(
-            "Fig 16: intra- vs inter-granular cracks",
-            &[shares],
-            1,
-            640,
-            440,
-        )?
-        .into_bytes(),
     );
-    Ok(())
+    single(
+        out,
+        "fig16_intra_inter_shares.svg",
+        "Fig 16: intra- vs inter-granular cracks",
+        chart,
+    )
 }
 
 /// Fig 17: rose diagrams of the cracks at the stop, every tested θ.
@@ -304,7 +286,11 @@ pub fn fig17_crack_rose_diagrams(inp: &Inputs, out: &mut Files) -> Result<()> {
             ],
         });
     }
-    out.insert("fig17_crack_rose_diagrams.svg".into(), rose::figure(&format!("Fig 17: crack orientation (R = {rmax}, at the stop; 0° = x axis, 90° = loading axis)"), &rose_panels, rose_panels.len().min(5), 320)?.into_bytes());
+    let title = format!(
+        "Fig 17: crack orientation (R = {rmax}, at the stop; 0° = x axis, 90° = loading axis)"
+    );
+    let svg = rose::figure(&title, &rose_panels, rose_panels.len().min(5), 320)?;
+    out.insert("fig17_crack_rose_diagrams.svg".into(), svg.into_bytes());
     Ok(())
 }
 
@@ -367,28 +353,23 @@ pub fn fig23_critical_angle_vs_aspect_ratio(inp: &Inputs, out: &mut Files) -> Re
             palette(2),
         ));
     }
-    out.insert(
-        "fig23_critical_angle_vs_aspect_ratio.svg".into(),
-        figure(
-            "Fig 23: critical angle vs aspect ratio",
-            &[Chart {
-                title: if fit.critical_angle_vs_r.is_none() {
-                    "(a quadratic fit needs three aspect ratios)".into()
-                } else {
-                    "".into()
-                },
-                x_label: "aspect ratio R (-)".into(),
-                y_label: "critical angle (°)".into(),
-                series: s23,
-                band: Some((20.0, 25.0, "paper: 45° − φ/2 for φ = 40–50°".into())),
-                ..Chart::default()
-            }],
-            1,
-            640,
-            440,
-        )?
-        .into_bytes(),
-    );
+    single(
+        out,
+        "fig23_critical_angle_vs_aspect_ratio.svg",
+        "Fig 23: critical angle vs aspect ratio",
+        Chart {
+            title: if fit.critical_angle_vs_r.is_none() {
+                "(a quadratic fit needs three aspect ratios)".into()
+            } else {
+                "".into()
+            },
+            x_label: "aspect ratio R (-)".into(),
+            y_label: "critical angle (°)".into(),
+            series: s23,
+            band: Some((20.0, 25.0, "paper: 45° − φ/2 for φ = 40–50°".into())),
+            ..Chart::default()
+        },
+    )?;
     Ok(())
 }
 
@@ -430,27 +411,22 @@ pub fn fig24_ucs_extremes_vs_aspect_ratio(inp: &Inputs, out: &mut Files) -> Resu
             ));
         }
     }
-    out.insert(
-        "fig24_ucs_extremes_vs_aspect_ratio.svg".into(),
-        figure(
-            "Fig 24: maximum and minimum UCS vs aspect ratio",
-            &[Chart {
-                title: if fit.ucs_max_vs_r.is_none() {
-                    "(a linear fit needs two aspect ratios)".into()
-                } else {
-                    "".into()
-                },
-                x_label: "aspect ratio R (-)".into(),
-                y_label: "UCS (MPa)".into(),
-                series: s24,
-                band: None,
-                ..Chart::default()
-            }],
-            1,
-            640,
-            440,
-        )?
-        .into_bytes(),
-    );
+    single(
+        out,
+        "fig24_ucs_extremes_vs_aspect_ratio.svg",
+        "Fig 24: maximum and minimum UCS vs aspect ratio",
+        Chart {
+            title: if fit.ucs_max_vs_r.is_none() {
+                "(a linear fit needs two aspect ratios)".into()
+            } else {
+                "".into()
+            },
+            x_label: "aspect ratio R (-)".into(),
+            y_label: "UCS (MPa)".into(),
+            series: s24,
+            band: None,
+            ..Chart::default()
+        },
+    )?;
     Ok(())
 }
