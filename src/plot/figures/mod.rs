@@ -194,6 +194,24 @@ impl Inputs {
             .collect()
     }
 
+    /// Replicas behind each mean.
+    pub fn replicas(&self) -> u32 {
+        self.fit
+            .cases
+            .iter()
+            .map(|c| c.replica + 1)
+            .max()
+            .unwrap_or(1)
+    }
+
+    /// What the error bars of a figure of means show, for its title.
+    pub fn spread(&self) -> String {
+        match self.replicas() {
+            1 => " (one replica: no error bars)".into(),
+            n => format!(" (mean ± 1 sd over {n} replicas)"),
+        }
+    }
+
     /// The tested orientations, ascending [deg].
     pub fn tested_orientations(&self) -> Vec<f64> {
         let mut thetas: Vec<f64> = self.fit.cases.iter().map(|c| c.orientation_deg).collect();

@@ -103,10 +103,7 @@ pub fn fig12_ucs_vs_orientation_and_aspect_ratio(inp: &Inputs, out: &mut Files) 
     out.insert(
         "fig12_ucs_vs_orientation_and_aspect_ratio.svg".into(),
         figure(
-            &match fit.cases.iter().map(|c| c.replica + 1).max().unwrap_or(1) {
-                1 => "Fig 12: UCS (one replica: no error bars)".to_string(),
-                n => format!("Fig 12: UCS (mean ± 1 sd over {n} replicas)"),
-            },
+            &format!("Fig 12: UCS{}", inp.spread()),
             &charts,
             2,
             560,
@@ -124,21 +121,20 @@ pub fn fig14_ucs_0_to_30_deg(inp: &Inputs, out: &mut Files) -> Result<()> {
     // Fig 14: UCS vs θ over 0–30° with the critical angle marked.
     let mut series = Vec::new();
     for (k, p) in fit.per_aspect_ratio.iter().enumerate() {
-        let pts: Vec<(f64, f64)> = p
-            .orientations_deg
+        let kept: Vec<usize> = (0..p.orientations_deg.len())
+            .filter(|&j| p.orientations_deg[j] <= 30.0)
+            .collect();
+        let pts: Vec<(f64, f64)> = kept
             .iter()
-            .zip(&p.ucs_mean)
-            .filter(|(t, _)| **t <= 30.0)
-            .map(|(t, u)| (*t, to_mpa(*u)))
+            .map(|&j| (p.orientations_deg[j], to_mpa(p.ucs_mean[j])))
             .collect();
         let (lo, hi) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
             (a.0.min(p.1), a.1.max(p.1))
         });
-        series.push(Series::marked(
-            format!("R = {}", p.aspect_ratio),
-            pts,
-            palette(k),
-        ));
+        series.push(Series {
+            errors: Some(kept.iter().map(|&j| to_mpa(p.ucs_sd[j])).collect()),
+            ..Series::marked(format!("R = {}", p.aspect_ratio), pts, palette(k))
+        });
         if let Some(c) = p.critical_angle_deg.filter(|c| *c <= 30.0) {
             // Where the sampled minimum sits says how far the quadratic had to reach.
             let (t_min, _) = p.orientations_deg.iter().zip(&p.ucs_mean).fold(
@@ -167,7 +163,10 @@ pub fn fig14_ucs_0_to_30_deg(inp: &Inputs, out: &mut Files) -> Result<()> {
     single(
         out,
         "fig14_ucs_0_to_30_deg.svg",
-        "Fig 14: UCS for θ in 0–30° and the critical angle",
+        &format!(
+            "Fig 14: UCS for θ in 0–30° and the critical angle{}",
+            inp.spread()
+        ),
         Chart {
             title: "".into(),
             x_label: "θ (°)".into(),
@@ -383,9 +382,30 @@ pub fn fig24_ucs_extremes_vs_aspect_ratio(inp: &Inputs, out: &mut Files) -> Resu
             .map(|p| (p.aspect_ratio, to_mpa(f(p))))
             .collect::<Vec<_>>()
     };
+    // ± 1 sd over replicas of the orientation where the mean is largest (smallest).
+    let sd_at = |p: &crate::analysis::sweep::PerAspectRatio, theta: f64| {
+        p.orientations_deg
+            .iter()
+            .position(|&t| t == theta)
+            .map_or(0.0, |j| to_mpa(p.ucs_sd[j]))
+    };
+    let errors = |f: &dyn Fn(&crate::analysis::sweep::PerAspectRatio) -> f64| {
+        Some(
+            fit.per_aspect_ratio
+                .iter()
+                .map(|p| sd_at(p, f(p)))
+                .collect(),
+        )
+    };
     let mut s24 = vec![
-        Series::marked("max UCS", ext(&|p| p.ucs_max.0), palette(0)),
-        Series::marked("min UCS", ext(&|p| p.ucs_min.0), palette(1)),
+        Series {
+            errors: errors(&|p| p.ucs_max.1),
+            ..Series::marked("max UCS", ext(&|p| p.ucs_max.0), palette(0))
+        },
+        Series {
+            errors: errors(&|p| p.ucs_min.1),
+            ..Series::marked("min UCS", ext(&|p| p.ucs_min.0), palette(1))
+        },
     ];
     for (label, f, k) in [
         ("max UCS", &fit.ucs_max_vs_r, 0),
@@ -414,7 +434,10 @@ pub fn fig24_ucs_extremes_vs_aspect_ratio(inp: &Inputs, out: &mut Files) -> Resu
     single(
         out,
         "fig24_ucs_extremes_vs_aspect_ratio.svg",
-        "Fig 24: maximum and minimum UCS vs aspect ratio",
+        &format!(
+            "Fig 24: maximum and minimum UCS vs aspect ratio{}",
+            inp.spread()
+        ),
         Chart {
             title: if fit.ucs_max_vs_r.is_none() {
                 "(a linear fit needs two aspect ratios)".into()
