@@ -98,7 +98,7 @@ fn grain_files(p: &Params, grains: &[Grain], ball_grains: &[u32]) -> (Vec<u8>, V
 
 impl Stage for Figures {
     const NAME: &'static str = "figures";
-    const VERSION: u32 = 17;
+    const VERSION: u32 = 18;
 
     type Params = Params;
 

@@ -207,8 +207,8 @@ impl Inputs {
     /// What the error bars of a figure of means show, for its title.
     pub fn spread(&self) -> String {
         match self.replicas() {
-            1 => " (one replica: no error bars)".into(),
-            n => format!(" (mean ± 1 sd over {n} replicas)"),
+            1 => " (1 replica, no error bars)".into(),
+            n => format!(" (mean ± 1 sd, {n} replicas)"),
         }
     }
 

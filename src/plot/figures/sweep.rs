@@ -163,10 +163,7 @@ pub fn fig14_ucs_0_to_30_deg(inp: &Inputs, out: &mut Files) -> Result<()> {
     single(
         out,
         "fig14_ucs_0_to_30_deg.svg",
-        &format!(
-            "Fig 14: UCS for θ in 0–30° and the critical angle{}",
-            inp.spread()
-        ),
+        &format!("Fig 14: UCS for θ = 0–30°, critical angle{}", inp.spread()),
         Chart {
             title: "".into(),
             x_label: "θ (°)".into(),
@@ -434,10 +431,7 @@ pub fn fig24_ucs_extremes_vs_aspect_ratio(inp: &Inputs, out: &mut Files) -> Resu
     single(
         out,
         "fig24_ucs_extremes_vs_aspect_ratio.svg",
-        &format!(
-            "Fig 24: maximum and minimum UCS vs aspect ratio{}",
-            inp.spread()
-        ),
+        &format!("Fig 24: max and min UCS vs aspect ratio{}", inp.spread()),
         Chart {
             title: if fit.ucs_max_vs_r.is_none() {
                 "(a linear fit needs two aspect ratios)".into()
