@@ -150,7 +150,7 @@ fn case_field(c: &CaseMeta) -> Vec<(&'static str, f64)> {
     ]
 }
 
-/// `n` copies of `head` followed by `tail`.
+/// The items of `head` followed by `n` copies of `fill`.
 fn padded<T: Clone>(head: impl IntoIterator<Item = T>, fill: T, n: usize) -> Vec<T> {
     let mut v: Vec<T> = head.into_iter().collect();
     v.extend(std::iter::repeat_n(fill, n));
