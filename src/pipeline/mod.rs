@@ -21,7 +21,7 @@
 //!
 //! The key is the sha256 of that record's bytes. Never hashed: modification times, absolute paths,
 //! host names, thread counts, the tool's own version (a stage's `VERSION` says when outputs
-//! change), wall times. The same study therefore gives the same keys in any directory and on any
+//! change; only the report, which prints it, has it in its params), wall times. The same study therefore gives the same keys in any directory and on any
 //! machine, and the results do not depend on the thread count (tests compare bits).
 //!
 //! # Store

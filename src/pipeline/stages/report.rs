@@ -175,6 +175,9 @@ pub struct Params {
     pub study: Study,
     /// sha256 of the report template.
     pub template_sha256: String,
+    /// The tool version the report prints (so a new version re-renders it; no other stage's key
+    /// holds the tool version, see the cache doc).
+    pub tool_version: String,
 }
 
 impl Stage for Report {
@@ -187,6 +190,7 @@ impl Stage for Report {
         Params {
             study: study.clone(),
             template_sha256: hex_digest(crate::report::TEMPLATE.as_bytes()),
+            tool_version: env!("CARGO_PKG_VERSION").to_string(),
         }
     }
 
@@ -345,7 +349,7 @@ impl Stage for Report {
             "trends": trends,
             "figures": fig_paths,
             "provenance": {
-                "tool_version": env!("CARGO_PKG_VERSION"), "study_digest": study_digest(s),
+                "tool_version": p.tool_version, "study_digest": study_digest(s),
                 "figures": fig_rows, "instances": instances,
             },
         });
