@@ -19,6 +19,17 @@ fn escape(s: &str) -> String {
 }
 
 impl Table {
+    /// Column headers from string slices.
+    pub fn header(cells: &[&str]) -> Vec<String> {
+        cells.iter().map(|s| s.to_string()).collect()
+    }
+
+    /// Add the table to `out` as `<stem>.svg` and `<stem>.csv`.
+    pub fn insert_into(&self, out: &mut std::collections::BTreeMap<String, Vec<u8>>, stem: &str) {
+        out.insert(format!("{stem}.svg"), self.svg().into_bytes());
+        out.insert(format!("{stem}.csv"), self.csv().into_bytes());
+    }
+
     /// CSV text (cells containing a comma or quote are quoted).
     pub fn csv(&self) -> String {
         let cell = |c: &str| {

@@ -1,7 +1,7 @@
 //! figures: loads the typed results every figure reads ([`Inputs`]) and draws them
-//! ([`crate::plot::figures`], one function per figure); then exports, per case of replica 0, the
-//! grain polygons (text, DXF: the grains that hold balls, with the balls' grain ids), the
-//! specimen and its UCS test states (VTK), and every test's load history (CSV, Parquet).
+//! ([`crate::plot::figures`], one function per figure); while loading, exports per case of
+//! replica 0 the grain polygons (text, DXF: the grains that hold balls, with the balls' grain
+//! ids), the specimen and its UCS test states (VTK), and every test's load history (CSV, Parquet).
 
 use crate::error::Result;
 use crate::export::grains::{ExportGrain, GrainExport};
@@ -20,8 +20,10 @@ pub use crate::plot::figures::Params;
 /// The stage.
 pub struct Figures;
 
-/// Everything the figures draw, read from the upstream outputs.
-fn inputs(p: &Params, ctx: &Context) -> Result<Inputs> {
+/// Everything the figures draw, read from the upstream outputs, and the per-case files exported
+/// as they are read (grain polygons, specimen and UCS states, UCS histories), so that every
+/// upstream instance is looked up once.
+fn inputs(p: &Params, ctx: &Context, out: &mut Outputs) -> Result<Inputs> {
     let cal = ctx.input(StageKind::Calibrate)?;
     let mut cases = Vec::new();
     for &r in &p.sweep.aspect_ratios {
@@ -30,6 +32,7 @@ fn inputs(p: &Params, ctx: &Context) -> Result<Inputs> {
                 aspect_ratio: r,
                 orientation_deg: t,
             };
+            let label = c.label();
             let tr = ctx.require(StageKind::Transform, Some(c), None, Some(0))?;
             let asm = ctx.require(
                 StageKind::Assemble,
@@ -37,21 +40,41 @@ fn inputs(p: &Params, ctx: &Context) -> Result<Inputs> {
                 Some(SpecimenKind::Ucs),
                 Some(0),
             )?;
+            out.insert(
+                format!("specimen_{label}.vtp"),
+                ctx.read(asm, "specimen.vtp")?,
+            );
             let ucs = match ctx.select(StageKind::Ucs, Some(c), Some(SpecimenKind::Ucs), Some(0)) {
-                Some(u) => Some(UcsData {
-                    history: parse_history(&ctx.read(u, "history.csv")?),
-                    cracks: ctx.read_json(u, "cracks.json")?,
-                }),
+                Some(u) => {
+                    // The test itself: its states at the peak and at the stop and its load
+                    // history, so that any curve can be replotted and thresholds computed.
+                    for (file, name) in [
+                        ("peak.vtp", format!("ucs_{label}_peak.vtp")),
+                        ("stop.vtp", format!("ucs_{label}_stop.vtp")),
+                        ("history.csv", format!("history_ucs_{label}.csv")),
+                        ("history.parquet", format!("history_ucs_{label}.parquet")),
+                    ] {
+                        out.insert(name, ctx.read(u, file)?);
+                    }
+                    Some(UcsData {
+                        history: parse_history(&ctx.read(u, "history.csv")?),
+                        cracks: ctx.read_json(u, "cracks.json")?,
+                    })
+                }
                 None => None,
             };
-            cases.push(CaseData {
+            let case = CaseData {
                 aspect_ratio: r,
                 orientation_deg: t,
                 grains: ctx.read_json(tr, "grains.json")?,
                 stats: ctx.read_json::<TransformStats>(tr, "stats.json")?,
                 specimen: ctx.read_json(asm, "specimen.json")?,
                 ucs,
-            });
+            };
+            let (text, dxf) = grain_files(p, &case.grains, &case.specimen.grain);
+            out.insert(format!("grains_{label}.txt"), text);
+            out.insert(format!("grains_{label}.dxf"), dxf);
+            cases.push(case);
         }
     }
     Ok(Inputs {
@@ -120,48 +143,15 @@ impl Stage for Figures {
     }
 
     fn run(p: &Params, ctx: &Context) -> Result<Outputs> {
-        let inp = inputs(p, ctx)?;
-        let mut out = draw(&inp)?;
+        let mut out = Outputs::new();
+        let inp = inputs(p, ctx, &mut out)?;
+        out.extend(draw(&inp)?);
         let fit = ctx.input(StageKind::Fit)?;
         for (file, name) in [
             ("sweep.csv", "table_sweep.csv"),
             ("sweep.parquet", "table_sweep.parquet"),
         ] {
             out.insert(name.into(), ctx.read(fit, file)?);
-        }
-        for c in &inp.cases {
-            let case = Case {
-                aspect_ratio: c.aspect_ratio,
-                orientation_deg: c.orientation_deg,
-            };
-            let label = case.label();
-            let (text, dxf) = grain_files(p, &c.grains, &c.specimen.grain);
-            out.insert(format!("grains_{label}.txt"), text);
-            out.insert(format!("grains_{label}.dxf"), dxf);
-            let asm = ctx.require(
-                StageKind::Assemble,
-                Some(case),
-                Some(SpecimenKind::Ucs),
-                Some(0),
-            )?;
-            out.insert(
-                format!("specimen_{label}.vtp"),
-                ctx.read(asm, "specimen.vtp")?,
-            );
-            // The test itself: its states at the peak and at the stop and its load history, so
-            // that any curve can be replotted and thresholds computed.
-            if let Some(u) =
-                ctx.select(StageKind::Ucs, Some(case), Some(SpecimenKind::Ucs), Some(0))
-            {
-                for (file, name) in [
-                    ("peak.vtp", format!("ucs_{label}_peak.vtp")),
-                    ("stop.vtp", format!("ucs_{label}_stop.vtp")),
-                    ("history.csv", format!("history_ucs_{label}.csv")),
-                    ("history.parquet", format!("history_ucs_{label}.parquet")),
-                ] {
-                    out.insert(name, ctx.read(u, file)?);
-                }
-            }
         }
         let cal = ctx.input(StageKind::Calibrate)?;
         for test in ["ucs", "brazilian"] {

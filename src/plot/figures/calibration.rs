@@ -102,7 +102,7 @@ pub fn fig08b_sensitivity(inp: &Inputs, out: &mut Files) -> Result<()> {
     // Fig 8b: the measured sensitivity matrix.
     let sensitivity = Table {
         title: "Fig 8b: measured sensitivity, one probe per parameter".into(),
-        header: [
+        header: Table::header(&[
             "parameter",
             "level",
             "probe",
@@ -112,10 +112,7 @@ pub fn fig08b_sensitivity(inp: &Inputs, out: &mut Files) -> Result<()> {
             "Δσt (%)",
             "Δ(UCS/σt) (%)",
             "frozen",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect(),
+        ]),
         rows: cal
             .sensitivities
             .iter()
@@ -139,14 +136,7 @@ pub fn fig08b_sensitivity(inp: &Inputs, out: &mut Files) -> Result<()> {
             })
             .collect(),
     };
-    out.insert(
-        "fig08b_sensitivity.svg".into(),
-        sensitivity.svg().into_bytes(),
-    );
-    out.insert(
-        "fig08b_sensitivity.csv".into(),
-        sensitivity.csv().into_bytes(),
-    );
+    sensitivity.insert_into(out, "fig08b_sensitivity");
     Ok(())
 }
 
@@ -218,16 +208,13 @@ pub fn table2_macro_properties(inp: &Inputs, out: &mut Files) -> Result<()> {
             "Table 2: macro properties, experiment vs calibrated model (iteration {})",
             cal.chosen
         ),
-        header: [
+        header: Table::header(&[
             "property",
             "experiment (paper)",
             "PFC model (paper)",
             "gbm2d",
             "verdict",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect(),
+        ]),
         rows: rows
             .iter()
             .map(|r| {
@@ -250,14 +237,7 @@ pub fn table2_macro_properties(inp: &Inputs, out: &mut Files) -> Result<()> {
             })
             .collect(),
     };
-    out.insert(
-        "table2_macro_properties.svg".into(),
-        table2.svg().into_bytes(),
-    );
-    out.insert(
-        "table2_macro_properties.csv".into(),
-        table2.csv().into_bytes(),
-    );
+    table2.insert_into(out, "table2_macro_properties");
     Ok(())
 }
 
@@ -315,7 +295,7 @@ pub fn table3_micro_parameters(inp: &Inputs, out: &mut Files) -> Result<()> {
             "Table 3: micro-parameters used (Table 3 × modulus {:.3}, kratio {:.3}, tensile {:.3}, cohesion {:.3}; slit {:+.3}; α_ten, α_coh × {:.3})",
             m.modulus, m.kratio, m.tensile, m.cohesion, m.slit, m.boundary_strength
         ),
-        header: [
+        header: Table::header(&[
             "group",
             "E* (GPa)",
             "kn/ks (-)",
@@ -326,20 +306,10 @@ pub fn table3_micro_parameters(inp: &Inputs, out: &mut Files) -> Result<()> {
             "tensile strength (MPa)",
             "bonded / gapped / slit",
             "λ (-)",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect(),
+        ]),
         rows,
     };
-    out.insert(
-        "table3_micro_parameters.svg".into(),
-        table3.svg().into_bytes(),
-    );
-    out.insert(
-        "table3_micro_parameters.csv".into(),
-        table3.csv().into_bytes(),
-    );
+    table3.insert_into(out, "table3_micro_parameters");
     Ok(())
 }
 
@@ -367,23 +337,19 @@ pub fn table_rate_check(inp: &Inputs, out: &mut Files) -> Result<()> {
                 "NOT quasi-static (≥ 2 %)"
             }
         ),
-        header: [
+        header: Table::header(&[
             "platen velocity (m/s)",
             "UCS (MPa)",
             "E (GPa)",
             "ν (-)",
             "peak strain (%)",
             "steps",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect(),
+        ]),
         rows: vec![
             row(rc.velocity, &rc.at_velocity),
             row(0.5 * rc.velocity, &rc.at_half),
         ],
     };
-    out.insert("table_rate_check.svg".into(), rate.svg().into_bytes());
-    out.insert("table_rate_check.csv".into(), rate.csv().into_bytes());
+    rate.insert_into(out, "table_rate_check");
     Ok(())
 }
