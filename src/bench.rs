@@ -23,6 +23,9 @@ pub struct BenchResult {
     pub balls: usize,
     /// Ball–ball contacts at the end (the rate uses the count of every timed step).
     pub contacts: usize,
+    /// Ball–ball contacts at the end by law: flat joints, smooth joints, linear contacts whose
+    /// balls touch, linear candidates whose balls are apart (the force loop skips their frame).
+    pub contacts_by_law: [usize; 4],
     /// Timed steps.
     pub steps: u64,
     /// Rayon threads.
@@ -198,6 +201,7 @@ pub fn run(b: &mut Bench, loading: &Loading) -> Result<BenchResult> {
     Ok(BenchResult {
         balls: s.balls.len(),
         contacts: s.contacts.len(),
+        contacts_by_law: s.contacts_by_law(),
         steps,
         threads: rayon::current_num_threads(),
         wall_s: wall,

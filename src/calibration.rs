@@ -402,9 +402,12 @@ pub fn calibrate<T: Send>(
                 (p, h, m)
             })
             .collect();
+        let account = crate::solver::meter::current();
         let results: Vec<Result<(Measured, T)>> = probes
             .par_iter()
-            .map(|(p, _, m)| evaluate(m, Role::Probe(*p)))
+            .map(|(p, _, m)| {
+                crate::solver::meter::charged(account, || evaluate(m, Role::Probe(*p)))
+            })
             .collect();
         for ((p, h, m), result) in probes.into_iter().zip(results) {
             let y = record(m, Role::Probe(p), result?, &mut trace);

@@ -42,6 +42,10 @@ pub enum Command {
         /// Machine-readable output.
         #[arg(long)]
         json: bool,
+        /// The predicted wall time and core-hours of every missing instance on --jobs threads,
+        /// from the rates that earlier runs recorded on this host.
+        #[arg(long)]
+        cost: bool,
     },
     /// Remove what interrupted writers left (temporaries, stale locks); with --keep, every entry the
     /// given studies do not use.

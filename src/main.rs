@@ -119,7 +119,25 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
                 report.removed.len()
             );
         }
-        cli::Command::Status { study, json } => {
+        cli::Command::Status {
+            study,
+            json,
+            cost: true,
+        } => {
+            let study = load(study.as_deref())?;
+            let threads = rayon::current_num_threads();
+            let (estimates, rates) =
+                pipeline::cost::missing(&study, &Cache::new(&cache_dir), threads)?;
+            if json {
+                println!("{}", serde_json::to_string_pretty(&estimates)?);
+            } else {
+                print!(
+                    "{}",
+                    pipeline::cost::describe(&study, &estimates, &rates, threads)
+                );
+            }
+        }
+        cli::Command::Status { study, json, .. } => {
             let study = load(study.as_deref())?;
             let st = pipeline::status(&study, &Cache::new(&cache_dir))?;
             if json {
@@ -309,9 +327,13 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
                     .map(|(k, v)| format!("{k} {:.0}%", v * 100.0))
                     .collect();
                 println!(
-                    "{} balls, {} contacts, {} threads: {:.1} M contact-steps/s ({} steps in {:.1} s; {})",
+                    "{} balls, {} contacts (FJ {}, SJ {}, linear {} touching + {} apart), {} threads: {:.1} M contact-steps/s ({} steps in {:.1} s; {})",
                     r.balls,
                     r.contacts,
+                    r.contacts_by_law[0],
+                    r.contacts_by_law[1],
+                    r.contacts_by_law[2],
+                    r.contacts_by_law[3],
                     r.threads,
                     r.contact_steps_per_s * 1e-6,
                     r.steps,

@@ -203,59 +203,88 @@ impl ContactLaw for FlatJoint {
             self.bend = 0.0;
         }
         let ds = k.shear_increment();
+        let n = self.elements as usize;
         let ell = self.element_length();
         let area = ell * THICKNESS;
         let p = self.params;
-        let (mut fn_sum, mut fs_sum, mut m_sum) = (0.0, 0.0, 0.0);
-        let (mut broken, mut in_shear) = (0u8, 0u8);
-        for e in 0..self.elements as usize {
-            let a = -self.half_length + e as f64 * ell;
-            let b = a + ell;
-            let bit = 1u8 << e;
-            let trial = self.shear[e] - p.ks * area * ds;
-            let (fs, fne, me);
-            if self.bonded & bit != 0 {
-                let (f, m) = self.element_load(a, b, true);
-                let sigma = f / area;
-                let tau = trial.abs() / area;
-                if sigma >= p.tensile {
-                    self.bonded &= !bit;
-                    broken |= bit;
-                    (fne, me) = self.element_load(a, b, false);
-                    fs = 0.0;
-                } else if tau >= p.cohesion - sigma * p.tan_friction_angle {
-                    self.bonded &= !bit;
-                    broken |= bit;
-                    in_shear |= bit;
-                    (fne, me) = self.element_load(a, b, false);
+        let (g, th) = (self.gap, self.bend);
+        let kt = p.kn * THICKNESS;
+        let ks_area = p.ks * area;
+        let full = ((1u16 << n) - 1) as u8;
+        let (mut fs_sum, mut broken, mut in_shear) = (0.0, 0u8, 0u8);
+        // An intact joint whose elements all hold: the element sums have the closed forms
+        // F_n = k_n A g_s and M = −k_n I θ_b (A = 2Rt), so no interval integral is needed.
+        let mut intact = self.bonded == full;
+        if intact {
+            let mut trials = [0.0; MAX_ELEMENTS];
+            for (e, trial) in trials.iter_mut().enumerate().take(n) {
+                let sigma = p.kn * (g - th * self.element_offset(e));
+                *trial = self.shear[e] - ks_area * ds;
+                if sigma >= p.tensile
+                    || trial.abs() >= (p.cohesion - sigma * p.tan_friction_angle) * area
+                {
+                    intact = false;
+                    break;
+                }
+                fs_sum += *trial;
+            }
+            if intact {
+                self.shear[..n].copy_from_slice(&trials[..n]);
+            }
+        }
+        let (fn_sum, m_sum) = if intact {
+            (
+                kt * 2.0 * self.half_length * g,
+                -p.kn * self.bending_inertia() * th,
+            )
+        } else {
+            fs_sum = 0.0;
+            let (mut fn_sum, mut m_sum) = (0.0, 0.0);
+            for e in 0..n {
+                let a = -self.half_length + e as f64 * ell;
+                let b = a + ell;
+                let bit = 1u8 << e;
+                let trial = self.shear[e] - ks_area * ds;
+                let mut bonded = self.bonded & bit != 0;
+                if bonded {
+                    let sigma = p.kn * (g - th * self.element_offset(e));
+                    if sigma >= p.tensile {
+                        bonded = false;
+                        broken |= bit;
+                    } else if trial.abs() >= (p.cohesion - sigma * p.tan_friction_angle) * area {
+                        bonded = false;
+                        broken |= bit;
+                        in_shear |= bit;
+                    }
+                    self.bonded &= !(broken & bit);
+                }
+                let (fne, me) = self.element_load(a, b, bonded);
+                let fs = if bonded {
+                    trial
+                } else if broken & bit != 0 && in_shear & bit == 0 {
+                    // A tension break leaves no shear force.
+                    0.0
+                } else {
                     let cap = p.friction * (-fne).max(0.0);
-                    fs = if trial.abs() > cap {
+                    if trial.abs() > cap {
                         cap.copysign(trial)
                     } else {
                         trial
-                    };
-                } else {
-                    (fne, me) = (f, m);
-                    fs = trial;
-                }
-            } else {
-                (fne, me) = self.element_load(a, b, false);
-                let cap = p.friction * (-fne).max(0.0);
-                fs = if trial.abs() > cap {
-                    cap.copysign(trial)
-                } else {
-                    trial
+                    }
                 };
+                self.shear[e] = fs;
+                fn_sum += fne;
+                fs_sum += fs;
+                m_sum += me;
             }
-            self.shear[e] = fs;
-            fn_sum += fne;
-            fs_sum += fs;
-            m_sum += me;
-        }
-        if point {
+            (fn_sum, m_sum)
+        };
+        let m_sum = if point {
             self.bend = bend;
-            m_sum = 0.0;
-        }
+            0.0
+        } else {
+            m_sum
+        };
         Response {
             force: [
                 -fn_sum * k.normal[0] + fs_sum * k.tangent[0],
@@ -313,5 +342,59 @@ pub fn element_mode(r: &Response, e: usize) -> Mode {
         Mode::Shear
     } else {
         Mode::Tension
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The intact joint's closed forms (F_n = k_n A g_s, M = −k_n I θ_b) against the element sums
+    /// of the interval integrals the general path uses, over gaps and bends that load the interface
+    /// from pure tension to pure bending; they agree to rounding (a few ulps of the largest term).
+    #[test]
+    fn an_intact_joint_gives_the_element_sums_of_its_interval_integrals() {
+        let params = FlatJointParams {
+            kn: 1.5e14,
+            ks: 1e14,
+            tensile: f64::INFINITY,
+            cohesion: f64::INFINITY,
+            tan_friction_angle: 0.5,
+            friction: 0.5,
+        };
+        for n in 1..=MAX_ELEMENTS as u8 {
+            for (g, th) in [(1e-8, 0.0), (-3e-9, 2e-5), (0.0, -4e-5), (2e-9, 7e-6)] {
+                let mut fj = FlatJoint::bonded(params, 2e-4, 3e-4, n);
+                let k = Kinematics {
+                    normal: [0.6, 0.8],
+                    tangent: [-0.8, 0.6],
+                    increment: [0.6 * g, 0.8 * g],
+                    bend_increment: th,
+                    ..Kinematics::default()
+                };
+                let r = fj.respond(&k);
+                assert_eq!(fj.bonded_elements(), n as u32);
+                let ell = fj.element_length();
+                let (mut f, mut m) = (0.0, 0.0);
+                for e in 0..n as usize {
+                    let a = -fj.half_length + e as f64 * ell;
+                    let (fe, me) = fj.element_load(a, a + ell, true);
+                    f += fe;
+                    m += me;
+                }
+                let scale_f = params.kn * THICKNESS * 2.0 * fj.half_length * g.abs().max(1e-12);
+                let scale_m = params.kn * fj.bending_inertia() * th.abs().max(1e-12);
+                assert!(
+                    (r.normal_force - f).abs() <= 1e-12 * scale_f,
+                    "n {n}: F {} vs {f}",
+                    r.normal_force
+                );
+                assert!(
+                    (r.moment - m).abs() <= 1e-12 * (scale_m + scale_f * fj.half_length),
+                    "n {n}: M {} vs {m}",
+                    r.moment
+                );
+            }
+        }
     }
 }

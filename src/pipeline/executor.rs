@@ -3,11 +3,13 @@
 //! the figures and report outputs into `figures/<study>/` and `paper/<study>/`.
 
 use super::cache::{Cache, Entry};
+use super::cost;
 use super::key::{FORMAT, KeyRecord, explain};
 use super::plan::Plan;
 use super::stage::{Context, Input, StageKind, Status};
 use crate::config::Study;
 use crate::error::{Error, IoContext, Result};
+use crate::solver::meter;
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
@@ -155,6 +157,7 @@ pub fn run(study: &Study, opts: &Options) -> Result<RunReport> {
     }
     let cache = Cache::new(&opts.cache_dir);
     cache.remove_orphans()?;
+    let recorder = Recorder::start();
     let n = plan.instances.len();
     let progress = if opts.quiet {
         MultiProgress::with_draw_target(ProgressDrawTarget::hidden())
@@ -196,6 +199,8 @@ pub fn run(study: &Study, opts: &Options) -> Result<RunReport> {
         }
     }
     overall.finish_and_clear();
+    let statuses: Vec<Status> = statuses.into_iter().map(|s| s.expect("visited")).collect();
+    recorder.finish(study, &plan, &statuses, &cache)?;
     let mut written = Vec::new();
     let mut removed = Vec::new();
     for (stage, folder) in EXPORTS {
@@ -211,7 +216,7 @@ pub fn run(study: &Study, opts: &Options) -> Result<RunReport> {
             .instances
             .iter()
             .map(|x| x.id.clone())
-            .zip(statuses.into_iter().map(|s| s.expect("visited")))
+            .zip(statuses)
             .collect(),
         corrupt,
         written,
@@ -273,7 +278,7 @@ fn run_one(
         progress,
     };
     let t0 = Instant::now();
-    let outputs = inst.stage.run(&ctx)?;
+    let outputs = meter::charged(cost::account(inst.stage), || inst.stage.run(&ctx))?;
     let seconds = t0.elapsed().as_secs_f64();
     bar.finish_and_clear();
     let entry = match check(cache)? {
@@ -298,6 +303,54 @@ fn run_one(
     };
     cache.set_last_record(&study.name, &rec)?;
     Ok((Status::Computed { key, seconds }, Some(entry), damaged))
+}
+
+/// Adds what a run computed to the host's rates ([`cost::Rates`]): CPU time, wall time, and per
+/// stage the modelled and metered work of the instances it computed.
+struct Recorder {
+    started: Instant,
+    cpu: Option<f64>,
+    meter: [u64; meter::ACCOUNTS],
+}
+
+impl Recorder {
+    fn start() -> Recorder {
+        Recorder {
+            started: Instant::now(),
+            cpu: cost::process_cpu_seconds(),
+            meter: meter::totals(),
+        }
+    }
+
+    fn finish(self, study: &Study, plan: &Plan, statuses: &[Status], cache: &Cache) -> Result<()> {
+        let wall_seconds = self.started.elapsed().as_secs_f64();
+        let threads = rayon::current_num_threads();
+        let meter = meter::totals();
+        let mut run = cost::RunWork {
+            cpu_seconds: match (self.cpu, cost::process_cpu_seconds()) {
+                (Some(a), Some(b)) => b - a,
+                _ => wall_seconds * threads as f64,
+            },
+            wall_seconds,
+            threads,
+            stages: BTreeMap::new(),
+        };
+        for (inst, status) in plan.instances.iter().zip(statuses) {
+            let Status::Computed { seconds, .. } = status else {
+                continue;
+            };
+            let w = run.stages.entry(inst.stage.name().to_string()).or_default();
+            w.instances += 1;
+            w.modelled += cost::modelled_work(study, inst).unwrap_or(0.0);
+            w.wall_seconds += seconds;
+            let a = cost::account(inst.stage);
+            w.measured = meter[a] - self.meter[a];
+        }
+        if run.stages.is_empty() {
+            return Ok(());
+        }
+        cost::Rates::add_run(cache.root(), &run)
+    }
 }
 
 /// Which stage's outputs are exported into which folder of the out-dir.
@@ -459,7 +512,11 @@ pub fn run_instance(study: &Study, opts: &Options, id: &str) -> Result<Status> {
     } else {
         MultiProgress::new()
     };
+    let recorder = Recorder::start();
     let (status, _, damaged) = run_one(study, &plan, i, &cache, &digests, &dirs, opts, &progress)?;
+    let mut statuses: Vec<Status> = statuses.into_iter().map(|(_, s)| s).collect();
+    statuses[i] = status.clone();
+    recorder.finish(study, &plan, &statuses, &cache)?;
     if let Some(d) = damaged {
         eprintln!("warning: discarded damaged cache entry and recomputed it: {d}");
     }

@@ -36,8 +36,12 @@
 //!
 //! `<cache>/refs/<study>/<stage>/` keeps the last key record of each instance of a study, so that
 //! `gbm2d status` can say *why* an instance misses by diffing the stored record with the new one.
+//! `<cache>/rates/<host>.json` adds up what the runs on that host computed and what it cost
+//! (CPU time, metered engine work per stage), so that `gbm2d status --cost` and `gbm2d sbatch`
+//! can predict what the missing instances will take ([`cost`]); it is never read by a stage.
 
 pub mod cache;
+pub mod cost;
 pub mod executor;
 pub mod footprint;
 pub mod instance;

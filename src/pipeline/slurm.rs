@@ -5,6 +5,7 @@
 //! failure runs only what is still missing, and a task whose entry already exists does nothing.
 
 use super::Cache;
+use super::cost::{self, Rates};
 use super::executor::{levels, resolve};
 use super::plan::Plan;
 use super::stage::{StageKind, Status};
@@ -34,8 +35,27 @@ pub struct Scripts {
     pub dir: PathBuf,
     /// (array script, number of tasks) per wave, in submission order.
     pub waves: Vec<(PathBuf, usize)>,
+    /// Each wave's `--time` limit [min], `None` where a task has no prediction on this host.
+    pub time_limits: Vec<Option<u64>>,
     /// The gather job.
     pub gather: PathBuf,
+}
+
+/// A wave's time limit is its slowest task's predicted wall time on `--cpus-per-task` threads
+/// times this factor, plus [`TIME_EXTRA_MIN`]: the prediction scales from earlier runs on the
+/// submitting host, which a cluster node may not match.
+pub const TIME_FACTOR: f64 = 2.0;
+/// Added to every wave's time limit [min] (start-up, cache verification, a slow node).
+pub const TIME_EXTRA_MIN: u64 = 10;
+
+/// `--time` value of `minutes`: `D-HH:MM:00`.
+fn slurm_time(minutes: u64) -> String {
+    format!(
+        "{}-{:02}:{:02}:00",
+        minutes / 1440,
+        minutes / 60 % 24,
+        minutes % 60
+    )
 }
 
 fn absolute(p: &Path) -> Result<PathBuf> {
@@ -72,29 +92,50 @@ pub fn write(
         h.push_str("set -euo pipefail\nexport RAYON_NUM_THREADS=\"${SLURM_CPUS_PER_TASK:-1}\"\n");
         h
     };
+    let rates = Rates::load(cache.root());
+    let efficiency = rates.efficiency();
     let mut waves = Vec::new();
+    let mut time_limits = Vec::new();
     for (k, level) in levels(&plan).iter().enumerate() {
-        let todo: Vec<&str> = level
+        let tasks: Vec<usize> = level
             .iter()
-            .filter(|&&i| {
+            .copied()
+            .filter(|&i| {
                 !matches!(
                     plan.instances[i].stage,
                     StageKind::Figures | StageKind::Report
                 )
             })
-            .filter(|&&i| !matches!(statuses[i].1, Status::Hit { .. }))
-            .map(|&i| plan.instances[i].id.as_str())
+            .filter(|&i| !matches!(statuses[i].1, Status::Hit { .. }))
             .collect();
-        if todo.is_empty() {
+        if tasks.is_empty() {
             continue;
         }
+        let todo: Vec<&str> = tasks
+            .iter()
+            .map(|&i| plan.instances[i].id.as_str())
+            .collect();
+        let slowest = tasks
+            .iter()
+            .map(|&i| {
+                let inst = &plan.instances[i];
+                rates
+                    .predict(inst.stage, cost::modelled_work(study, inst))
+                    .map(|p| p.wall_seconds(opts.cpus_per_task as usize, efficiency))
+            })
+            .try_fold(0.0f64, |m, w| w.map(|w| m.max(w)));
+        let limit = slowest.map(|w| (TIME_FACTOR * w / 60.0).ceil() as u64 + TIME_EXTRA_MIN);
+        time_limits.push(limit);
+        let time = limit
+            .map(|m| format!("#SBATCH --time={}\n", slurm_time(m)))
+            .unwrap_or_default();
         let list = dir.join(format!("wave{k}.txt"));
         std::fs::write(&list, todo.join("\n") + "\n").at(&list)?;
         let throttle = opts.throttle.map(|t| format!("%{t}")).unwrap_or_default();
         let mut s = header(
             &format!("wave{k}"),
             &format!(
-                "#SBATCH --array=0-{}{throttle}\n#SBATCH --output={}/logs/wave{k}-%A_%a.out\n",
+                "#SBATCH --array=0-{}{throttle}\n{time}#SBATCH --output={}/logs/wave{k}-%A_%a.out\n",
                 todo.len() - 1,
                 dir.display()
             ),
@@ -123,7 +164,12 @@ pub fn write(
     ));
     let gather = dir.join("gather.sbatch");
     std::fs::write(&gather, g).at(&gather)?;
-    Ok(Scripts { dir, waves, gather })
+    Ok(Scripts {
+        dir,
+        waves,
+        time_limits,
+        gather,
+    })
 }
 
 /// Submit the waves and the gather job with `sbatch --parsable`, each after the previous one
@@ -167,10 +213,27 @@ pub fn submit(s: &Scripts) -> Result<Vec<String>> {
 /// The plan's instance count per wave, for messages.
 pub fn describe(plan: &Plan, s: &Scripts) -> String {
     let total: usize = s.waves.iter().map(|w| w.1).sum();
-    format!(
+    let limits: Vec<String> = s
+        .time_limits
+        .iter()
+        .map(|l| l.map_or("cluster default".to_string(), slurm_time))
+        .collect();
+    let mut out = format!(
         "{} of {} instances to compute in {} array job(s), then a gather job",
         total,
         plan.instances.len(),
         s.waves.len()
-    )
+    );
+    if !limits.is_empty() {
+        out.push_str(&format!(
+            "; --time per array: {} ({TIME_FACTOR}× the slowest task's predicted wall time + {TIME_EXTRA_MIN} min; `gbm2d status --cost` shows the predictions)",
+            limits.join(", ")
+        ));
+    }
+    if s.time_limits.iter().any(Option::is_none) {
+        out.push_str(
+            "; arrays without a prediction (no rates recorded on this host) keep the cluster's default time limit",
+        );
+    }
+    out
 }

@@ -10,6 +10,7 @@
 mod contact_set;
 mod grid;
 pub use grid::candidate_pairs;
+pub mod meter;
 mod step;
 mod timestep;
 

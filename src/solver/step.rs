@@ -1,6 +1,6 @@
 //! One cycle of the engine and the contact-detection rebuild.
 
-use super::{Solver, contact_set, grid, timestep};
+use super::{Contact, Solver, contact_set, grid, timestep};
 use crate::contact::{
     Body, ContactLaw, Kinematics, Law, Mode, clearly_apart, cross, kinematics,
     moments_about_centres,
@@ -15,6 +15,9 @@ use std::time::{Duration, Instant};
 /// Smallest number of items a rayon task handles: large enough that task overhead is small, and
 /// irrelevant to the results (every item writes only its own slot).
 const MIN_LEN: usize = 1024;
+
+/// Contacts per block of the force loop (one bit each in the block's break mask).
+const BLOCK: usize = 64;
 
 /// Wall time per phase of the cycle.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -37,13 +40,20 @@ pub(super) struct ContactOut {
     force: Point,
     m1: f64,
     m2: f64,
-    broken: u8,
+}
+
+/// Which elements of a contact broke this step, and which of them in shear (bit e = element e);
+/// written only for contacts that have a break, which keeps [`ContactOut`] at 32 bytes.
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct Broken {
+    elements: u8,
     in_shear: u8,
 }
 
 #[derive(Debug, Clone, Default)]
 pub(super) struct Workspace {
     out: Vec<ContactOut>,
+    broken: Vec<Broken>,
     list_start: Vec<u32>,
     list: Vec<u32>,
     ref_x: Vec<f64>,
@@ -118,6 +128,7 @@ impl Solver {
         let t2 = Instant::now();
         self.times.detection += t2 - t1;
         self.forces(self.dt);
+        super::meter::add(self.balls.len() as u64);
         self.step += 1;
         self.time += self.dt;
         Ok(())
@@ -138,38 +149,78 @@ impl Solver {
         let dt = self.dt;
         let alpha = self.settings.damping;
         let vmax2 = self.settings.max_speed * self.settings.max_speed;
-        let b = &mut self.balls;
         let (rx, ry) = (&self.state.ref_x, &self.state.ref_y);
-        self.state.bodies.resize(b.len(), Body::default());
+        self.state.bodies.resize(self.balls.len(), Body::default());
+        let crate::model::Balls {
+            x,
+            y,
+            vx,
+            vy,
+            rotation,
+            spin,
+            radius,
+            mass,
+            inertia,
+            fx,
+            fy,
+            moment,
+            ..
+        } = &mut self.balls;
         let damp = |f: f64, v: f64| f - alpha * f.abs() * v.signum() * (v != 0.0) as u8 as f64;
-        let worst =
-            b.x.par_iter_mut()
-                .zip(b.y.par_iter_mut())
-                .zip(b.vx.par_iter_mut().zip(b.vy.par_iter_mut()))
-                .zip(b.rotation.par_iter_mut().zip(b.spin.par_iter_mut()))
-                .zip(self.state.bodies.par_iter_mut())
-                .enumerate()
-                .with_min_len(MIN_LEN)
-                .map(|(i, ((((x, y), (vx, vy)), (rot, spin)), packed))| {
-                    let m = b.mass[i];
-                    *vx += damp(b.fx[i], *vx) / m * dt;
-                    *vy += damp(b.fy[i], *vy) / m * dt;
-                    *spin += damp(b.moment[i], *spin) / b.inertia[i] * dt;
-                    *x += *vx * dt;
-                    *y += *vy * dt;
-                    *rot += *spin * dt;
-                    *packed = Body {
-                        position: [*x, *y],
-                        velocity: [*vx, *vy],
-                        spin: *spin,
-                        radius: b.radius[i],
+        // Chunks of plain loops over equal-length slices: the compiler sees straight-line code it
+        // can unroll, which a zip of a dozen element iterators hides from it.
+        let worst = x
+            .par_chunks_mut(MIN_LEN)
+            .zip(y.par_chunks_mut(MIN_LEN))
+            .zip(vx.par_chunks_mut(MIN_LEN).zip(vy.par_chunks_mut(MIN_LEN)))
+            .zip(
+                rotation
+                    .par_chunks_mut(MIN_LEN)
+                    .zip(spin.par_chunks_mut(MIN_LEN)),
+            )
+            .zip(self.state.bodies.par_chunks_mut(MIN_LEN))
+            .enumerate()
+            .map(|(c, ((((x, y), (vx, vy)), (rot, spin)), packed))| {
+                let lo = c * MIN_LEN;
+                let n = x.len();
+                let hi = lo + n;
+                let (fx, fy, moment) = (&fx[lo..hi], &fy[lo..hi], &moment[lo..hi]);
+                let (mass, inertia, radius) = (&mass[lo..hi], &inertia[lo..hi], &radius[lo..hi]);
+                let (rx, ry) = (&rx[lo..hi], &ry[lo..hi]);
+                let (y, vx, vy, rot, spin, packed) = (
+                    &mut y[..n],
+                    &mut vx[..n],
+                    &mut vy[..n],
+                    &mut rot[..n],
+                    &mut spin[..n],
+                    &mut packed[..n],
+                );
+                let (mut bad, mut d2max) = (usize::MAX, 0.0f64);
+                for k in 0..n {
+                    let m = mass[k];
+                    vx[k] += damp(fx[k], vx[k]) / m * dt;
+                    vy[k] += damp(fy[k], vy[k]) / m * dt;
+                    spin[k] += damp(moment[k], spin[k]) / inertia[k] * dt;
+                    x[k] += vx[k] * dt;
+                    y[k] += vy[k] * dt;
+                    rot[k] += spin[k] * dt;
+                    packed[k] = Body {
+                        position: [x[k], y[k]],
+                        velocity: [vx[k], vy[k]],
+                        spin: spin[k],
+                        radius: radius[k],
                     };
-                    let v2 = *vx * *vx + *vy * *vy;
-                    let bad = !(x.is_finite() && y.is_finite() && spin.is_finite()) || v2 > vmax2;
-                    let d2 = (*x - rx[i]).powi(2) + (*y - ry[i]).powi(2);
-                    (if bad { i } else { usize::MAX }, d2)
-                })
-                .reduce(|| (usize::MAX, 0.0), |a, c| (a.0.min(c.0), a.1.max(c.1)));
+                    let v2 = vx[k] * vx[k] + vy[k] * vy[k];
+                    let finite = x[k].is_finite() && y[k].is_finite() && spin[k].is_finite();
+                    if (!finite || v2 > vmax2) && bad == usize::MAX {
+                        bad = lo + k;
+                    }
+                    d2max = d2max.max((x[k] - rx[k]).powi(2) + (y[k] - ry[k]).powi(2));
+                }
+                (bad, d2max)
+            })
+            .reduce(|| (usize::MAX, 0.0), |a, c| (a.0.min(c.0), a.1.max(c.1)));
+        let b = &self.balls;
         if worst.0 != usize::MAX {
             let i = worst.0;
             return Err(Error::Unstable {
@@ -199,6 +250,9 @@ impl Solver {
         self.state
             .out
             .resize(self.contacts.len(), ContactOut::default());
+        self.state
+            .broken
+            .resize(self.contacts.len(), Broken::default());
         self.state.ref_x.clone_from(&self.balls.x);
         self.state.ref_y.clone_from(&self.balls.y);
         self.state.wall_ref = self.walls.iter().map(|w| w.a).collect();
@@ -229,37 +283,82 @@ impl Solver {
     fn forces(&mut self, dt: f64) {
         let t0 = Instant::now();
         let bodies = &self.state.bodies;
-        // The contacts with a break event, in contact order (rayon's collect keeps it), so the
-        // event pass needs no scan over every contact.
-        let hits: Vec<u32> = self
+        // Contacts go in blocks of 64: the frames of a whole block first (a short loop whose
+        // square roots and divisions overlap), then the laws. Each block returns a mask of its
+        // contacts with a break event; in block order (rayon's collect keeps it) they list the
+        // break events in contact order without a scan over every contact.
+        let masks: Vec<u64> = self
             .contacts
-            .par_iter_mut()
-            .zip(self.state.out.par_iter_mut())
+            .par_chunks_mut(BLOCK)
+            .zip(self.state.out.par_chunks_mut(BLOCK))
+            .zip(self.state.broken.par_chunks_mut(BLOCK))
+            .with_min_len(MIN_LEN / BLOCK)
+            .map_init(
+                || [Kinematics::default(); BLOCK],
+                |frames, ((contacts, out), broken)| {
+                    // Most linear contacts are detection candidates that do not touch: their
+                    // response is known without the frame (a zero force, whose moments add nothing).
+                    // The others are sorted into one bit mask per law, so the second loop runs
+                    // each law over its own contacts instead of branching on the law per contact.
+                    let mut by_law = [0u64; 3];
+                    for (k, c) in contacts.iter_mut().enumerate() {
+                        let (b1, b2) = (&bodies[c.i as usize], &bodies[c.j as usize]);
+                        let law = match &mut c.law {
+                            Law::Linear(l) if clearly_apart(b1, b2) => {
+                                l.separate();
+                                out[k] = ContactOut::default();
+                                continue;
+                            }
+                            Law::Linear(_) => 0,
+                            Law::FlatJoint(_) => 1,
+                            Law::SmoothJoint(_) => 2,
+                        };
+                        frames[k] = kinematics(b1, b2, dt);
+                        by_law[law] |= 1 << k;
+                    }
+                    let mut hits = 0u64;
+                    let mut finish = |k: usize, c: &Contact, r: crate::contact::Response| {
+                        let (b1, b2) = (&bodies[c.i as usize], &bodies[c.j as usize]);
+                        let point = frames[k].point;
+                        let (m1, m2) = moments_about_centres(&r, point, b1.position, b2.position);
+                        out[k] = ContactOut {
+                            force: r.force,
+                            m1,
+                            m2,
+                        };
+                        if r.broken != 0 {
+                            broken[k] = Broken {
+                                elements: r.broken,
+                                in_shear: r.broken_in_shear,
+                            };
+                            hits |= 1 << k;
+                        }
+                    };
+                    for (law, mut mask) in by_law.into_iter().enumerate() {
+                        while mask != 0 {
+                            let k = mask.trailing_zeros() as usize;
+                            mask &= mask - 1;
+                            let c = &mut contacts[k];
+                            let f = &frames[k];
+                            let r = match (law, &mut c.law) {
+                                (1, Law::FlatJoint(l)) => l.respond(f),
+                                (2, Law::SmoothJoint(l)) => l.respond(f),
+                                (_, l) => l.respond(f),
+                            };
+                            finish(k, c, r);
+                        }
+                    }
+                    hits
+                },
+            )
+            .collect();
+        let hits: Vec<u32> = masks
+            .iter()
             .enumerate()
-            .with_min_len(MIN_LEN)
-            .filter_map(|(idx, (c, out))| {
-                let (i, j) = (c.i as usize, c.j as usize);
-                let (b1, b2) = (&bodies[i], &bodies[j]);
-                // Most linear contacts are detection candidates that do not touch: their
-                // response is known without the frame (a zero force, whose moments add nothing).
-                if let Law::Linear(l) = &mut c.law
-                    && clearly_apart(b1, b2)
-                {
-                    l.separate();
-                    *out = ContactOut::default();
-                    return None;
-                }
-                let k = kinematics(b1, b2, dt);
-                let r = c.law.respond(&k);
-                let (m1, m2) = moments_about_centres(&r, k.point, b1.position, b2.position);
-                *out = ContactOut {
-                    force: r.force,
-                    m1,
-                    m2,
-                    broken: r.broken,
-                    in_shear: r.broken_in_shear,
-                };
-                (r.broken != 0).then_some(idx as u32)
+            .flat_map(|(blk, &m)| {
+                (0..BLOCK)
+                    .filter(move |k| m & (1 << k) != 0)
+                    .map(move |k| (blk * BLOCK + k) as u32)
             })
             .collect();
         let t1 = Instant::now();
@@ -322,7 +421,7 @@ impl Solver {
     fn collect_events(&mut self, hits: &[u32]) {
         for &idx in hits {
             let idx = idx as usize;
-            let o = self.state.out[idx];
+            let o = self.state.broken[idx];
             let c = &self.contacts[idx];
             let (i, j) = (c.i as usize, c.j as usize);
             let k = kinematics(&body(&self.balls, i), &body(&self.balls, j), 0.0);
@@ -344,7 +443,7 @@ impl Solver {
             match &c.law {
                 Law::FlatJoint(fj) => {
                     for e in 0..fj.elements as usize {
-                        if o.broken & (1 << e) == 0 {
+                        if o.elements & (1 << e) == 0 {
                             continue;
                         }
                         let s = fj.element_offset(e);
@@ -422,6 +521,25 @@ impl Solver {
                 .iter()
                 .map(|c| c.law.strain_energy())
                 .sum::<f64>()
+    }
+
+    /// Ball–ball contacts by law: flat joints, smooth joints, linear contacts whose balls touch,
+    /// linear candidates whose balls are apart.
+    pub fn contacts_by_law(&self) -> [usize; 4] {
+        let mut n = [0; 4];
+        for c in &self.contacts {
+            let k = match &c.law {
+                Law::FlatJoint(_) => 0,
+                Law::SmoothJoint(_) => 1,
+                Law::Linear(_) => {
+                    let b = &self.balls;
+                    let (i, j) = (c.i as usize, c.j as usize);
+                    2 + clearly_apart(&body(b, i), &body(b, j)) as usize
+                }
+            };
+            n[k] += 1;
+        }
+        n
     }
 
     /// Number of intact bond elements by law (flat-joint elements, smooth joints).

@@ -689,3 +689,67 @@ fn bench_study_loads_the_calibration_specimen_the_pipeline_assembles() {
         "{line}"
     );
 }
+
+/// `status --cost` has nothing to scale from before any run on this host; after one, a study of
+/// the same size with another seed (every instance misses, the same work) is predicted to cost
+/// what the run measured, and `sbatch` sets every array's `--time` from those predictions.
+#[test]
+fn status_cost_predicts_a_study_from_the_rates_a_run_recorded_and_sbatch_sets_time_limits() {
+    let d = project();
+    let before = ok(d.path(), &["status", "tiny.toml", "--cost"]);
+    assert!(before.contains("no recorded rate on this host"), "{before}");
+    ok(d.path(), &["run", "tiny.toml"]);
+    let rates_dir = d.path().join("pipeline/.cache/rates");
+    let file = std::fs::read_dir(&rates_dir)
+        .unwrap()
+        .next()
+        .unwrap()
+        .unwrap()
+        .path();
+    let rates: serde_json::Value = serde_json::from_slice(&std::fs::read(&file).unwrap()).unwrap();
+    let cpu = rates["cpu_seconds"].as_f64().unwrap();
+    assert!(
+        rates["stages"]["ucs"]["measured"].as_u64().unwrap() > 0,
+        "{rates}"
+    );
+    assert!(
+        rates["stages"]["calibrate"]["measured"].as_u64().unwrap() > 0,
+        "{rates}"
+    );
+
+    std::fs::write(
+        d.path().join("tiny.toml"),
+        TINY.replace("seed = 20240001", "seed = 20240002"),
+    )
+    .unwrap();
+    let json = ok(d.path(), &["status", "tiny.toml", "--cost", "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let estimates = v.as_array().unwrap();
+    assert!(estimates.len() > 10, "{json}");
+    let mut core = 0.0;
+    for e in estimates {
+        assert!(!e["borrowed"].as_bool().unwrap(), "{e}");
+        core += e["core_seconds"]
+            .as_f64()
+            .unwrap_or_else(|| panic!("no prediction: {e}"));
+    }
+    // The same work: the prediction is the recorded CPU time up to the stages without engine work
+    // (predicted from their wall times) and the parallel runs' sharing of cores.
+    assert!(
+        core > 0.5 * cpu && core < 1.5 * cpu,
+        "predicted {core} s, run used {cpu} s"
+    );
+    let text = ok(d.path(), &["status", "tiny.toml", "--cost"]);
+    assert!(text.contains("total:") && text.contains("core-h"), "{text}");
+
+    let out = ok(d.path(), &["sbatch", "tiny.toml"]);
+    assert!(out.contains("--time per array"), "{out}");
+    let dir = d.path().join("pipeline/slurm/tiny");
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "sbatch") && p.to_string_lossy().contains("wave") {
+            let s = std::fs::read_to_string(&p).unwrap();
+            assert!(s.contains("#SBATCH --time=0-00:"), "{}: {s}", p.display());
+        }
+    }
+}

@@ -25,7 +25,7 @@ pub struct Params {
 
 impl Stage for Biaxial {
     const NAME: &'static str = "biaxial";
-    const VERSION: u32 = 3;
+    const VERSION: u32 = 4;
 
     type Params = Params;
 

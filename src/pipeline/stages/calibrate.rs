@@ -13,6 +13,7 @@ use crate::pipeline::{Instance, SpecimenKind};
 use crate::protocol::brazilian::{self, BrazilianSummary};
 use crate::protocol::uniaxial::{self, UcsSummary};
 use crate::protocol::{PlatenRun, history_tables};
+use crate::solver::meter;
 use serde::{Deserialize, Serialize};
 
 /// The stage.
@@ -33,7 +34,7 @@ pub struct Params {
 
 impl Stage for Calibrate {
     const NAME: &'static str = "calibrate";
-    const VERSION: u32 = 4;
+    const VERSION: u32 = 5;
 
     type Params = Params;
 
@@ -67,9 +68,18 @@ impl Stage for Calibrate {
             });
             // The two tests are independent and each is deterministic whatever the thread
             // count, so running them side by side changes no result.
+            let account = meter::current();
             let (ucs, braz) = rayon::join(
-                || uniaxial::run(&ucs_spec, &table, &p.loading, p.density_kg_m3, &bars[0]),
-                || brazilian::run(&braz_spec, &table, &p.loading, p.density_kg_m3, &bars[1]),
+                || {
+                    meter::charged(account, || {
+                        uniaxial::run(&ucs_spec, &table, &p.loading, p.density_kg_m3, &bars[0])
+                    })
+                },
+                || {
+                    meter::charged(account, || {
+                        brazilian::run(&braz_spec, &table, &p.loading, p.density_kg_m3, &bars[1])
+                    })
+                },
             );
             bars.iter().for_each(|b| b.finish_and_clear());
             let ((ucs_run, ucs, _), (braz_run, braz)) = (ucs?, braz?);

@@ -14,7 +14,7 @@ pub struct RateCheck;
 
 impl Stage for RateCheck {
     const NAME: &'static str = "rate_check";
-    const VERSION: u32 = 2;
+    const VERSION: u32 = 3;
 
     type Params = Params;
 

@@ -36,7 +36,7 @@ impl Params {
 
 impl Stage for Ucs {
     const NAME: &'static str = "ucs";
-    const VERSION: u32 = 3;
+    const VERSION: u32 = 4;
 
     type Params = Params;
 
