@@ -13,6 +13,17 @@ pub struct LinearFit {
     pub intercept: f64,
     /// Coefficient of determination [-].
     pub r2: f64,
+    /// Standard error of the slope, √(SS_res / (n − 2) / S_xx) (same unit as the slope); `None`
+    /// for two points, which a line always fits exactly.
+    pub slope_se: Option<f64>,
+}
+
+impl LinearFit {
+    /// Whether the slope has sign `sign` (±1) beyond twice its standard error (a two-point fit,
+    /// whose error is unknown, never counts).
+    pub fn slope_beyond_error(&self, sign: f64) -> bool {
+        self.slope_se.is_some_and(|se| self.slope * sign > 2.0 * se)
+    }
 }
 
 /// y = c0 + c1·x + c2·x².
@@ -57,10 +68,16 @@ pub fn linear(x: &[f64], y: &[f64]) -> Option<LinearFit> {
     let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
     let slope = sxy / sxx;
     let intercept = my - slope * mx;
+    let ss_res: f64 = x
+        .iter()
+        .zip(y)
+        .map(|(a, b)| (b - intercept - slope * a).powi(2))
+        .sum();
     Some(LinearFit {
         slope,
         intercept,
         r2: r2(y, x.iter().map(|v| intercept + slope * v)),
+        slope_se: (x.len() > 2).then(|| (ss_res / (n - 2.0) / sxx).sqrt()),
     })
 }
 
@@ -140,6 +157,27 @@ mod tests {
         for (c, e) in q.coefficients.iter().zip([60.0, -40.0, 9.0]) {
             assert!((c - e).abs() < 1e-8, "{q:?}");
         }
+    }
+
+    /// The slope's standard error against its textbook value for residuals ±e alternating on
+    /// four equally spaced points: SS_res = 4e² (the fit absorbs none of them only when they are
+    /// orthogonal to 1 and x, as ±e, ∓e, ∓e, ±e is), so se = √(4e²/2/S_xx).
+    #[test]
+    fn the_slope_error_is_the_residual_scatter_over_the_spread_of_x() {
+        let x = [1.25, 1.5, 1.75, 2.0];
+        let e = 3.0;
+        let y: Vec<f64> = x
+            .iter()
+            .zip([e, -e, -e, e])
+            .map(|(v, r)| 100.0 + 40.0 * v + r)
+            .collect();
+        let l = linear(&x, &y).unwrap();
+        let sxx: f64 = x.iter().map(|v| (v - 1.625f64).powi(2)).sum();
+        let se = (4.0 * e * e / 2.0 / sxx).sqrt();
+        assert!((l.slope - 40.0).abs() < 1e-9, "{l:?}");
+        assert!((l.slope_se.unwrap() - se).abs() < 1e-9, "{l:?} vs {se}");
+        assert_eq!(l.slope_beyond_error(1.0), 40.0 > 2.0 * se);
+        assert!(linear(&x[..2], &y[..2]).unwrap().slope_se.is_none());
     }
 
     #[test]

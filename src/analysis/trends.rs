@@ -102,8 +102,9 @@ struct Inputs<'a> {
     ev: &'a Evidence,
     /// How differences are judged, for the tolerance column.
     scatter_note: String,
-    /// (R, critical angle [deg]) of every aspect ratio that has one.
-    crit: Vec<(f64, f64)>,
+    /// (R, critical angle, sd of the replicas' critical angles (0 for one replica)) of every
+    /// aspect ratio that has one [-, deg, deg].
+    crit: Vec<(f64, f64, f64)>,
     /// The largest aspect ratio's replica-0 tests by θ (T8–T13), when there are three or more.
     largest: Option<Vec<&'a CaseRow>>,
     /// Its critical angle [deg].
@@ -137,7 +138,10 @@ impl<'a> Inputs<'a> {
             },
             crit: per
                 .iter()
-                .filter_map(|p| p.critical_angle_deg.map(|c| (p.aspect_ratio, c)))
+                .filter_map(|p| {
+                    p.critical_angle_deg
+                        .map(|c| (p.aspect_ratio, c, p.critical_angle_sd_deg.unwrap_or(0.0)))
+                })
                 .collect(),
             largest: (cases.len() >= 3).then_some(cases),
             crit_max: per
@@ -259,8 +263,21 @@ fn t2(i: &Inputs) -> TrendRow {
 fn slope_trend(id: &str, claim: &str, fit_: &Option<LinearFit>, sign: f64) -> TrendRow {
     let (measured, verdict) = match fit_ {
         Some(l) => (
-            format!("slope {} MPa per unit R, r² {:.2}", mpa(l.slope), l.r2),
-            if l.slope * sign > 0.0 && l.r2 >= 0.7 {
+            match l.slope_se {
+                Some(se) => format!(
+                    "slope {} ± {} MPa per unit R, r² {:.2}",
+                    mpa(l.slope),
+                    mpa(se),
+                    l.r2
+                ),
+                None => format!(
+                    "slope {} MPa per unit R (two aspect ratios: no error), r² {:.2}",
+                    mpa(l.slope),
+                    l.r2
+                ),
+            },
+            // The sign counts only beyond twice the slope's standard error.
+            if l.slope_beyond_error(sign) && l.r2 >= 0.7 {
                 Verdict::Reproduced
             } else if l.slope * sign > 0.0 {
                 Verdict::Partly
@@ -279,7 +296,7 @@ fn slope_trend(id: &str, claim: &str, fit_: &Option<LinearFit>, sign: f64) -> Tr
             "positive slope"
         },
         measured,
-        "sign of the slope; r² ≥ 0.7 for a linear relation",
+        "sign of the slope beyond 2 standard errors; r² ≥ 0.7 for a linear relation",
         verdict,
     )
 }
@@ -350,31 +367,40 @@ fn t5(i: &Inputs) -> TrendRow {
 
 /// T6: critical angle 20–27°, decreasing with R, quadratic.
 fn t6(i: &Inputs) -> TrendRow {
-    let in_range = i
+    // Outside 20–27° counts only beyond twice the replicas' sd of that critical angle.
+    let sides: Vec<Side> = i
         .crit
         .iter()
-        .filter(|c| (20.0..=27.0).contains(&c.1))
-        .count();
-    let decreasing = linear(
+        .map(|c| judge((20.0 - c.1).max(c.1 - 27.0).max(0.0), 0.0, c.2))
+        .collect();
+    let slope = linear(
         &i.crit.iter().map(|c| c.0).collect::<Vec<_>>(),
         &i.crit.iter().map(|c| c.1).collect::<Vec<_>>(),
-    )
-    .map(|l| l.slope < 0.0);
-    let m6 = i
-        .crit
-        .iter()
-        .map(|c| format!("R {}: {:.1}°", c.0, c.1))
-        .collect::<Vec<_>>()
-        .join("; ")
+    );
+    let decreasing =
+        slope.map(|l| l.slope_beyond_error(-1.0) || (l.slope_se.is_none() && l.slope < 0.0));
+    let m6 = angles(i)
+        + &slope
+            .map(|l| {
+                format!(
+                    "; slope {:.1}{}°/R",
+                    l.slope,
+                    l.slope_se.map_or(String::new(), |se| format!(" ± {se:.1}"))
+                )
+            })
+            .unwrap_or_default()
         + &i.fit
             .critical_angle_vs_r
             .map(|q| format!("; quadratic r² {:.2}", q.r2))
             .unwrap_or_default();
     let verdict = if i.crit.is_empty() {
         Verdict::NotTested
-    } else if in_range == i.crit.len() && decreasing.unwrap_or(true) && i.crit.len() >= 3 {
+    } else if sides.iter().all(|s| *s == Side::Agrees)
+        && decreasing.unwrap_or(true)
+        && i.crit.len() >= 3
+    {
         Verdict::Reproduced
-    } else if in_range > 0 || decreasing == Some(true) {
+    } else if sides.iter().any(|s| *s != Side::Differs) || decreasing == Some(true) {
         Verdict::Partly
     } else {
         Verdict::NotReproduced
@@ -384,17 +410,78 @@ fn t6(i: &Inputs) -> TrendRow {
         "critical angle 20–27° for R 1.25–2.0, decreasing with R, quadratic, flattening near 2.0",
         "20–27°",
         m6,
-        "local quadratic around each minimum; in 20–27°; slope vs R < 0",
+        &format!(
+            "local quadratic around each minimum; in 20–27° (outside only beyond 2 sd of the replicas' critical angles: {}); slope vs R < 0 beyond 2 standard errors",
+            tally(&sides)
+        ),
         verdict,
     )
 }
 
+/// How one measured value stands against a claimed value or range, given its scatter.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Side {
+    /// Inside the claim's tolerance.
+    Agrees,
+    /// Outside the tolerance by more than twice its sd.
+    Differs,
+    /// Outside the tolerance, but not beyond twice its sd.
+    Unresolved,
+}
+
+/// `excess`: how far the value lies outside the claim [same unit]; `tolerance`: what the claim
+/// allows; `sd`: the value's replica sd.
+fn judge(excess: f64, tolerance: f64, sd: f64) -> Side {
+    if excess <= tolerance {
+        Side::Agrees
+    } else if excess - tolerance > 2.0 * sd {
+        Side::Differs
+    } else {
+        Side::Unresolved
+    }
+}
+
+fn tally(sides: &[Side]) -> String {
+    let n = |k: Side| sides.iter().filter(|s| **s == k).count();
+    format!(
+        "{} agree, {} differ, {} within the scatter",
+        n(Side::Agrees),
+        n(Side::Differs),
+        n(Side::Unresolved)
+    )
+}
+
+/// "R 1.25: 20.0 ± 9.8°; …" (no ± for one replica).
+fn angles(i: &Inputs) -> String {
+    i.crit
+        .iter()
+        .map(|c| {
+            if c.2 > 0.0 {
+                format!("R {}: {:.1} ± {:.1}°", c.0, c.1, c.2)
+            } else {
+                format!("R {}: {:.1}°", c.0, c.1)
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
 /// T7: against the model's own friction angle (biaxial tests).
 fn t7(i: &Inputs) -> TrendRow {
+    let mut tolerance =
+        "abs(θc − (45° − φ/2)) ≤ 5° with φ from the model's biaxial envelope".to_string();
     let (measured, verdict) = match i.fit.friction_angle_deg {
         Some(phi) if !i.crit.is_empty() => {
             let plane = 45.0 - 0.5 * phi;
-            let close = i.crit.iter().filter(|c| (c.1 - plane).abs() <= 5.0).count();
+            let sides: Vec<Side> = i
+                .crit
+                .iter()
+                .map(|c| judge((c.1 - plane).abs(), 5.0, c.2))
+                .collect();
+            tolerance += &format!(
+                " (beyond it only by more than 2 sd of the replicas' critical angles: {})",
+                tally(&sides)
+            );
             (
                 format!(
                     "φ = {phi:.1}°, 45° − φ/2 = {plane:.1}°; θc − that: {}",
@@ -404,9 +491,9 @@ fn t7(i: &Inputs) -> TrendRow {
                         .collect::<Vec<_>>()
                         .join(", ")
                 ),
-                if close == i.crit.len() {
+                if sides.iter().all(|s| *s == Side::Agrees) {
                     Verdict::Reproduced
-                } else if close > 0 {
+                } else if sides.iter().any(|s| *s != Side::Differs) {
                     Verdict::Partly
                 } else {
                     Verdict::NotReproduced
@@ -427,7 +514,7 @@ fn t7(i: &Inputs) -> TrendRow {
         "critical angle within 5° of 45° − φ/2 (Mohr–Coulomb)",
         "deviation < 5°",
         measured,
-        "abs(θc − (45° − φ/2)) ≤ 5° with φ from the model's biaxial envelope",
+        &tolerance,
         verdict,
     )
 }

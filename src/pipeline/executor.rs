@@ -175,8 +175,14 @@ pub fn run(study: &Study, opts: &Options) -> Result<RunReport> {
     let mut dirs: Vec<Option<PathBuf>> = vec![None; n];
     let mut statuses: Vec<Option<Status>> = vec![None; n];
     let mut corrupt = Vec::new();
-    for level in levels(&plan) {
-        let results: Vec<(usize, Result<Outcome>)> = level
+    // A level's instances go in groups of as many as there are threads. Rayon lets a thread that
+    // waits inside one instance's parallel loop steal another instance, so a whole level at once
+    // would start nearly all its instances nested in one another and finish them together at the
+    // end (nothing cached until then, memory for all of them, an interrupt losing all the work);
+    // in groups they finish, and are cached, a few at a time.
+    let group = rayon::current_num_threads().max(1);
+    for batch in levels(&plan).iter().flat_map(|l| l.chunks(group)) {
+        let results: Vec<(usize, Result<Outcome>)> = batch
             .par_iter()
             .map(|&i| {
                 (

@@ -294,3 +294,57 @@ pub fn check_svgs_inside_canvas(dir: &Path) {
     }
     assert!(figures >= 20, "{figures} figures in {}", dir.display());
 }
+
+/// Every committed study in `paper/` lists the sha256 of each figure it shows and one verification
+/// row per published trend. CI regenerates the quick study byte for byte; the replicated design
+/// study takes too long to rerun there, so this is what keeps its committed files consistent: each
+/// listed file exists in `figures/<study>/` with exactly that hash, and the verification table has
+/// T1–T14 once each with a known verdict.
+#[test]
+fn committed_reports_match_their_figures_and_their_verification_tables_parse() {
+    use sha2::{Digest, Sha256};
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut studies = 0;
+    for entry in std::fs::read_dir(root.join("paper")).unwrap() {
+        let dir = entry.unwrap().path();
+        let report = dir.join("report.md");
+        if !report.exists() {
+            continue;
+        }
+        studies += 1;
+        let study = dir.file_name().unwrap().to_str().unwrap().to_string();
+        let text = std::fs::read_to_string(&report).unwrap();
+        let figures = text
+            .split("| figure | sha256 |")
+            .nth(1)
+            .unwrap_or_else(|| panic!("{study}: no figure hash table"));
+        let mut listed = 0;
+        for line in figures.lines().skip(2).take_while(|l| l.starts_with('|')) {
+            let cells: Vec<&str> = line.split('|').map(str::trim).collect();
+            let (file, hash) = (cells[1], cells[2].trim_matches('`'));
+            let bytes = std::fs::read(root.join("figures").join(&study).join(file))
+                .unwrap_or_else(|e| panic!("{study}: {file} listed in the report: {e}"));
+            let actual: String = Sha256::digest(&bytes)
+                .iter()
+                .map(|b| format!("{b:02x}"))
+                .collect();
+            assert_eq!(actual, hash, "{study}: {file} differs from its report");
+            listed += 1;
+        }
+        assert!(listed >= 20, "{study}: only {listed} figures listed");
+        let mut ids = Vec::new();
+        for line in text.lines().filter(|l| l.starts_with("| T")) {
+            let cells: Vec<&str> = line.split('|').map(str::trim).collect();
+            assert_eq!(cells.len(), 8, "{study}: {line}");
+            let verdict = cells[6].trim_matches('*');
+            assert!(
+                ["reproduced", "partly", "not reproduced", "not tested"].contains(&verdict),
+                "{study}: verdict {verdict:?} in {line}"
+            );
+            ids.push(cells[1].to_string());
+        }
+        let expected: Vec<String> = (1..=14).map(|k| format!("T{k}")).collect();
+        assert_eq!(ids, expected, "{study}: verification rows");
+    }
+    assert!(studies >= 1);
+}

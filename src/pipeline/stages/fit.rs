@@ -13,7 +13,7 @@ pub struct Fit;
 
 impl Stage for Fit {
     const NAME: &'static str = "fit";
-    const VERSION: u32 = 3;
+    const VERSION: u32 = 4;
 
     /// The fit reads nothing of the study: its cases are its upstream instances.
     type Params = ();

@@ -416,8 +416,10 @@ pub fn fig24_ucs_extremes_vs_aspect_ratio(inp: &Inputs, out: &mut Files) -> Resu
             );
             s24.push(Series::line(
                 format!(
-                    "{label} fit: slope {:.1} MPa per unit R, r² = {:.2}",
+                    "{label} fit: slope {:.1}{} MPa per unit R, r² = {:.2}",
                     to_mpa(l.slope),
+                    l.slope_se
+                        .map_or(String::new(), |se| format!(" ± {:.1}", to_mpa(se))),
                     l.r2
                 ),
                 vec![
