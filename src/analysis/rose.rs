@@ -31,6 +31,19 @@ impl Rose {
         }
     }
 
+    /// The histogram of several histograms' angles together (all binned alike); None for none.
+    pub fn pooled<'a>(roses: impl IntoIterator<Item = &'a Rose>) -> Option<Rose> {
+        let mut it = roses.into_iter();
+        let mut r = it.next()?.clone();
+        for o in it {
+            assert_eq!(o.counts.len(), r.counts.len(), "pooled roses share bins");
+            for (p, n) in r.counts.iter_mut().zip(&o.counts) {
+                *p += n;
+            }
+        }
+        Some(r)
+    }
+
     /// Centre of the fullest bin (the lowest such bin on ties) [deg]; None when empty.
     pub fn dominant_deg(&self) -> Option<f64> {
         let max = *self.counts.iter().max()?;
@@ -54,5 +67,8 @@ mod tests {
         assert_eq!(r.counts[0], 2, "176° and 3° share the bin centred on 0°");
         assert_eq!(r.counts[1], 1);
         assert_eq!(r.dominant_deg(), Some(90.0));
+        let both = Rose::pooled([&r, &Rose::of([4.0, 1.0, -2.0], 10.0)]).unwrap();
+        assert_eq!(both.counts[0], 5);
+        assert_eq!(both.dominant_deg(), Some(0.0), "5 near 0° beat 4 near 90°");
     }
 }

@@ -4,7 +4,8 @@
 //! larger than twice the combined standard deviation of the two values compared; with a single
 //! replica the scatter is unknown and every difference counts (the table says so).
 
-use crate::analysis::fit::{LinearFit, linear};
+use crate::analysis::fit::{LinearFit, linear, mean_sd};
+use crate::analysis::rose::Rose;
 use crate::analysis::sweep::{CaseRow, FitResult};
 use serde::{Deserialize, Serialize};
 
@@ -105,8 +106,9 @@ struct Inputs<'a> {
     /// (R, critical angle, sd of the replicas' critical angles (0 for one replica)) of every
     /// aspect ratio that has one [-, deg, deg].
     crit: Vec<(f64, f64, f64)>,
-    /// The largest aspect ratio's replica-0 tests by θ (T8–T13), when there are three or more.
-    largest: Option<Vec<&'a CaseRow>>,
+    /// The largest aspect ratio's tests by θ, every replica (T8–T13), when it has three or more
+    /// orientations.
+    largest: Option<Vec<Orientation<'a>>>,
     /// Its critical angle [deg].
     crit_max: Option<f64>,
 }
@@ -122,12 +124,24 @@ impl<'a> Inputs<'a> {
             .map(|m| m + 1)
             .unwrap_or(0);
         let rmax = per.iter().map(|p| p.aspect_ratio).fold(f64::NAN, f64::max);
-        let mut cases: Vec<_> = fit
+        let mut cases: Vec<&CaseRow> = fit
             .cases
             .iter()
-            .filter(|c| c.aspect_ratio == rmax && c.replica == 0)
+            .filter(|c| c.aspect_ratio == rmax)
             .collect();
-        cases.sort_by(|a, b| a.orientation_deg.total_cmp(&b.orientation_deg));
+        cases.sort_by(|a, b| {
+            (a.orientation_deg.total_cmp(&b.orientation_deg)).then(a.replica.cmp(&b.replica))
+        });
+        let mut largest: Vec<Orientation> = Vec::new();
+        for c in cases {
+            match largest.last_mut() {
+                Some(o) if o.theta == c.orientation_deg => o.cases.push(c),
+                _ => largest.push(Orientation {
+                    theta: c.orientation_deg,
+                    cases: vec![c],
+                }),
+            }
+        }
         Inputs {
             fit,
             ev,
@@ -143,7 +157,7 @@ impl<'a> Inputs<'a> {
                         .map(|c| (p.aspect_ratio, c, p.critical_angle_sd_deg.unwrap_or(0.0)))
                 })
                 .collect(),
-            largest: (cases.len() >= 3).then_some(cases),
+            largest: (largest.len() >= 3).then_some(largest),
             crit_max: per
                 .iter()
                 .find(|p| p.aspect_ratio == rmax)
@@ -239,23 +253,29 @@ fn t2(i: &Inputs) -> TrendRow {
         .iter()
         .map(|p| format!("R {}: max at {}°", p.aspect_ratio, p.ucs_max.1))
         .collect();
-    let ok2 = large.iter().filter(|p| p.ucs_max.1 == 90.0).count();
-    let verdict = if large.is_empty() {
-        Verdict::NotTested
-    } else if ok2 == large.len() {
-        Verdict::Reproduced
-    } else if ok2 > 0 {
-        Verdict::Partly
-    } else {
-        Verdict::NotReproduced
-    };
+    let sides: Vec<Side> = large
+        .iter()
+        .map(|p| {
+            let stats: Vec<(f64, f64, f64)> = p
+                .orientations_deg
+                .iter()
+                .zip(&p.ucs_mean)
+                .zip(&p.ucs_sd)
+                .map(|((t, m), sd)| (*t, *m, *sd))
+                .collect();
+            extreme_at(&stats, 90.0, 1.0)
+        })
+        .collect();
     row(
         "T2",
         "the maximum UCS is at θ = 90° for R = 1.75 and 2.0",
         "UCS_max at 90°",
         m2.join("; "),
-        "argmax θ = 90°",
-        verdict,
+        &format!(
+            "argmax θ = 90° (elsewhere counts only beyond 2 combined sd of the two means: {})",
+            tally(&sides)
+        ),
+        verdict_of(&sides),
     )
 }
 
@@ -323,34 +343,26 @@ fn t4(i: &Inputs) -> TrendRow {
 
 /// T5: sign of dUCS/dR per orientation.
 fn t5(i: &Inputs) -> TrendRow {
-    let mut good = 0;
-    let mut tested = 0;
+    let mut sides = Vec::new();
     let mut m5 = Vec::new();
     for (t, l) in &i.fit.ucs_vs_r {
+        let want = if *t < 30.0 {
+            -1.0
+        } else if *t > 60.0 {
+            1.0
+        } else {
+            continue;
+        };
         if let Some(l) = l {
-            let want = if *t < 30.0 {
-                -1.0
-            } else if *t > 60.0 {
-                1.0
-            } else {
-                0.0
-            };
-            if want != 0.0 {
-                tested += 1;
-                good += (l.slope * want > 0.0) as usize;
-                m5.push(format!("θ {t}°: {} MPa/R", mpa(l.slope)));
-            }
+            sides.push(slope_side(Some(*l), want));
+            m5.push(format!(
+                "θ {t}°: {}{} MPa/R",
+                mpa(l.slope),
+                l.slope_se
+                    .map_or(String::new(), |se| format!(" ± {}", mpa(se)))
+            ));
         }
     }
-    let verdict = if tested == 0 {
-        Verdict::NotTested
-    } else if good == tested {
-        Verdict::Reproduced
-    } else if good > 0 {
-        Verdict::Partly
-    } else {
-        Verdict::NotReproduced
-    };
     row(
         "T5",
         "θ < 30°: UCS declines with R; θ > 60°: UCS rises with R",
@@ -360,8 +372,15 @@ fn t5(i: &Inputs) -> TrendRow {
         } else {
             m5.join("; ")
         },
-        "sign of the linear slope vs R",
-        verdict,
+        &if sides.is_empty() {
+            "sign of the linear slope vs R beyond 2 standard errors".to_string()
+        } else {
+            format!(
+                "sign of the linear slope vs R beyond 2 standard errors (a two-point fit never counts): {}",
+                tally(&sides)
+            )
+        },
+        verdict_of(&sides),
     )
 }
 
@@ -519,116 +538,258 @@ fn t7(i: &Inputs) -> TrendRow {
     )
 }
 
+/// The tests of one orientation of the largest aspect ratio, every replica.
+struct Orientation<'a> {
+    /// θ [deg].
+    theta: f64,
+    /// Its tests, by replica.
+    cases: Vec<&'a CaseRow>,
+}
+
+impl Orientation<'_> {
+    /// Mean and sample sd over the replicas of `f` (undefined values, NaN, left out).
+    fn stat(&self, f: impl Fn(&CaseRow) -> f64) -> (f64, f64) {
+        let v: Vec<f64> = self
+            .cases
+            .iter()
+            .map(|c| f(c))
+            .filter(|x| x.is_finite())
+            .collect();
+        if v.is_empty() {
+            (f64::NAN, 0.0)
+        } else {
+            mean_sd(&v)
+        }
+    }
+}
+
+/// (θ, mean, sd) of `f` per orientation.
+fn per_orientation(
+    groups: &[Orientation],
+    f: impl Fn(&CaseRow) -> f64 + Copy,
+) -> Vec<(f64, f64, f64)> {
+    groups
+        .iter()
+        .map(|g| {
+            let (m, sd) = g.stat(f);
+            (g.theta, m, sd)
+        })
+        .collect()
+}
+
+/// "m" or "m ± sd" (no ± for one replica) with `digits` decimals, scaled by `scale`.
+fn pm(m: f64, sd: f64, scale: f64, digits: usize) -> String {
+    if sd > 0.0 {
+        format!("{:.digits$} ± {:.digits$}", m * scale, sd * scale)
+    } else {
+        format!("{:.digits$}", m * scale)
+    }
+}
+
+/// "0°: 812 ± 40, 5°: …" of per-orientation statistics.
+fn listing(stats: &[(f64, f64, f64)], scale: f64, digits: usize, unit: &str) -> String {
+    stats
+        .iter()
+        .map(|s| format!("{}°: {}{unit}", s.0, pm(s.1, s.2, scale, digits)))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Whether the largest (`sign` = 1) or smallest (−1) of per-orientation means (θ, mean, sd) is
+/// the one at `at`: it agrees when it is, and differs when another orientation's mean lies beyond
+/// twice the combined sd on the far side of the one at `at`.
+fn extreme_at(stats: &[(f64, f64, f64)], at: f64, sign: f64) -> Side {
+    let Some(&(_, m_at, sd_at)) = stats.iter().find(|s| s.0 == at) else {
+        return Side::Unresolved;
+    };
+    let best = stats
+        .iter()
+        .filter(|s| s.1.is_finite())
+        .max_by(|a, b| (sign * a.1).total_cmp(&(sign * b.1)));
+    if best.is_some_and(|b| b.0 == at || b.1 == m_at) {
+        Side::Agrees
+    } else if stats
+        .iter()
+        .any(|s| sign * (s.1 - m_at) > 2.0 * (s.2 * s.2 + sd_at * sd_at).sqrt())
+    {
+        Side::Differs
+    } else {
+        Side::Unresolved
+    }
+}
+
+/// The sign of a fitted slope: agrees when it has the sign `sign` beyond twice its standard
+/// error, differs when twice the error does not reach that sign (a flat or opposite slope),
+/// unresolved otherwise and without an error (two points).
+fn slope_side(l: Option<LinearFit>, sign: f64) -> Side {
+    match l {
+        Some(l) if l.slope_beyond_error(sign) => Side::Agrees,
+        Some(LinearFit {
+            slope,
+            slope_se: Some(se),
+            ..
+        }) if slope * sign + 2.0 * se <= 0.0 => Side::Differs,
+        _ => Side::Unresolved,
+    }
+}
+
+/// All sides together: differs if one differs, agrees if all agree.
+fn overall(sides: &[Side]) -> Side {
+    if sides.contains(&Side::Differs) {
+        Side::Differs
+    } else if sides.iter().all(|s| *s == Side::Agrees) {
+        Side::Agrees
+    } else {
+        Side::Unresolved
+    }
+}
+
+/// Reproduced when every part agrees, not reproduced when every part differs, partly otherwise.
+fn verdict_of(parts: &[Side]) -> Verdict {
+    if parts.is_empty() {
+        Verdict::NotTested
+    } else if parts.iter().all(|s| *s == Side::Agrees) {
+        Verdict::Reproduced
+    } else if parts.iter().all(|s| *s == Side::Differs) {
+        Verdict::NotReproduced
+    } else {
+        Verdict::Partly
+    }
+}
+
+/// A linear fit of `f` against θ over every test (each replica a point), NaN left out.
+fn fit_vs_theta(groups: &[Orientation], f: impl Fn(&CaseRow) -> f64) -> Option<LinearFit> {
+    let (x, y): (Vec<f64>, Vec<f64>) = groups
+        .iter()
+        .flat_map(|g| g.cases.iter().map(|c| (g.theta, f(c))))
+        .filter(|p| p.1.is_finite())
+        .unzip();
+    linear(&x, &y)
+}
+
+/// "+0.40 ± 0.05 %/°" of a slope of a share.
+fn share_slope(l: Option<LinearFit>) -> String {
+    match l {
+        Some(l) => format!(
+            "{:+.2}{} %/°",
+            100.0 * l.slope,
+            l.slope_se
+                .map_or(String::new(), |se| format!(" ± {:.2}", 100.0 * se))
+        ),
+        None => "–".into(),
+    }
+}
+
 /// T8: crack count vs θ (largest R).
 fn t8(i: &Inputs) -> TrendRow {
-    let Some(cases) = &i.largest else {
+    let Some(groups) = &i.largest else {
         return needs_orientations("T8", "crack count vs θ");
     };
-    let total = |c: &&&crate::analysis::sweep::CaseRow| c.classification.at_stop.total();
-    let lo = cases
-        .iter()
-        .min_by_key(total)
-        .map(|c| c.orientation_deg)
-        .unwrap_or(f64::NAN);
-    let hi = cases
-        .iter()
-        .max_by_key(total)
-        .map(|c| c.orientation_deg)
-        .unwrap_or(f64::NAN);
-    let near = i.crit_max.is_some_and(|c| (lo - c).abs() <= 10.0);
-    let verdict = match (near, hi == 90.0) {
-        (true, true) => Verdict::Reproduced,
-        (false, false) => Verdict::NotReproduced,
-        _ => Verdict::Partly,
+    let counts = per_orientation(groups, |c| c.classification.at_stop.total() as f64);
+    let arg = |sign: f64| {
+        counts
+            .iter()
+            .max_by(|a, b| (sign * a.1).total_cmp(&(sign * b.1)))
+            .map_or(f64::NAN, |s| s.0)
     };
+    let (lo, hi) = (arg(-1.0), arg(1.0));
+    // The fewest near θc: agrees when the argmin lies within 10° of it; differs when every
+    // orientation within 10° of it has significantly more cracks than the argmin.
+    let near = match i.crit_max {
+        Some(c) if (lo - c).abs() <= 10.0 => Side::Agrees,
+        Some(c) => {
+            let min = counts.iter().find(|s| s.0 == lo).copied();
+            let near: Vec<_> = counts.iter().filter(|s| (s.0 - c).abs() <= 10.0).collect();
+            match min {
+                Some((_, m, sd))
+                    if near
+                        .iter()
+                        .all(|s| s.1 - m > 2.0 * (s.2 * s.2 + sd * sd).sqrt()) =>
+                {
+                    Side::Differs
+                }
+                _ => Side::Unresolved,
+            }
+        }
+        None => Side::Unresolved,
+    };
+    let most = extreme_at(&counts, 90.0, 1.0);
     row(
         "T8",
         "crack count lowest near the critical angle, highest at θ = 90°",
         "min near θc, max at 90°",
         format!(
-            "fewest at {lo}°, most at {hi}° (θc {})",
-            i.crit_max.map(|c| format!("{c:.1}°")).unwrap_or("–".into())
+            "fewest at {lo}°, most at {hi}° (θc {}); cracks at the stop {}",
+            i.crit_max.map(|c| format!("{c:.1}°")).unwrap_or("–".into()),
+            listing(&counts, 1.0, 0, "")
         ),
-        "argmin within 10° of θc; argmax at 90°",
-        verdict,
+        &format!(
+            "argmin within 10° of θc; argmax at 90° ({}; elsewhere counts only beyond 2 combined sd)",
+            i.scatter_note
+        ),
+        verdict_of(&[near, most]),
     )
 }
 
 /// T9: intra-granular share vs θ.
 fn t9(i: &Inputs) -> TrendRow {
-    let Some(cases) = &i.largest else {
+    let Some(groups) = &i.largest else {
         return needs_orientations("T9", "intra-granular share");
     };
-    let shares: Vec<(f64, f64)> = cases
+    let intra = |c: &CaseRow| c.classification.at_stop.intra_share();
+    let shares = per_orientation(groups, intra);
+    let slope = fit_vs_theta(groups, intra);
+    let dominant = overall(
+        &shares
+            .iter()
+            .map(|s| judge(0.5 - s.1, 0.0, s.2))
+            .collect::<Vec<_>>(),
+    );
+    let at90 = shares
         .iter()
-        .map(|c| (c.orientation_deg, c.classification.at_stop.intra_share()))
-        .collect();
-    let slope = linear(
-        &shares.iter().map(|s| s.0).collect::<Vec<_>>(),
-        &shares.iter().map(|s| s.1).collect::<Vec<_>>(),
-    )
-    .map(|l| l.slope)
-    .unwrap_or(f64::NAN);
-    let dominant = shares.iter().all(|s| s.1 > 0.5);
-    let at90 = shares.iter().find(|s| s.0 == 90.0).map(|s| s.1);
-    let parts = [dominant, slope > 0.0, at90.is_some_and(|v| v > 0.9)];
-    let n = parts.iter().filter(|&&b| b).count();
-    let verdict = match n {
-        3 => Verdict::Reproduced,
-        0 => Verdict::NotReproduced,
-        _ => Verdict::Partly,
-    };
+        .find(|s| s.0 == 90.0)
+        .map_or(Side::Differs, |s| judge(0.9 - s.1, 0.0, s.2));
     row(
         "T9",
         "intra-granular cracks dominate; their share rises with θ and exceeds 90 % at θ = 90°",
         "> 90 % at 90°",
         format!(
-            "intra share {}; slope {:+.2} %/°",
-            shares
-                .iter()
-                .map(|s| format!("{}°: {:.0} %", s.0, 100.0 * s.1))
-                .collect::<Vec<_>>()
-                .join(", "),
-            100.0 * slope
+            "intra share {}; slope {}",
+            listing(&shares, 100.0, 0, " %"),
+            share_slope(slope)
         ),
-        "share > 50 % everywhere, linear slope > 0, > 90 % at 90°",
-        verdict,
+        &format!(
+            "share > 50 % everywhere, linear slope > 0 beyond 2 standard errors, > 90 % at 90° ({})",
+            i.scatter_note
+        ),
+        verdict_of(&[dominant, slope_side(slope, 1.0), at90]),
     )
 }
 
 /// T10: intra-granular share of the shear cracks vs θ.
 fn t10(i: &Inputs) -> TrendRow {
-    let Some(cases) = &i.largest else {
+    let Some(groups) = &i.largest else {
         return needs_orientations("T10", "intra share of shear");
     };
-    let shear: usize = cases.iter().map(|c| c.classification.at_stop.shear()).sum();
-    let (measured, verdict) = if shear < 10 * cases.len() {
+    let tests: usize = groups.iter().map(|g| g.cases.len()).sum();
+    let shear: usize = groups
+        .iter()
+        .flat_map(|g| &g.cases)
+        .map(|c| c.classification.at_stop.shear())
+        .sum();
+    let (measured, verdict) = if shear < 10 * tests {
         (
-            format!("{shear} shear cracks in all: too few to form shares"),
+            format!("{shear} shear cracks in {tests} tests: too few to form shares"),
             Verdict::NotTested,
         )
     } else {
-        let pts: Vec<(f64, f64)> = cases
-            .iter()
-            .map(|c| {
-                (
-                    c.orientation_deg,
-                    c.classification.at_stop.intra_share_of_shear(),
-                )
-            })
-            .filter(|p| p.1.is_finite())
-            .collect();
-        let l = linear(
-            &pts.iter().map(|p| p.0).collect::<Vec<_>>(),
-            &pts.iter().map(|p| p.1).collect::<Vec<_>>(),
-        );
-        let s = l.map(|l| l.slope).unwrap_or(f64::NAN);
+        let l = fit_vs_theta(groups, |c| c.classification.at_stop.intra_share_of_shear());
         (
-            format!("slope {:+.3} %/°", 100.0 * s),
-            if s > 0.0 {
-                Verdict::Reproduced
-            } else {
-                Verdict::NotReproduced
+            format!("slope {}", share_slope(l)),
+            match slope_side(l, 1.0) {
+                Side::Agrees => Verdict::Reproduced,
+                Side::Differs => Verdict::NotReproduced,
+                Side::Unresolved => Verdict::Partly,
             },
         )
     };
@@ -637,14 +798,19 @@ fn t10(i: &Inputs) -> TrendRow {
         "the intra-granular share of shear cracks rises with θ",
         "rising",
         measured,
-        "linear slope of the share vs θ > 0 (needs ≥ 10 shear cracks per case)",
+        "linear slope of the share vs θ > 0 beyond 2 standard errors (needs ≥ 10 shear cracks per test)",
         verdict,
     )
 }
 
+/// `a − b` of two axial directions, wrapped into [−90°, 90°) [deg].
+fn axial_difference(a: f64, b: f64) -> f64 {
+    (a - b + 90.0).rem_euclid(180.0) - 90.0
+}
+
 /// T11: crack orientation.
 fn t11(i: &Inputs) -> TrendRow {
-    let Some(cases) = &i.largest else {
+    let Some(groups) = &i.largest else {
         return needs_orientations("T11", "crack orientation");
     };
     let paper_dom = [
@@ -654,27 +820,48 @@ fn t11(i: &Inputs) -> TrendRow {
         (60.0, 55.0),
         (90.0, 35.0),
     ];
-    let doms: Vec<(f64, Option<f64>)> = cases
+    // Per orientation: the dominant direction of the replicas' pooled rose, and the sd of the
+    // replicas' own dominant directions about it.
+    let doms: Vec<(f64, Option<f64>, f64)> = groups
         .iter()
-        .map(|c| (c.orientation_deg, c.classification.dominant_deg))
-        .collect();
-    let aligned = doms
-        .iter()
-        .filter(|d| d.1.is_some_and(|v| (v - 90.0).abs() <= 20.0))
-        .count();
-    let matched = paper_dom
-        .iter()
-        .filter(|(t, p)| {
-            doms.iter()
-                .any(|d| d.0 == *t && d.1.is_some_and(|v| (v - p).abs() <= 10.0))
+        .map(|g| {
+            let dom = Rose::pooled(g.cases.iter().map(|c| &c.classification.roses.all))
+                .and_then(|r| r.dominant_deg());
+            let devs: Vec<f64> = g
+                .cases
+                .iter()
+                .filter_map(|c| Some(axial_difference(c.classification.dominant_deg?, dom?)))
+                .collect();
+            let sd = if devs.len() > 1 {
+                mean_sd(&devs).1
+            } else {
+                0.0
+            };
+            (g.theta, dom, sd)
         })
-        .count();
-    let verdict = if aligned == doms.len() && matched >= 3 {
+        .collect();
+    let aligned: Vec<Side> = doms
+        .iter()
+        .map(|d| {
+            d.1.map_or(Side::Differs, |v| judge((v - 90.0).abs(), 20.0, d.2))
+        })
+        .collect();
+    let matched: Vec<Side> = paper_dom
+        .iter()
+        .filter_map(|(t, p)| {
+            let d = doms.iter().find(|d| d.0 == *t)?;
+            Some(d.1.map_or(Side::Differs, |v| {
+                judge(axial_difference(v, *p).abs(), 10.0, d.2)
+            }))
+        })
+        .collect();
+    let n_matched = matched.iter().filter(|s| **s == Side::Agrees).count();
+    let verdict = if aligned.iter().all(|s| *s == Side::Agrees) && n_matched >= 3 {
         Verdict::Reproduced
-    } else if aligned == doms.len() || matched > 0 {
-        Verdict::Partly
-    } else {
+    } else if aligned.iter().chain(&matched).all(|s| *s == Side::Differs) {
         Verdict::NotReproduced
+    } else {
+        Verdict::Partly
     };
     row(
         "T11",
@@ -685,92 +872,113 @@ fn t11(i: &Inputs) -> TrendRow {
                 format!(
                     "{}°: {}",
                     d.0,
-                    d.1.map(|v| format!("{v:.0}°")).unwrap_or("–".into())
+                    d.1.map(|v| format!("{}°", pm(v, d.2, 1.0, 0)))
+                        .unwrap_or("–".into())
                 )
             })
             .collect::<Vec<_>>()
             .join(", "),
-        "peak within 20° of 90° for alignment; the paper's dominant directions within 10°",
+        &format!(
+            "peak of the replicas' pooled rose within 20° of 90° for alignment ({}); the paper's dominant directions within 10° ({}); beyond these only by more than 2 sd of the replicas' own peaks",
+            tally(&aligned),
+            tally(&matched)
+        ),
         verdict,
     )
 }
 
 /// T12: failure mode.
 fn t12(i: &Inputs) -> TrendRow {
-    let Some(cases) = &i.largest else {
+    let Some(groups) = &i.largest else {
         return needs_orientations("T12", "failure mode");
     };
-    let axial: Vec<f64> = cases
-        .iter()
-        .map(|c| {
-            let r = &c.classification.roses.all;
-            let n: u32 = r.counts.iter().sum();
-            let near: u32 = r
-                .counts
-                .iter()
-                .enumerate()
-                .filter(|(k, _)| {
-                    let m = (*k as f64 + 0.5) * r.bin_width_deg;
-                    (60.0..=120.0).contains(&m)
-                })
-                .map(|(_, c)| *c)
-                .sum();
-            near as f64 / n.max(1) as f64
-        })
-        .collect();
-    let splitting = axial.iter().all(|&s| s > 0.4);
+    let axial = per_orientation(groups, |c| {
+        let r = &c.classification.roses.all;
+        let n: u32 = r.counts.iter().sum();
+        let near: u32 = r
+            .counts
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| {
+                let m = (*k as f64 + 0.5) * r.bin_width_deg;
+                (60.0..=120.0).contains(&m)
+            })
+            .map(|(_, c)| *c)
+            .sum();
+        near as f64 / n.max(1) as f64
+    });
+    let sides: Vec<Side> = axial.iter().map(|s| judge(0.4 - s.1, 0.0, s.2)).collect();
     row(
         "T12",
         "failure by axial splitting; for θ > 60° an X-shaped crack pattern",
         "axial splitting; X pattern",
         format!(
             "share of cracks within 60–120°: {} (uniform: 33 %); X pattern not measured",
-            axial
-                .iter()
-                .map(|s| format!("{:.0} %", 100.0 * s))
-                .collect::<Vec<_>>()
-                .join(", ")
+            listing(&axial, 100.0, 0, " %")
         ),
-        "> 40 % of cracks within 30° of the loading axis",
-        if splitting {
-            Verdict::Partly
-        } else {
+        &format!(
+            "> 40 % of cracks within 30° of the loading axis ({}; {})",
+            i.scatter_note,
+            tally(&sides)
+        ),
+        // Splitting alone is half the claim: the X pattern is not measured.
+        if overall(&sides) == Side::Differs {
             Verdict::NotReproduced
+        } else {
+            Verdict::Partly
         },
     )
 }
 
 /// T13: stress–strain shape.
 fn t13(i: &Inputs) -> TrendRow {
-    let Some(cases) = &i.largest else {
+    let Some(groups) = &i.largest else {
         return needs_orientations("T13", "stress–strain shape");
     };
-    let post = cases
+    let all: Vec<&CaseRow> = groups
         .iter()
-        .all(|c| c.ucs.stop == crate::protocol::StopReason::PostPeak);
-    let strains: Vec<f64> = cases.iter().map(|c| c.ucs.peak_strain).collect();
-    let (smin, smax) = strains
+        .flat_map(|g| g.cases.iter().copied())
+        .collect();
+    let post = all
         .iter()
-        .fold((f64::INFINITY, 0.0f64), |a, &s| (a.0.min(s), a.1.max(s)));
-    let varies = smax / smin > 1.1;
+        .filter(|c| c.ucs.stop == crate::protocol::StopReason::PostPeak)
+        .count();
+    let strains = per_orientation(groups, |c| c.ucs.peak_strain);
+    let by = |sign: f64| {
+        strains
+            .iter()
+            .max_by(|a, b| (sign * a.1).total_cmp(&(sign * b.1)))
+            .copied()
+            .unwrap_or((f64::NAN, f64::NAN, 0.0))
+    };
+    let (lo, hi) = (by(-1.0), by(1.0));
+    // Varies: the largest mean peak strain over 1.1 times the smallest, and apart beyond 2 sd.
+    let varies = if hi.1 / lo.1 <= 1.1 {
+        Side::Differs
+    } else if hi.1 - lo.1 > 2.0 * (hi.2 * hi.2 + lo.2 * lo.2).sqrt() {
+        Side::Agrees
+    } else {
+        Side::Unresolved
+    };
     row(
         "T13",
         "stress–strain rises almost linearly to a peak, then softens; peak strain varies with θ",
         "peak strain varies with θ",
         format!(
-            "post-peak softening in {} of {} tests; peak strain {:.3}–{:.3} %",
-            cases
-                .iter()
-                .filter(|c| c.ucs.stop == crate::protocol::StopReason::PostPeak)
-                .count(),
-            cases.len(),
-            100.0 * smin,
-            100.0 * smax
+            "post-peak softening in {post} of {} tests; mean peak strain {} % at {}° to {} % at {}°",
+            all.len(),
+            pm(lo.1, lo.2, 100.0, 3),
+            lo.0,
+            pm(hi.1, hi.2, 100.0, 3),
+            hi.0
         ),
-        "every test reaches the 70 % post-peak stop; max/min peak strain > 1.1",
-        match (post, varies) {
-            (true, true) => Verdict::Reproduced,
-            (false, false) => Verdict::NotReproduced,
+        &format!(
+            "every test reaches the 70 % post-peak stop; max/min of the mean peak strain > 1.1 ({})",
+            i.scatter_note
+        ),
+        match (post == all.len(), varies) {
+            (true, Side::Agrees) => Verdict::Reproduced,
+            (false, Side::Differs) => Verdict::NotReproduced,
             _ => Verdict::Partly,
         },
     )
@@ -899,6 +1107,69 @@ mod tests {
         ] {
             assert_eq!(v[id], Verdict::Reproduced, "{id}: {v:?}");
         }
+    }
+
+    #[test]
+    fn an_extreme_elsewhere_counts_only_beyond_twice_the_combined_sd() {
+        let near = [(0.0, 10.0, 1.0), (45.0, 12.0, 1.0), (90.0, 11.0, 1.0)];
+        assert_eq!(extreme_at(&near, 90.0, 1.0), Side::Unresolved, "1 < 2√2");
+        let far = [(0.0, 10.0, 1.0), (45.0, 15.0, 1.0), (90.0, 11.0, 1.0)];
+        assert_eq!(extreme_at(&far, 90.0, 1.0), Side::Differs, "4 > 2√2");
+        assert_eq!(extreme_at(&far, 45.0, 1.0), Side::Agrees);
+        assert_eq!(extreme_at(&far, 0.0, -1.0), Side::Agrees);
+        let one = [(0.0, 10.0, 0.0), (45.0, 11.0, 0.0), (90.0, 10.5, 0.0)];
+        assert_eq!(
+            extreme_at(&one, 90.0, 1.0),
+            Side::Differs,
+            "one replica: every difference counts"
+        );
+    }
+
+    #[test]
+    fn a_slope_counts_beyond_twice_its_error_and_a_flat_one_contradicts_a_rise() {
+        let fit = |slope, slope_se| {
+            Some(LinearFit {
+                slope,
+                intercept: 0.0,
+                r2: 1.0,
+                slope_se,
+            })
+        };
+        assert_eq!(slope_side(fit(1.0, Some(0.4)), 1.0), Side::Agrees);
+        assert_eq!(slope_side(fit(1.0, Some(0.6)), 1.0), Side::Unresolved);
+        assert_eq!(slope_side(fit(0.0, Some(0.0)), 1.0), Side::Differs);
+        assert_eq!(slope_side(fit(-1.0, Some(0.4)), 1.0), Side::Differs);
+        assert_eq!(slope_side(fit(-1.0, Some(0.4)), -1.0), Side::Agrees);
+        assert_eq!(slope_side(fit(1.0, None), 1.0), Side::Unresolved);
+    }
+
+    #[test]
+    fn the_crack_trends_read_every_replica_of_the_largest_aspect_ratio() {
+        // Three replicas at R = 2 with a V-shaped UCS (minimum at 25°); crack counts grow away
+        // from it, highest at 90° on average; replica 0 alone has its most cracks at 45°.
+        let mut rows = Vec::new();
+        for k in 0..3u32 {
+            for t in THETA {
+                let ucs = 100.0 + 0.02 * (t - 25.0) * (t - 25.0) + f64::from(k);
+                let extra = if k == 0 && t == 45.0 { 500 } else { 0 };
+                let n = 300 + (4.0 * (t - 25.0).abs()) as usize + extra + 5 * k as usize;
+                rows.push(CaseRow {
+                    replica: k,
+                    ..case(2.0, t, ucs, cracks(n / 2, n - n / 2, 90.0), 0.002)
+                });
+            }
+        }
+        let ev = Evidence {
+            calibration_converged: true,
+            calibrated: [69e9, 0.26, 200e6, 7.4e6],
+        };
+        let t8 = &evaluate(&fit(rows.clone(), Vec::new()), &ev)[7];
+        assert_eq!(t8.id, "T8");
+        assert_eq!(t8.verdict, Verdict::Reproduced, "{t8:?}");
+        assert!(t8.measured.contains("90°: 565 ± 5"), "{}", t8.measured);
+        let only0: Vec<CaseRow> = rows.into_iter().filter(|c| c.replica == 0).collect();
+        let t8 = &evaluate(&fit(only0, Vec::new()), &ev)[7];
+        assert_eq!(t8.verdict, Verdict::Partly, "replica 0 alone: {t8:?}");
     }
 
     #[test]

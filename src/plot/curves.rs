@@ -83,6 +83,30 @@ fn err(e: impl std::fmt::Display) -> Error {
     }
 }
 
+/// Colour of member `k` of `n` ordered series (e.g. increasing θ): a sequential scale from
+/// dark violet through blue and green to olive yellow (the viridis ramp without its palest end,
+/// which vanishes on white), so that more series than the categorical palette holds stay
+/// distinct and their order reads from the colour.
+pub fn sequential(k: usize, n: usize) -> RGBColor {
+    const RAMP: [(f64, f64, f64); 5] = [
+        (68.0, 1.0, 84.0),
+        (59.0, 82.0, 139.0),
+        (33.0, 145.0, 140.0),
+        (94.0, 201.0, 98.0),
+        (189.0, 223.0, 38.0),
+    ];
+    let t = if n > 1 {
+        k as f64 / (n - 1) as f64
+    } else {
+        0.0
+    } * (RAMP.len() - 1) as f64;
+    let i = (t.floor() as usize).min(RAMP.len() - 2);
+    let f = t - i as f64;
+    let mix = |a: f64, b: f64| (a + f * (b - a)).round() as u8;
+    let (a, b) = (RAMP[i], RAMP[i + 1]);
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
 /// Colour `k` of a categorical palette (colour-blind friendly, Okabe–Ito).
 pub fn palette(k: usize) -> RGBColor {
     const C: [RGBColor; 8] = [
@@ -187,7 +211,12 @@ fn tick_step(lo: f64, hi: f64, n: usize) -> f64 {
 
 /// The largest round step (1, 2 or 5 × 10^k) that divides every value of `t` (to 1e-6).
 fn dividing_step(t: &[f64]) -> f64 {
-    let divides = |s: f64| t.iter().all(|v| ((v / s) - (v / s).round()).abs() < 1e-6);
+    // v is a multiple of s up to round-off (an absolute test on v/s would let a step far larger
+    // than every tick "divide" them, v/s ≈ 0).
+    let divides = |s: f64| {
+        t.iter()
+            .all(|v| (v - (v / s).round() * s).abs() <= 1e-9 * v.abs().max(s))
+    };
     (-6..=6)
         .rev()
         .flat_map(|e| [5.0, 2.0, 1.0].map(|m| m * 10f64.powi(e)))
@@ -456,6 +485,25 @@ pub fn figure(title: &str, charts: &[Chart], cols: usize, w: u32, h: u32) -> Res
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn requested_ticks_get_the_largest_round_step_that_divides_them() {
+        assert_eq!(dividing_step(&[1.0, 1.25, 1.5, 1.75, 2.0]), 0.05);
+        assert_eq!(dividing_step(&[0.0, 5.0, 10.0, 45.0, 90.0]), 5.0);
+        assert_eq!(dividing_step(&[0.0, 15.0, 30.0, 60.0, 90.0]), 5.0);
+        assert_eq!(dividing_step(&[1.0, 2.0]), 1.0);
+    }
+
+    #[test]
+    fn the_sequential_scale_runs_from_its_first_to_its_last_colour() {
+        assert_eq!(sequential(0, 10), RGBColor(68, 1, 84));
+        assert_eq!(sequential(9, 10), RGBColor(189, 223, 38));
+        assert_eq!(sequential(2, 5), RGBColor(33, 145, 140));
+        let all: Vec<RGBColor> = (0..10).map(|k| sequential(k, 10)).collect();
+        for w in all.windows(2) {
+            assert_ne!(w[0], w[1]);
+        }
+    }
 
     #[test]
     fn the_legend_avoids_a_rising_curve() {

@@ -47,7 +47,10 @@ pub fn fig18_failure_patterns(inp: &Inputs, out: &mut Files) -> Result<()> {
     out.insert(
         "fig18_failure_patterns.svg".into(),
         maps::figure(
-            &format!("Fig 18: cracks at the stop (R = {rmax}; black intra-, red inter-granular)"),
+            &format!(
+                "Fig 18: cracks at the stop (R = {rmax}{}; black intra-, red inter-granular)",
+                inp.one_replica()
+            ),
             &panels,
             panels.len().clamp(1, 3),
             &Legend {
@@ -104,7 +107,10 @@ pub fn fig19_crack_density(inp: &Inputs, out: &mut Files) -> Result<()> {
     out.insert(
         "fig19_crack_density.svg".into(),
         maps::figure(
-            &format!("Fig 19: crack density at the stop (R = {rmax})"),
+            &format!(
+                "Fig 19: crack density at the stop (R = {rmax}{})",
+                inp.one_replica()
+            ),
             &panels,
             panels.len().clamp(1, 3),
             &Legend {
@@ -156,7 +162,10 @@ pub fn fig20_crystal_scale_failure(inp: &Inputs, out: &mut Files) -> Result<()> 
     out.insert(
         "fig20_crystal_scale_failure.svg".into(),
         maps::figure(
-            &format!("Fig 20: crystal-scale failure (R = {rmax})"),
+            &format!(
+                "Fig 20: crystal-scale failure (R = {rmax}{})",
+                inp.one_replica()
+            ),
             &panels,
             2,
             &Legend {

@@ -212,6 +212,15 @@ impl Inputs {
         }
     }
 
+    /// ", replica 0" for the title of a figure of one specimen per case when there are more.
+    pub fn one_replica(&self) -> &'static str {
+        if self.replicas() > 1 {
+            ", replica 0"
+        } else {
+            ""
+        }
+    }
+
     /// The tested orientations, ascending [deg].
     pub fn tested_orientations(&self) -> Vec<f64> {
         let mut thetas: Vec<f64> = self.fit.cases.iter().map(|c| c.orientation_deg).collect();
@@ -220,18 +229,35 @@ impl Inputs {
         thetas
     }
 
-    /// Crack classification per orientation at the largest aspect ratio, replica 0, by θ.
-    pub fn largest_r_classifications(&self) -> Vec<(f64, &Classification)> {
+    /// Crack classifications per orientation at the largest aspect ratio, by θ, each with every
+    /// replica's (by replica).
+    pub fn largest_r_replicas(&self) -> Vec<(f64, Vec<&Classification>)> {
         let rmax = self.params.sweep.largest_aspect_ratio();
-        let mut v: Vec<(f64, &Classification)> = self
+        let mut cases: Vec<_> = self
             .fit
             .cases
             .iter()
-            .filter(|c| c.aspect_ratio == rmax && c.replica == 0)
-            .map(|c| (c.orientation_deg, &c.classification))
+            .filter(|c| c.aspect_ratio == rmax)
             .collect();
-        v.sort_by(|a, b| a.0.total_cmp(&b.0));
+        cases.sort_by(|a, b| {
+            (a.orientation_deg.total_cmp(&b.orientation_deg)).then(a.replica.cmp(&b.replica))
+        });
+        let mut v: Vec<(f64, Vec<&Classification>)> = Vec::new();
+        for c in cases {
+            match v.last_mut() {
+                Some((t, cs)) if *t == c.orientation_deg => cs.push(&c.classification),
+                _ => v.push((c.orientation_deg, vec![&c.classification])),
+            }
+        }
         v
+    }
+
+    /// Crack classification per orientation at the largest aspect ratio, replica 0, by θ.
+    pub fn largest_r_classifications(&self) -> Vec<(f64, &Classification)> {
+        self.largest_r_replicas()
+            .into_iter()
+            .map(|(t, cs)| (t, cs[0]))
+            .collect()
     }
 }
 

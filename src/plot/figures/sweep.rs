@@ -3,8 +3,10 @@
 
 use super::{Files, Inputs, single};
 use crate::analysis::classify::Classification;
+use crate::analysis::fit::mean_sd;
+use crate::analysis::rose::Rose;
 use crate::error::Result;
-use crate::plot::curves::{Chart, Series, figure, palette};
+use crate::plot::curves::{Chart, Series, figure, palette, sequential};
 use crate::plot::rose::{self, RosePanel};
 use crate::units::to_mpa;
 
@@ -49,7 +51,7 @@ pub fn fig12_ucs_vs_orientation_and_aspect_ratio(inp: &Inputs, out: &mut Files) 
                 ..Series::marked(
                     format!("θ = {t}°"),
                     pts.iter().map(|p| (p.0, p.1)).collect(),
-                    palette(k),
+                    sequential(k, thetas.len()),
                 )
             }
         })
@@ -176,7 +178,7 @@ pub fn fig14_ucs_0_to_30_deg(inp: &Inputs, out: &mut Files) -> Result<()> {
     Ok(())
 }
 
-/// A chart of crack measures against θ at the largest aspect ratio (replica 0, at the stop).
+/// A chart of crack measures against θ at the largest aspect ratio (at the stop).
 fn against_theta(inp: &Inputs, title: String, y_label: &str, series: Vec<Series>) -> Chart {
     Chart {
         title,
@@ -188,32 +190,49 @@ fn against_theta(inp: &Inputs, title: String, y_label: &str, series: Vec<Series>
     }
 }
 
-/// (θ, f(classification)) at the largest aspect ratio, replica 0.
-fn per_theta(inp: &Inputs, f: &dyn Fn(&Classification) -> f64) -> Vec<(f64, f64)> {
-    inp.largest_r_classifications()
+/// A marked series of f(classification) against θ at the largest aspect ratio: the mean over
+/// the replicas with ± 1 sd bars; orientations where f is undefined (NaN, a 0/0 share) in every
+/// replica are left out, and a replica where it is undefined does not count in the mean.
+fn per_theta(
+    inp: &Inputs,
+    label: &str,
+    colour: plotters::style::RGBColor,
+    f: &dyn Fn(&Classification) -> f64,
+) -> Series {
+    let stats: Vec<(f64, f64, f64)> = inp
+        .largest_r_replicas()
         .iter()
-        .map(|(t, c)| (*t, f(c)))
-        .collect()
+        .filter_map(|(t, cs)| {
+            let v: Vec<f64> = cs.iter().map(|c| f(c)).filter(|x| x.is_finite()).collect();
+            (!v.is_empty()).then(|| {
+                let (m, sd) = mean_sd(&v);
+                (*t, m, sd)
+            })
+        })
+        .collect();
+    Series {
+        errors: (inp.replicas() > 1).then(|| stats.iter().map(|s| s.2).collect()),
+        ..Series::marked(label, stats.iter().map(|s| (s.0, s.1)).collect(), colour)
+    }
 }
 
 /// Fig 15: crack counts at the stop vs θ (largest R, replica 0).
 pub fn fig15_crack_counts(inp: &Inputs, out: &mut Files) -> Result<()> {
     let rmax = inp.params.sweep.largest_aspect_ratio();
-    let pts = |f: &dyn Fn(&Classification) -> f64| per_theta(inp, f);
     let chart = against_theta(
         inp,
         format!("R = {rmax}"),
         "cracks at the stop (-)",
         vec![
-            Series::marked("tension", pts(&|c| c.at_stop.tension() as f64), palette(0)),
-            Series::marked("shear", pts(&|c| c.at_stop.shear() as f64), palette(1)),
-            Series::marked("total", pts(&|c| c.at_stop.total() as f64), palette(6)),
+            per_theta(inp, "tension", palette(0), &|c| c.at_stop.tension() as f64),
+            per_theta(inp, "shear", palette(1), &|c| c.at_stop.shear() as f64),
+            per_theta(inp, "total", palette(6), &|c| c.at_stop.total() as f64),
         ],
     );
     single(
         out,
         "fig15_crack_counts.svg",
-        "Fig 15: crack counts vs grain orientation",
+        &format!("Fig 15: crack counts vs grain orientation{}", inp.spread()),
         chart,
     )
 }
@@ -221,7 +240,6 @@ pub fn fig15_crack_counts(inp: &Inputs, out: &mut Files) -> Result<()> {
 /// Fig 16: intra- and inter-granular shares vs θ (largest R, replica 0).
 pub fn fig16_intra_inter_shares(inp: &Inputs, out: &mut Files) -> Result<()> {
     let rmax = inp.params.sweep.largest_aspect_ratio();
-    let pts = |f: &dyn Fn(&Classification) -> f64| per_theta(inp, f);
     // Shares within one mode are dashed: with almost every crack tensile, the tension share lies
     // on top of the overall one.
     let dashed = |s: Series| Series { dashed: true, ..s };
@@ -230,32 +248,30 @@ pub fn fig16_intra_inter_shares(inp: &Inputs, out: &mut Files) -> Result<()> {
         format!("R = {rmax} (no point where a share is 0/0)"),
         "share (%)",
         vec![
-            Series::marked(
-                "intra-granular / all",
-                pts(&|c| 100.0 * c.at_stop.intra_share()),
-                palette(0),
-            ),
-            Series::marked(
-                "inter-granular / all",
-                pts(&|c| 100.0 * (1.0 - c.at_stop.intra_share())),
-                palette(1),
-            ),
-            dashed(Series::marked(
+            per_theta(inp, "intra-granular / all", palette(0), &|c| {
+                100.0 * c.at_stop.intra_share()
+            }),
+            per_theta(inp, "inter-granular / all", palette(1), &|c| {
+                100.0 * (1.0 - c.at_stop.intra_share())
+            }),
+            dashed(per_theta(
+                inp,
                 "intra-granular shear / all shear",
-                pts(&|c| 100.0 * c.at_stop.intra_share_of_shear()),
                 palette(2),
+                &|c| 100.0 * c.at_stop.intra_share_of_shear(),
             )),
-            dashed(Series::marked(
+            dashed(per_theta(
+                inp,
                 "intra-granular tension / all tension",
-                pts(&|c| 100.0 * c.at_stop.intra_share_of_tension()),
                 palette(3),
+                &|c| 100.0 * c.at_stop.intra_share_of_tension(),
             )),
         ],
     );
     single(
         out,
         "fig16_intra_inter_shares.svg",
-        "Fig 16: intra- vs inter-granular cracks",
+        &format!("Fig 16: intra- vs inter-granular cracks{}", inp.spread()),
         chart,
     )
 }
@@ -263,27 +279,50 @@ pub fn fig16_intra_inter_shares(inp: &Inputs, out: &mut Files) -> Result<()> {
 /// Fig 17: rose diagrams of the cracks at the stop, every tested θ.
 pub fn fig17_crack_rose_diagrams(inp: &Inputs, out: &mut Files) -> Result<()> {
     let rmax = inp.params.sweep.largest_aspect_ratio();
-    let rows = inp.largest_r_classifications();
-    // Fig 17: rose diagrams.
-    let mut rose_panels = Vec::new();
+    // Every replica's cracks in one rose per orientation and class.
+    let pool = |cs: &[&Classification], class: &dyn Fn(&Classification) -> &Rose| {
+        Rose::pooled(cs.iter().map(|c| class(c))).expect("every orientation has a test")
+    };
+    let pooled: Vec<(f64, [Rose; 5])> = inp
+        .largest_r_replicas()
+        .iter()
+        .map(|(t, cs)| {
+            (
+                *t,
+                [
+                    pool(cs, &|c| &c.roses.intra_tension),
+                    pool(cs, &|c| &c.roses.intra_shear),
+                    pool(cs, &|c| &c.roses.inter_tension),
+                    pool(cs, &|c| &c.roses.inter_shear),
+                    pool(cs, &|c| &c.roses.all),
+                ],
+            )
+        })
+        .collect();
     // Every tested orientation (the paper shows 0, 10, 45, 60 and 90°).
-    for (t, c) in &rows {
-        let dom = c
-            .dominant_deg
-            .map(|d| format!(", dominant {d:.0}°"))
-            .unwrap_or_default();
-        rose_panels.push(RosePanel {
-            title: format!("θ = {t}°{dom}"),
+    let rose_panels: Vec<RosePanel> = pooled
+        .iter()
+        .map(|(t, r)| RosePanel {
+            title: format!(
+                "θ = {t}°{}",
+                r[4].dominant_deg()
+                    .map(|d| format!(", dominant {d:.0}°"))
+                    .unwrap_or_default()
+            ),
             roses: vec![
-                ("intra tension", &c.roses.intra_tension, palette(0)),
-                ("intra shear", &c.roses.intra_shear, palette(2)),
-                ("inter tension", &c.roses.inter_tension, palette(1)),
-                ("inter shear", &c.roses.inter_shear, palette(3)),
+                ("intra tension", &r[0], palette(0)),
+                ("intra shear", &r[1], palette(2)),
+                ("inter tension", &r[2], palette(1)),
+                ("inter shear", &r[3], palette(3)),
             ],
-        });
-    }
+        })
+        .collect();
+    let replicas = match inp.replicas() {
+        1 => String::new(),
+        n => format!(", {n} replicas pooled"),
+    };
     let title = format!(
-        "Fig 17: crack orientation (R = {rmax}, at the stop; 0° = x axis, 90° = loading axis)"
+        "Fig 17: crack orientation (R = {rmax}, at the stop{replicas}; 0° = x axis, 90° = loading axis)"
     );
     let svg = rose::figure(&title, &rose_panels, rose_panels.len().min(5), 320)?;
     out.insert("fig17_crack_rose_diagrams.svg".into(), svg.into_bytes());
