@@ -74,6 +74,8 @@ pub struct Chart {
     pub x_ticks: Option<Vec<f64>>,
     /// One unit as long across as up (Mohr circles, sketches).
     pub equal_axes: bool,
+    /// Values y cannot leave (0–100 for a share in %): error bars stop there.
+    pub y_bounds: Option<(f64, f64)>,
 }
 
 fn err(e: impl std::fmt::Display) -> Error {
@@ -105,6 +107,12 @@ pub fn sequential(k: usize, n: usize) -> RGBColor {
     let mix = |a: f64, b: f64| (a + f * (b - a)).round() as u8;
     let (a, b) = (RAMP[i], RAMP[i + 1]);
     RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// Colour of member `k` of `n` ordered series: the categorical palette while it has a colour
+/// for each, the sequential scale beyond.
+pub fn ordered(k: usize, n: usize) -> RGBColor {
+    if n <= 8 { palette(k) } else { sequential(k, n) }
 }
 
 /// Colour `k` of a categorical palette (colour-blind friendly, Okabe–Ito).
@@ -292,6 +300,11 @@ fn build<'a, 'b>(
         .map_err(err)
 }
 
+/// `y` within the chart's `y_bounds`.
+fn bounded(c: &Chart, y: f64) -> f64 {
+    c.y_bounds.map_or(y, |(lo, hi)| y.clamp(lo, hi))
+}
+
 fn draw(area: &DrawingArea<SVGBackend, Shift>, c: &Chart) -> Result<()> {
     let (mut x0, mut x1) = range(c.series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
     let ys = c.series.iter().flat_map(|s| {
@@ -302,7 +315,7 @@ fn draw(area: &DrawingArea<SVGBackend, Shift>, c: &Chart) -> Result<()> {
                 .and_then(|e| e.get(k))
                 .copied()
                 .unwrap_or(0.0);
-            [p.1 - e, p.1 + e]
+            [bounded(c, p.1 - e), bounded(c, p.1 + e)]
         })
     });
     let (mut y0, mut y1) = match &c.band {
@@ -437,7 +450,7 @@ fn draw(area: &DrawingArea<SVGBackend, Shift>, c: &Chart) -> Result<()> {
                 if *e > 0.0 && p.1.is_finite() {
                     chart
                         .draw_series(std::iter::once(PathElement::new(
-                            vec![(p.0, p.1 - e), (p.0, p.1 + e)],
+                            vec![(p.0, bounded(c, p.1 - e)), (p.0, bounded(c, p.1 + e))],
                             colour.stroke_width(1),
                         )))
                         .map_err(err)?;
@@ -503,6 +516,8 @@ mod tests {
         for w in all.windows(2) {
             assert_ne!(w[0], w[1]);
         }
+        assert_eq!(ordered(3, 6), palette(3), "the palette while it lasts");
+        assert_eq!(ordered(3, 10), sequential(3, 10));
     }
 
     #[test]

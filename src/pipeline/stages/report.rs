@@ -182,7 +182,7 @@ pub struct Params {
 
 impl Stage for Report {
     const NAME: &'static str = "report";
-    const VERSION: u32 = 12;
+    const VERSION: u32 = 13;
 
     type Params = Params;
 

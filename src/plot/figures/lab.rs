@@ -5,7 +5,7 @@ use super::{Files, Inputs};
 use crate::error::Result;
 use crate::geometry::Point;
 use crate::geometry::polygon::{disc, rectangle};
-use crate::plot::curves::{Chart, Series, figure, palette};
+use crate::plot::curves::{Chart, Series, figure, ordered, palette};
 use crate::plot::maps::{self, Legend, Panel};
 use crate::units::to_mpa;
 
@@ -135,13 +135,14 @@ pub fn fig13_stress_strain_per_aspect_ratio(inp: &Inputs, out: &mut Files) -> Re
     let mut panels = Vec::new();
     for &r in &study.sweep.aspect_ratios {
         let mut series = Vec::new();
-        for (k, &t) in study.sweep.orientations_deg.iter().enumerate() {
+        let thetas = &study.sweep.orientations_deg;
+        for (k, &t) in thetas.iter().enumerate() {
             if let Some(u) = inp.ucs(r, t) {
                 let h = &u.history;
                 series.push(Series::line(
                     format!("θ = {t}°"),
                     h.iter().map(|p| (100.0 * p.0, to_mpa(p.2))).collect(),
-                    palette(k),
+                    ordered(k, thetas.len()),
                 ));
             }
         }
@@ -157,7 +158,10 @@ pub fn fig13_stress_strain_per_aspect_ratio(inp: &Inputs, out: &mut Files) -> Re
     out.insert(
         "fig13_stress_strain_per_aspect_ratio.svg".into(),
         figure(
-            "Fig 13: stress–strain curves for every aspect ratio",
+            &format!(
+                "Fig 13: stress–strain curves for every aspect ratio{}",
+                inp.one_replica()
+            ),
             &panels,
             2,
             520,

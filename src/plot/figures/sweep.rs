@@ -6,7 +6,7 @@ use crate::analysis::classify::Classification;
 use crate::analysis::fit::mean_sd;
 use crate::analysis::rose::Rose;
 use crate::error::Result;
-use crate::plot::curves::{Chart, Series, figure, palette, sequential};
+use crate::plot::curves::{Chart, Series, figure, ordered, palette};
 use crate::plot::rose::{self, RosePanel};
 use crate::units::to_mpa;
 
@@ -51,7 +51,7 @@ pub fn fig12_ucs_vs_orientation_and_aspect_ratio(inp: &Inputs, out: &mut Files) 
                 ..Series::marked(
                     format!("θ = {t}°"),
                     pts.iter().map(|p| (p.0, p.1)).collect(),
-                    sequential(k, thetas.len()),
+                    ordered(k, thetas.len()),
                 )
             }
         })
@@ -229,6 +229,10 @@ pub fn fig15_crack_counts(inp: &Inputs, out: &mut Files) -> Result<()> {
             per_theta(inp, "total", palette(6), &|c| c.at_stop.total() as f64),
         ],
     );
+    let chart = Chart {
+        y_bounds: Some((0.0, f64::INFINITY)),
+        ..chart
+    };
     single(
         out,
         "fig15_crack_counts.svg",
@@ -268,6 +272,10 @@ pub fn fig16_intra_inter_shares(inp: &Inputs, out: &mut Files) -> Result<()> {
             )),
         ],
     );
+    let chart = Chart {
+        y_bounds: Some((0.0, 100.0)),
+        ..chart
+    };
     single(
         out,
         "fig16_intra_inter_shares.svg",
