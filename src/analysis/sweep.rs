@@ -70,6 +70,22 @@ pub struct FitResult {
     pub envelope: Option<LinearFit>,
 }
 
+/// The tests of aspect ratio `r` by orientation (ascending), each orientation's by replica.
+pub fn by_orientation(cases: &[CaseRow], r: f64) -> Vec<(f64, Vec<&CaseRow>)> {
+    let mut of_r: Vec<&CaseRow> = cases.iter().filter(|c| c.aspect_ratio == r).collect();
+    of_r.sort_by(|a, b| {
+        (a.orientation_deg.total_cmp(&b.orientation_deg)).then(a.replica.cmp(&b.replica))
+    });
+    let mut groups: Vec<(f64, Vec<&CaseRow>)> = Vec::new();
+    for c in of_r {
+        match groups.last_mut() {
+            Some((t, g)) if *t == c.orientation_deg => g.push(c),
+            _ => groups.push((c.orientation_deg, vec![c])),
+        }
+    }
+    groups
+}
+
 fn sorted(mut v: Vec<f64>) -> Vec<f64> {
     v.sort_by(f64::total_cmp);
     v.dedup();

@@ -124,24 +124,10 @@ impl<'a> Inputs<'a> {
             .map(|m| m + 1)
             .unwrap_or(0);
         let rmax = per.iter().map(|p| p.aspect_ratio).fold(f64::NAN, f64::max);
-        let mut cases: Vec<&CaseRow> = fit
-            .cases
-            .iter()
-            .filter(|c| c.aspect_ratio == rmax)
+        let largest: Vec<Orientation> = crate::analysis::sweep::by_orientation(&fit.cases, rmax)
+            .into_iter()
+            .map(|(theta, cases)| Orientation { theta, cases })
             .collect();
-        cases.sort_by(|a, b| {
-            (a.orientation_deg.total_cmp(&b.orientation_deg)).then(a.replica.cmp(&b.replica))
-        });
-        let mut largest: Vec<Orientation> = Vec::new();
-        for c in cases {
-            match largest.last_mut() {
-                Some(o) if o.theta == c.orientation_deg => o.cases.push(c),
-                _ => largest.push(Orientation {
-                    theta: c.orientation_deg,
-                    cases: vec![c],
-                }),
-            }
-        }
         Inputs {
             fit,
             ev,

@@ -233,23 +233,10 @@ impl Inputs {
     /// replica's (by replica).
     pub fn largest_r_replicas(&self) -> Vec<(f64, Vec<&Classification>)> {
         let rmax = self.params.sweep.largest_aspect_ratio();
-        let mut cases: Vec<_> = self
-            .fit
-            .cases
-            .iter()
-            .filter(|c| c.aspect_ratio == rmax)
-            .collect();
-        cases.sort_by(|a, b| {
-            (a.orientation_deg.total_cmp(&b.orientation_deg)).then(a.replica.cmp(&b.replica))
-        });
-        let mut v: Vec<(f64, Vec<&Classification>)> = Vec::new();
-        for c in cases {
-            match v.last_mut() {
-                Some((t, cs)) if *t == c.orientation_deg => cs.push(&c.classification),
-                _ => v.push((c.orientation_deg, vec![&c.classification])),
-            }
-        }
-        v
+        crate::analysis::sweep::by_orientation(&self.fit.cases, rmax)
+            .into_iter()
+            .map(|(t, cs)| (t, cs.into_iter().map(|c| &c.classification).collect()))
+            .collect()
     }
 
     /// Crack classification per orientation at the largest aspect ratio, replica 0, by θ.

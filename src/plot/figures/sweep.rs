@@ -178,13 +178,21 @@ pub fn fig14_ucs_0_to_30_deg(inp: &Inputs, out: &mut Files) -> Result<()> {
     Ok(())
 }
 
-/// A chart of crack measures against θ at the largest aspect ratio (at the stop).
-fn against_theta(inp: &Inputs, title: String, y_label: &str, series: Vec<Series>) -> Chart {
+/// A chart of crack measures (within `y_bounds`) against θ at the largest aspect ratio (at the
+/// stop).
+fn against_theta(
+    inp: &Inputs,
+    title: String,
+    y_label: &str,
+    y_bounds: (f64, f64),
+    series: Vec<Series>,
+) -> Chart {
     Chart {
         title,
         x_label: "θ (°)".into(),
         x_ticks: Some(inp.tested_orientations()),
         y_label: y_label.into(),
+        y_bounds: Some(y_bounds),
         series,
         ..Chart::default()
     }
@@ -216,23 +224,20 @@ fn per_theta(
     }
 }
 
-/// Fig 15: crack counts at the stop vs θ (largest R, replica 0).
+/// Fig 15: crack counts at the stop vs θ (largest R, mean ± sd over replicas).
 pub fn fig15_crack_counts(inp: &Inputs, out: &mut Files) -> Result<()> {
     let rmax = inp.params.sweep.largest_aspect_ratio();
     let chart = against_theta(
         inp,
         format!("R = {rmax}"),
         "cracks at the stop (-)",
+        (0.0, f64::INFINITY),
         vec![
             per_theta(inp, "tension", palette(0), &|c| c.at_stop.tension() as f64),
             per_theta(inp, "shear", palette(1), &|c| c.at_stop.shear() as f64),
             per_theta(inp, "total", palette(6), &|c| c.at_stop.total() as f64),
         ],
     );
-    let chart = Chart {
-        y_bounds: Some((0.0, f64::INFINITY)),
-        ..chart
-    };
     single(
         out,
         "fig15_crack_counts.svg",
@@ -241,7 +246,7 @@ pub fn fig15_crack_counts(inp: &Inputs, out: &mut Files) -> Result<()> {
     )
 }
 
-/// Fig 16: intra- and inter-granular shares vs θ (largest R, replica 0).
+/// Fig 16: intra- and inter-granular shares vs θ (largest R, mean ± sd over replicas).
 pub fn fig16_intra_inter_shares(inp: &Inputs, out: &mut Files) -> Result<()> {
     let rmax = inp.params.sweep.largest_aspect_ratio();
     // Shares within one mode are dashed: with almost every crack tensile, the tension share lies
@@ -251,6 +256,7 @@ pub fn fig16_intra_inter_shares(inp: &Inputs, out: &mut Files) -> Result<()> {
         inp,
         format!("R = {rmax} (no point where a share is 0/0)"),
         "share (%)",
+        (0.0, 100.0),
         vec![
             per_theta(inp, "intra-granular / all", palette(0), &|c| {
                 100.0 * c.at_stop.intra_share()
@@ -272,10 +278,6 @@ pub fn fig16_intra_inter_shares(inp: &Inputs, out: &mut Files) -> Result<()> {
             )),
         ],
     );
-    let chart = Chart {
-        y_bounds: Some((0.0, 100.0)),
-        ..chart
-    };
     single(
         out,
         "fig16_intra_inter_shares.svg",
