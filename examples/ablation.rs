@@ -356,7 +356,7 @@ fn main() -> anyhow::Result<()> {
             let t = std::time::Instant::now();
             let bar = indicatif::ProgressBar::hidden();
             let (run, u, _) =
-                uniaxial::run(&ucs_spec, &table, &loading, s.particles.density, &bar)?;
+                uniaxial::run(&ucs_spec, &table, &loading, s.particles.density, 0, &bar)?;
             let (_, b) = brazilian::run(&braz_spec, &table, &loading, s.particles.density, &bar)?;
             let cracks = &run.cracks[..u.cracks_at_stop.min(run.cracks.len())];
             let share = |f: &dyn Fn(&gbm2d::record::BreakEvent) -> bool| {

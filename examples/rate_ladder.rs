@@ -55,6 +55,7 @@ fn main() -> anyhow::Result<()> {
             &calibrated.table,
             &loading,
             study.particles.density,
+            0,
             &indicatif::ProgressBar::hidden(),
         )?;
         println!(

@@ -35,6 +35,35 @@ struct RawStudy {
     analysis: RawAnalysis,
     verification: RawVerification,
     biaxial: RawBiaxial,
+    #[serde(default)]
+    export: RawExport,
+}
+
+/// Most intermediate UCS states a study may ask for: each is a full VTK state of the specimen
+/// (~1 MB of XML at the quick resolution).
+pub const MAX_SERIES_STATES: u32 = 50;
+
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawExport {
+    #[serde(default)]
+    ucs_series_states: u32,
+}
+
+impl RawExport {
+    /// The optional `[export]` section.
+    fn validate(&self, c: &Checker) -> Result<Export> {
+        if self.ucs_series_states > MAX_SERIES_STATES {
+            return Err(c.fail(
+                "export.ucs_series_states",
+                self.ucs_series_states,
+                &format!("must be in 0..={MAX_SERIES_STATES}"),
+            ));
+        }
+        Ok(Export {
+            ucs_series_states: self.ucs_series_states,
+        })
+    }
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -608,6 +637,25 @@ pub struct Study {
     pub required_trends: Vec<String>,
     /// Confining stresses of the biaxial tests that give the model's friction angle [Pa].
     pub confining_stresses: Vec<f64>,
+    /// Optional extra outputs. Left out of the serialized study while off, so that a study
+    /// without them keeps its digest and the report its key (see the cache doc, `pipeline`).
+    #[serde(default, skip_serializing_if = "Export::is_off")]
+    pub export: Export,
+}
+
+/// Optional extra outputs.
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize, PartialEq, Eq)]
+pub struct Export {
+    /// States of each UCS test written between its start and its stop, besides the peak and the
+    /// stop, for a ParaView `.pvd` time series (0: none) [-].
+    pub ucs_series_states: u32,
+}
+
+impl Export {
+    /// Whether every extra output is off.
+    pub fn is_off(&self) -> bool {
+        *self == Export::default()
+    }
 }
 
 /// Analysis settings.
@@ -955,6 +1003,7 @@ fn validate(r: RawStudy, source: &str) -> Result<Study> {
         analysis: r.analysis.validate(&c)?,
         required_trends: r.verification.validate(&c)?,
         confining_stresses: r.biaxial.validate(&c)?,
+        export: r.export.validate(&c)?,
         name: r.name,
         seed: r.seed,
         replicas: r.replicas,
@@ -987,6 +1036,8 @@ mod tests {
 
     #[test]
     fn each_rule_names_its_field() {
+        let e = bad(|s| format!("{s}\n[export]\nucs_series_states = 51\n"));
+        assert!(e.contains("export.ucs_series_states = 51"), "{e}");
         let e = bad(|s| s.replace("area_fraction = 0.48", "area_fraction = -0.1"));
         assert!(e.contains("minerals[0].area_fraction = -0.1"), "{e}");
         let e = bad(|s| s.replace("area_fraction = 0.48", "area_fraction = 0.5"));

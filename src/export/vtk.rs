@@ -311,3 +311,21 @@ pub fn snapshot(
     }
     .write()
 }
+
+/// A ParaView data-set collection (.pvd): the given (model time [s], file name) frames as one
+/// time series, in the order given.
+pub fn pvd(frames: &[(f64, String)]) -> String {
+    let mut o = String::from(
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" \
+         byte_order=\"LittleEndian\">\n<Collection>\n",
+    );
+    for (time, file) in frames {
+        writeln!(
+            o,
+            "<DataSet timestep=\"{time:e}\" part=\"0\" file=\"{file}\"/>"
+        )
+        .expect("writing to a String");
+    }
+    o.push_str("</Collection>\n</VTKFile>\n");
+    o
+}

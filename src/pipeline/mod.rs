@@ -11,7 +11,10 @@
 //! * `instance`: the instance id (case and replica labels);
 //! * `params`: the part of the study the stage reads — its `Stage::params`, which is also all
 //!   that its `run` receives of the study (see [`stage`]) — with sorted keys, floats written in their
-//!   shortest round-trip form (so the bits are exact), units in the names;
+//!   shortest round-trip form (so the bits are exact), units in the names; an optional setting
+//!   that only adds output files (`[export]`) is left out while it is off, so that turning it on
+//!   changes the keys of exactly the instances that write the files and a study without it keeps
+//!   the keys it had before the setting existed;
 //! * `upstream`: for each upstream instance it reads, the **digest of that instance's outputs**,
 //!   not its key — early cutoff: an upstream rerun that produces identical bytes does not
 //!   invalidate anything downstream;

@@ -159,7 +159,7 @@ pub fn run(
     let steps_confining = s.step;
     conf.width0 = Confinement::width(&s);
     let h = Confinement::height(&s);
-    let run = platens::run(&mut s, loading, h, &mut conf, bar)?;
+    let run = platens::run(&mut s, loading, h, &mut conf, 0, bar)?;
     let p = run.samples[run.peak];
     let width = conf.width0 * (1.0 + p.lateral_strain);
     let summary = BiaxialSummary {

@@ -41,7 +41,7 @@ pub fn run(
     let mut s = solver(spec, table, loading, density);
     let d = spec_width(spec);
     let length0 = platens::add_platens(&mut s, 0.1 * d);
-    let run = platens::run(&mut s, loading, length0, &mut platens::FreeSides, bar)?;
+    let run = platens::run(&mut s, loading, length0, &mut platens::FreeSides, 0, bar)?;
     let p = run.samples[run.peak];
     let summary = BrazilianSummary {
         peak_load: p.force,

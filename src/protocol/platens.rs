@@ -90,6 +90,9 @@ pub struct PlatenRun {
     pub at_peak: Snapshot,
     /// State at the stop.
     pub at_stop: Snapshot,
+    /// States in between, evenly spaced in samples, in step order, none at the peak's or the
+    /// stop's step (empty unless asked for; [`Series`]).
+    pub series: Vec<Snapshot>,
     /// Timestep used at the end [s].
     pub timestep: f64,
 }
@@ -310,6 +313,46 @@ impl PeakWatch {
     }
 }
 
+/// States taken every `stride`-th sample for a time series whose length is unknown in advance:
+/// when more than twice the wanted count are held, the stride doubles and every other state is
+/// dropped, so between `wanted` and `2 wanted` evenly spaced states remain whenever the test stops.
+#[derive(Debug, Clone)]
+pub struct Series<T> {
+    wanted: usize,
+    stride: usize,
+    /// (sample index, state), in sample order.
+    kept: Vec<(usize, T)>,
+}
+
+impl<T> Series<T> {
+    /// A series of at least `wanted` states (0: none is ever taken).
+    pub fn new(wanted: usize) -> Series<T> {
+        Series {
+            wanted,
+            stride: 1,
+            kept: Vec::new(),
+        }
+    }
+
+    /// Offer sample `index` (0, 1, 2, … in order); `take` makes its state only if it is kept.
+    pub fn offer(&mut self, index: usize, take: impl FnOnce() -> T) {
+        if self.wanted == 0 || !index.is_multiple_of(self.stride) {
+            return;
+        }
+        self.kept.push((index, take()));
+        if self.kept.len() > 2 * self.wanted {
+            self.stride *= 2;
+            let stride = self.stride;
+            self.kept.retain(|(i, _)| i.is_multiple_of(stride));
+        }
+    }
+
+    /// The kept states with their sample indices.
+    pub fn into_states(self) -> Vec<(usize, T)> {
+        self.kept
+    }
+}
+
 /// Steps per sampling window: a twentieth of the ramp, at least 10.
 pub fn window_steps(loading: &Loading) -> u64 {
     (loading.ramp_steps / 20).max(10)
@@ -317,16 +360,19 @@ pub fn window_steps(loading: &Loading) -> u64 {
 
 /// Drive the platens until the stop rule fires. `length0` is the initial platen separation [m].
 /// Every step's platen force, axial and lateral strain enter the sampling window's mean.
+/// `series_states`: how many states in between to keep at least ([`PlatenRun::series`]).
 pub fn run(
     s: &mut Solver,
     loading: &Loading,
     length0: f64,
     sides: &mut dyn Sides,
+    series_states: usize,
     bar: &indicatif::ProgressBar,
 ) -> Result<PlatenRun> {
     let every = window_steps(loading);
     let mut watch = PeakWatch::new(loading);
     let mut window = Window::default();
+    let mut series = Series::new(series_states);
     let mut at_peak = snapshot(s);
     let mut k: u64 = 0;
     let stop = loop {
@@ -355,6 +401,7 @@ pub fn run(
         if new_peak {
             at_peak = snapshot(s);
         }
+        series.offer(watch.samples.len() - 1, || snapshot(s));
         bar.set_message(format!(
             "ε = {:.3e}, F/F_peak = {:.2}, cracks {}",
             sample.axial_strain,
@@ -367,6 +414,12 @@ pub fn run(
     };
     // The stop state before the catalog is moved out: its crack prefix is the whole catalog.
     let at_stop = snapshot(s);
+    let series = series
+        .into_states()
+        .into_iter()
+        .map(|(_, state)| state)
+        .filter(|state| state.step != at_peak.step && state.step != at_stop.step)
+        .collect();
     Ok(PlatenRun {
         samples: watch.samples,
         peak: watch.peak,
@@ -374,6 +427,7 @@ pub fn run(
         cracks: std::mem::take(&mut s.breaks),
         at_peak,
         at_stop,
+        series,
         timestep: s.dt,
     })
 }
@@ -436,5 +490,34 @@ mod tests {
         assert_eq!(feed(Some(7001), None), None);
         // A drop to 50 % from step 6000 fires at the end of the first window wholly inside it.
         assert_eq!(feed(None, Some(6000)), Some((StopReason::PostPeak, 6400)));
+    }
+
+    #[test]
+    fn a_series_keeps_between_wanted_and_twice_wanted_evenly_spaced_states_to_the_end() {
+        for wanted in 1..6usize {
+            for samples in 1..300usize {
+                let mut series = Series::new(wanted);
+                for k in 0..samples {
+                    series.offer(k, || 10 * k);
+                }
+                let kept = series.into_states();
+                assert!(kept.iter().all(|&(i, state)| state == 10 * i));
+                // Every multiple of one stride from the first sample up to the last one.
+                let stride = kept.get(1).map_or(samples, |&(second, _)| second);
+                assert!(
+                    kept.iter().enumerate().all(|(n, &(i, _))| i == n * stride),
+                    "{kept:?}"
+                );
+                assert!(samples - 1 - kept.last().unwrap().0 < stride, "{kept:?}");
+                assert!(kept.len() <= 2 * wanted, "{wanted} {samples}: {kept:?}");
+                assert!(
+                    kept.len() >= wanted.min(samples),
+                    "{wanted} {samples}: {kept:?}"
+                );
+            }
+        }
+        let mut none = Series::<u8>::new(0);
+        none.offer(0, || unreachable!("no state is taken when none is wanted"));
+        assert!(none.into_states().is_empty());
     }
 }

@@ -118,12 +118,14 @@ pub fn summarize(run: &PlatenRun, width: f64) -> UcsSummary {
     }
 }
 
-/// Run a UCS test on an assembled rectangular specimen.
+/// Run a UCS test on an assembled rectangular specimen, keeping at least `series_states` states
+/// between its start and its stop ([`PlatenRun::series`]).
 pub fn run(
     spec: &AssembledSpecimen,
     table: &MaterialTable,
     loading: &Loading,
     density: f64,
+    series_states: usize,
     bar: &indicatif::ProgressBar,
 ) -> Result<(PlatenRun, UcsSummary, Solver)> {
     let mut s = solver(spec, table, loading, density);
@@ -131,7 +133,7 @@ pub fn run(
     let length0 = platens::add_platens(&mut s, 0.25 * spec_width(spec));
     let gauge = LateralGauge::new(&s, 2.0 * rmax);
     let mut gauge = gauge;
-    let run = platens::run(&mut s, loading, length0, &mut gauge, bar)?;
+    let run = platens::run(&mut s, loading, length0, &mut gauge, series_states, bar)?;
     let summary = summarize(&run, spec_width(spec));
     Ok((run, summary, s))
 }

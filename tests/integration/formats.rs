@@ -211,6 +211,57 @@ pub fn check_exports(root: &Path, label: &str) {
         assert!(units.contains_key(*n), "no unit for {n}");
     }
     assert_eq!(df.column("cracks").unwrap().dtype(), &DataType::UInt64);
+    check_series(&fig, label, &stop);
+}
+
+/// The UCS time series of `label` (the tiny study asks for 3 states in between): the .pvd lists
+/// valid states of one specimen in time order, the peak among them, ending at the stop, with
+/// cracks that only accumulate.
+fn check_series(fig: &Path, label: &str, stop: &Vtp) {
+    use quick_xml::events::Event;
+    let text = std::fs::read_to_string(fig.join(format!("ucs_{label}_series.pvd"))).unwrap();
+    let mut r = quick_xml::Reader::from_str(&text);
+    let mut frames: Vec<(f64, String)> = Vec::new();
+    loop {
+        match r.read_event().unwrap() {
+            Event::Empty(e) if e.name().as_ref() == b"DataSet" => {
+                let attr = |k: &str| {
+                    String::from_utf8(e.try_get_attribute(k).unwrap().unwrap().value.to_vec())
+                        .unwrap()
+                };
+                frames.push((attr("timestep").parse().unwrap(), attr("file")));
+            }
+            Event::Eof => break,
+            _ => {}
+        }
+    }
+    let between = frames.iter().filter(|f| f.1.contains("_series_")).count();
+    assert!((1..=6).contains(&between), "{frames:?}");
+    assert!(
+        frames
+            .iter()
+            .any(|f| f.1 == format!("ucs_{label}_peak.vtp"))
+    );
+    assert_eq!(frames.last().unwrap().1, format!("ucs_{label}_stop.vtp"));
+    let mut last = (-1.0, -1.0, 0.0);
+    for (time, file) in &frames {
+        let v = Vtp::read(&fig.join(file));
+        v.check_sizes();
+        assert_eq!(v.verts, stop.verts, "{file}");
+        assert_eq!(v.field["time_s"], *time, "{file}");
+        let cracks = v
+            .ints("CellData", "cell")
+            .iter()
+            .filter(|&&c| c == 2)
+            .count() as f64;
+        assert_eq!(v.field["cracks"], cracks, "{file}");
+        assert!(
+            *time > last.0 && v.field["step"] > last.1 && cracks >= last.2,
+            "{file}"
+        );
+        last = (*time, v.field["step"], cracks);
+    }
+    assert_eq!(last.2, stop.field["cracks"]);
 }
 
 /// Every SVG in `dir`, laid out by usvg (the renderer of resvg) with the system fonts: every text

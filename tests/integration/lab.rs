@@ -48,6 +48,7 @@ fn ucs(
         table,
         loading,
         2650.0,
+        0,
         &indicatif::ProgressBar::hidden(),
     )
     .unwrap()

@@ -72,7 +72,7 @@ impl Stage for Calibrate {
             let (ucs, braz) = rayon::join(
                 || {
                     meter::charged(account, || {
-                        uniaxial::run(&ucs_spec, &table, &p.loading, p.density_kg_m3, &bars[0])
+                        uniaxial::run(&ucs_spec, &table, &p.loading, p.density_kg_m3, 0, &bars[0])
                     })
                 },
                 || {

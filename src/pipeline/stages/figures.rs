@@ -1,7 +1,9 @@
 //! figures: loads the typed results every figure reads ([`Inputs`]) and draws them
 //! ([`crate::plot::figures`], one function per figure); while loading, exports per case of
 //! replica 0 the grain polygons (text, DXF: the grains that hold balls, with the balls' grain
-//! ids), the specimen and its UCS test states (VTK), and every test's load history (CSV, Parquet).
+//! ids), the specimen and its UCS test states (VTK; with the study's `[export]
+//! ucs_series_states`, the test's time series as a ParaView `.pvd`), and every test's load history
+//! (CSV, Parquet).
 
 use crate::error::Result;
 use crate::export::grains::{ExportGrain, GrainExport};
@@ -11,6 +13,7 @@ use crate::geometry::polygon::rectangle;
 use crate::pipeline::cache::Outputs;
 use crate::pipeline::instance::confining_label;
 use crate::pipeline::stage::{Context, Stage, StageKind};
+use crate::pipeline::stages::ucs::SeriesFrame;
 use crate::pipeline::{Case, Instance, SpecimenKind};
 use crate::plot::figures::{CaseData, Inputs, MineralName, UcsData, draw};
 use crate::protocol::parse_history;
@@ -55,6 +58,22 @@ fn inputs(p: &Params, ctx: &Context, out: &mut Outputs) -> Result<Inputs> {
                         ("history.parquet", format!("history_ucs_{label}.parquet")),
                     ] {
                         out.insert(name, ctx.read(u, file)?);
+                    }
+                    // Its time series, when the study asked for one: every state and a .pvd.
+                    if u.dir.join("series.json").is_file() {
+                        let frames: Vec<SeriesFrame> = ctx.read_json(u, "series.json")?;
+                        let mut pvd = Vec::new();
+                        for f in &frames {
+                            let name = format!("ucs_{label}_{}", f.file);
+                            if f.file.starts_with("series_") {
+                                out.insert(name.clone(), ctx.read(u, &f.file)?);
+                            }
+                            pvd.push((f.time_s, name));
+                        }
+                        out.insert(
+                            format!("ucs_{label}_series.pvd"),
+                            crate::export::vtk::pvd(&pvd).into_bytes(),
+                        );
                     }
                     Some(UcsData {
                         history: parse_history(&ctx.read(u, "history.csv")?),

@@ -30,7 +30,7 @@ impl Stage for RateCheck {
         loading.ramp_steps *= 2;
         let bar = ctx.progress.add(indicatif::ProgressBar::new_spinner());
         bar.set_prefix("rate check");
-        let (_, half, _) = uniaxial::run(&spec, &cal.table, &loading, p.density_kg_m3, &bar)?;
+        let (_, half, _) = uniaxial::run(&spec, &cal.table, &loading, p.density_kg_m3, 0, &bar)?;
         bar.finish_and_clear();
         let change = cal.ucs.peak_stress / half.peak_stress - 1.0;
         let r = RateCheckResult {

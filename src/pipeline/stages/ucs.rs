@@ -1,6 +1,8 @@
 //! ucs: one uniaxial compression test of one case with the calibrated micro-parameters. Outputs
 //! the stress–strain–lateral-strain history, the summary, the crack catalog and VTK states of
-//! balls, joints and cracks at the peak and at the stop ([`crate::export::vtk::snapshot`]).
+//! balls, joints and cracks at the peak and at the stop ([`crate::export::vtk::snapshot`]); when
+//! the study asks (`[export] ucs_series_states`), states in between (`series_NN.vtp`) and the
+//! frame list of the whole series (`series.json`, [`SeriesFrame`]).
 
 use crate::config::{Loading, Study};
 use crate::error::Result;
@@ -22,16 +24,38 @@ pub struct Params {
     pub loading: Loading,
     /// Ball density [kg/m³].
     pub density_kg_m3: f64,
+    /// States in between to write at least (ucs only). Absent from the key while 0, so that
+    /// studies without a series keep their keys (it only adds files).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub series_states: u32,
+}
+
+fn is_zero(n: &u32) -> bool {
+    *n == 0
 }
 
 impl Params {
-    /// The study's loading and density.
+    /// The study's loading and density, no series.
     pub fn of(study: &Study) -> Params {
         Params {
             loading: study.loading,
             density_kg_m3: study.particles.density,
+            series_states: 0,
         }
     }
+}
+
+/// One frame of a UCS test's time series (`series.json`), in step order.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SeriesFrame {
+    /// The output file holding the state (`series_NN.vtp`, `peak.vtp` or `stop.vtp`).
+    pub file: String,
+    /// Step.
+    pub step: u64,
+    /// Model time [s].
+    pub time_s: f64,
+    /// Cracks at that state.
+    pub cracks: usize,
 }
 
 impl Stage for Ucs {
@@ -41,20 +65,59 @@ impl Stage for Ucs {
     type Params = Params;
 
     fn params(study: &Study, _: &Instance) -> Params {
-        Params::of(study)
+        Params {
+            series_states: study.export.ucs_series_states,
+            ..Params::of(study)
+        }
     }
 
     fn run(p: &Params, ctx: &Context) -> Result<Outputs> {
         let (spec, cal) = ctx.tested_specimen()?;
         let bar = ctx.progress.add(indicatif::ProgressBar::new_spinner());
         bar.set_prefix(ctx.instance.id.clone());
-        let (run, summary, _) =
-            uniaxial::run(&spec, &cal.table, &p.loading, p.density_kg_m3, &bar)?;
+        let (run, summary, _) = uniaxial::run(
+            &spec,
+            &cal.table,
+            &p.loading,
+            p.density_kg_m3,
+            p.series_states as usize,
+            &bar,
+        )?;
         bar.finish_and_clear();
         let width = uniaxial::spec_width(&spec);
         let meta = ctx.case_meta();
         let (csv, pq) = history_tables(&run.samples, &run.cracks, width, "ucs history")?;
-        Ok(Outputs::from([
+        let mut out = Outputs::new();
+        if p.series_states > 0 {
+            let mut frames = Vec::new();
+            for (k, state) in run.series.iter().enumerate() {
+                let file = format!("series_{k:02}.vtp");
+                out.insert(
+                    file.clone(),
+                    vtk::snapshot(&spec, state, &run.cracks, &meta).into_bytes(),
+                );
+                frames.push((file, state));
+            }
+            frames.extend([
+                ("stop.vtp".to_string(), &run.at_stop),
+                ("peak.vtp".to_string(), &run.at_peak),
+            ]);
+            // A test stopped on the strain limit at its peak sample: one frame for both, the
+            // stop (the sort is stable), so that the series always ends with the stop.
+            frames.sort_by_key(|(_, state)| state.step);
+            frames.dedup_by_key(|(_, state)| state.step);
+            let frames: Vec<SeriesFrame> = frames
+                .into_iter()
+                .map(|(file, state)| SeriesFrame {
+                    file,
+                    step: state.step,
+                    time_s: state.time,
+                    cracks: state.cracks,
+                })
+                .collect();
+            out.insert("series.json".to_string(), json(&frames));
+        }
+        out.extend([
             ("summary.json".to_string(), json(&summary)),
             ("history.csv".to_string(), csv),
             ("history.parquet".to_string(), pq),
@@ -67,6 +130,7 @@ impl Stage for Ucs {
                 "stop.vtp".to_string(),
                 vtk::snapshot(&spec, &run.at_stop, &run.cracks, &meta).into_bytes(),
             ),
-        ]))
+        ]);
+        Ok(out)
     }
 }
