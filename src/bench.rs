@@ -38,6 +38,10 @@ pub struct BenchResult {
     pub contact_steps_per_s: f64,
     /// Bond elements broken during the timed steps.
     pub breaks: usize,
+    /// Contact-detection rebuilds during the timed steps.
+    pub rebuilds: u64,
+    /// Timestep at the end [s].
+    pub timestep_s: f64,
     /// Share of time per phase [-].
     pub phase_share: std::collections::BTreeMap<String, f64>,
     /// Speed of each platen after the ramp [m/s].
@@ -177,6 +181,7 @@ pub fn run(b: &mut Bench, loading: &Loading) -> Result<BenchResult> {
     s.breaks.clear();
     s.times = Default::default();
     track.contact_steps = 0;
+    let rebuilds0 = s.rebuilds;
     let t0 = Instant::now();
     for k in 0..loading.steps as i64 {
         step(s, &mut track, k, 1.0)?;
@@ -208,6 +213,8 @@ pub fn run(b: &mut Bench, loading: &Loading) -> Result<BenchResult> {
         particle_steps_per_s: s.balls.len() as f64 * steps as f64 / wall,
         contact_steps_per_s: track.contact_steps as f64 / wall,
         breaks: s.breaks.len(),
+        rebuilds: s.rebuilds - rebuilds0,
+        timestep_s: s.dt,
         phase_share: phases
             .iter()
             .map(|(k, d)| (k.to_string(), d.as_secs_f64() / total))

@@ -327,7 +327,7 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
                     .map(|(k, v)| format!("{k} {:.0}%", v * 100.0))
                     .collect();
                 println!(
-                    "{} balls, {} contacts (FJ {}, SJ {}, linear {} touching + {} apart), {} threads: {:.1} M contact-steps/s ({} steps in {:.1} s; {})",
+                    "{} balls, {} contacts (FJ {}, SJ {}, linear {} touching + {} apart), {} threads: {:.1} M contact-steps/s ({} steps in {:.1} s, {} rebuilds; {})",
                     r.balls,
                     r.contacts,
                     r.contacts_by_law[0],
@@ -338,6 +338,7 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
                     r.contact_steps_per_s * 1e-6,
                     r.steps,
                     r.wall_s,
+                    r.rebuilds,
                     shares.join(", ")
                 );
             }

@@ -137,7 +137,13 @@ impl FlatJoint {
 
     /// Centroid offset s_e of element `e` along t̂ [m].
     pub fn element_offset(&self, e: usize) -> f64 {
-        -self.half_length + (e as f64 + 0.5) * self.element_length()
+        self.offset(e, self.element_length())
+    }
+
+    /// s_e for a known element length `ell` [m], so the hot loop divides once per joint.
+    #[inline]
+    fn offset(&self, e: usize, ell: f64) -> f64 {
+        -self.half_length + (e as f64 + 0.5) * ell
     }
 
     /// Whether element `e` is bonded.
@@ -192,6 +198,7 @@ impl FlatJoint {
 }
 
 impl ContactLaw for FlatJoint {
+    #[inline(always)]
     fn respond(&mut self, k: &Kinematics) -> Response {
         self.gap += k.normal_increment();
         self.bend += k.bend_increment;
@@ -218,7 +225,7 @@ impl ContactLaw for FlatJoint {
         if intact {
             let mut trials = [0.0; MAX_ELEMENTS];
             for (e, trial) in trials.iter_mut().enumerate().take(n) {
-                let sigma = p.kn * (g - th * self.element_offset(e));
+                let sigma = p.kn * (g - th * self.offset(e, ell));
                 *trial = self.shear[e] - ks_area * ds;
                 if sigma >= p.tensile
                     || trial.abs() >= (p.cohesion - sigma * p.tan_friction_angle) * area
@@ -229,7 +236,8 @@ impl ContactLaw for FlatJoint {
                 fs_sum += *trial;
             }
             if intact {
-                self.shear[..n].copy_from_slice(&trials[..n]);
+                // Elements beyond n stay at their initial 0.0, as `trials` holds them.
+                self.shear = trials;
             }
         }
         let (fn_sum, m_sum) = if intact {
@@ -247,7 +255,7 @@ impl ContactLaw for FlatJoint {
                 let trial = self.shear[e] - ks_area * ds;
                 let mut bonded = self.bonded & bit != 0;
                 if bonded {
-                    let sigma = p.kn * (g - th * self.element_offset(e));
+                    let sigma = p.kn * (g - th * self.offset(e, ell));
                     if sigma >= p.tensile {
                         bonded = false;
                         broken |= bit;

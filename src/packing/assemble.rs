@@ -214,10 +214,7 @@ pub fn assemble(
     let rmax = radii.iter().copied().fold(0.0, f64::max);
     let balls = Balls::new(&centres, &radii, 1.0);
     let mut bonds = Vec::new();
-    for (i, js) in crate::solver::candidate_pairs(&balls, gap_ratio * rmax)
-        .iter()
-        .enumerate()
-    {
+    for (i, js) in crate::solver::candidate_pairs(&balls, gap_ratio * rmax).iter() {
         for &j in js {
             let j = j as usize;
             let (a, b) = (centres[i], centres[j]);

@@ -200,10 +200,7 @@ fn measure(centres: &[Point], radii: &[f64], w: f64, h: f64, ratio: f64, cycles:
     let mut touching = vec![0usize; n];
     let mut max_overlap: f64 = 0.0;
     let balls = Balls::new(centres, radii, 1.0);
-    for (i, js) in crate::solver::candidate_pairs(&balls, 0.0)
-        .iter()
-        .enumerate()
-    {
+    for (i, js) in crate::solver::candidate_pairs(&balls, 0.0).iter() {
         for &j in js {
             let j = j as usize;
             let d = ((centres[j][0] - centres[i][0]).powi(2)

@@ -1,6 +1,7 @@
 //! Contact-set maintenance: merging detected pairs into the persistent sorted contact list, the
 //! fixed per-ball contact lists used for deterministic accumulation, and ball–wall candidates.
 
+use super::grid::Candidates;
 use super::{Contact, NewContacts, WallContact};
 use crate::contact::Law;
 use crate::geometry::polygon::segment_distance;
@@ -12,14 +13,13 @@ use crate::model::{Balls, Wall};
 /// deleted when they are not; a new candidate gets a fresh default contact.
 pub fn merge(
     contacts: Vec<Contact>,
-    candidates: &[Vec<u32>],
+    candidates: &Candidates,
     balls: &Balls,
     new: &NewContacts,
 ) -> Vec<Contact> {
-    let total: usize = candidates.iter().map(Vec::len).sum();
-    let mut out = Vec::with_capacity(total.max(contacts.len()));
+    let mut out = Vec::with_capacity(candidates.pairs().max(contacts.len()));
     let mut old = contacts.into_iter().peekable();
-    for (i, js) in candidates.iter().enumerate() {
+    for (i, js) in candidates.iter() {
         let i = i as u32;
         let mut js = js.iter().copied().peekable();
         loop {

@@ -4,11 +4,50 @@
 use crate::model::Balls;
 use rayon::prelude::*;
 
+/// Balls per task of the search: each task fills one flat list, so a search allocates once per
+/// task instead of once per ball.
+const CHUNK: usize = 512;
+
+/// Candidate pairs (i < j) in compressed rows: the partners of ball i are `js[start[i]..start[i + 1]]`,
+/// in increasing j.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Candidates {
+    start: Vec<u32>,
+    js: Vec<u32>,
+}
+
+impl Candidates {
+    /// Number of balls (rows).
+    pub fn len(&self) -> usize {
+        self.start.len().saturating_sub(1)
+    }
+
+    /// Whether there are no balls.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Number of pairs.
+    pub fn pairs(&self) -> usize {
+        self.js.len()
+    }
+
+    /// The partners j > i of ball `i`, increasing.
+    pub fn of(&self, i: usize) -> &[u32] {
+        &self.js[self.start[i] as usize..self.start[i + 1] as usize]
+    }
+
+    /// (i, partners of i) for every ball in increasing i.
+    pub fn iter(&self) -> impl Iterator<Item = (usize, &[u32])> {
+        (0..self.len()).map(|i| (i, self.of(i)))
+    }
+}
+
 /// All pairs (i < j) whose surface gap is below `skin`, grouped by i in increasing i and j.
-pub fn candidate_pairs(balls: &Balls, skin: f64) -> Vec<Vec<u32>> {
+pub fn candidate_pairs(balls: &Balls, skin: f64) -> Candidates {
     let n = balls.len();
     if n == 0 {
-        return Vec::new();
+        return Candidates::default();
     }
     let rmax = balls.radius.iter().copied().fold(0.0, f64::max);
     let (mut x0, mut y0, mut x1, mut y1) = (
@@ -46,31 +85,86 @@ pub fn candidate_pairs(balls: &Balls, skin: f64) -> Vec<Vec<u32>> {
         members[*slot as usize] = i as u32;
         *slot += 1;
     }
-    (0..n)
+    // Each task scans its balls into one list; concatenated in task order, the lists keep i order.
+    let parts: Vec<(Vec<u32>, Vec<u32>)> = (0..n.div_ceil(CHUNK))
         .into_par_iter()
-        .with_min_len(256)
-        .map(|i| {
-            let (cx, cy) = cells[i];
-            let mut out = Vec::new();
-            for gy in cy.saturating_sub(1)..=(cy + 1).min(ny - 1) {
-                for gx in cx.saturating_sub(1)..=(cx + 1).min(nx - 1) {
-                    let c = gy * nx + gx;
-                    for &j in &members[start[c] as usize..start[c + 1] as usize] {
-                        let j = j as usize;
-                        if j <= i {
-                            continue;
-                        }
-                        let dx = balls.x[j] - balls.x[i];
-                        let dy = balls.y[j] - balls.y[i];
-                        let reach = balls.radius[i] + balls.radius[j] + skin;
-                        if dx * dx + dy * dy < reach * reach {
-                            out.push(j as u32);
+        .map(|task| {
+            let balls_of_task = task * CHUNK..(n.min((task + 1) * CHUNK));
+            let mut lens = Vec::with_capacity(balls_of_task.len());
+            let mut js = Vec::with_capacity(4 * balls_of_task.len());
+            for i in balls_of_task {
+                let first = js.len();
+                let (cx, cy) = cells[i];
+                for gy in cy.saturating_sub(1)..=(cy + 1).min(ny - 1) {
+                    for gx in cx.saturating_sub(1)..=(cx + 1).min(nx - 1) {
+                        let c = gy * nx + gx;
+                        for &j in &members[start[c] as usize..start[c + 1] as usize] {
+                            let j = j as usize;
+                            if j <= i {
+                                continue;
+                            }
+                            let dx = balls.x[j] - balls.x[i];
+                            let dy = balls.y[j] - balls.y[i];
+                            let reach = balls.radius[i] + balls.radius[j] + skin;
+                            if dx * dx + dy * dy < reach * reach {
+                                js.push(j as u32);
+                            }
                         }
                     }
                 }
+                js[first..].sort_unstable();
+                lens.push((js.len() - first) as u32);
             }
-            out.sort_unstable();
-            out
+            (lens, js)
         })
-        .collect()
+        .collect();
+    let mut out = Candidates {
+        start: Vec::with_capacity(n + 1),
+        js: Vec::with_capacity(parts.iter().map(|p| p.1.len()).sum()),
+    };
+    out.start.push(0);
+    for (lens, js) in &parts {
+        for &l in lens {
+            out.start.push(out.start.last().expect("pushed") + l);
+        }
+        out.js.extend_from_slice(js);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::{stream, uniform};
+
+    /// The grid finds exactly the pairs a brute-force scan finds, each once (i < j, increasing),
+    /// over several search tasks and with balls on the cell boundaries the skin reaches across.
+    #[test]
+    fn candidate_pairs_are_the_brute_force_pairs() {
+        let mut rng = stream(7, "test", "grid", 0);
+        let n = 3 * CHUNK + 17;
+        let centres: Vec<[f64; 2]> = (0..n)
+            .map(|_| [uniform(&mut rng, 0.0, 0.04), uniform(&mut rng, 0.0, 0.02)])
+            .collect();
+        let radii: Vec<f64> = (0..n).map(|_| uniform(&mut rng, 3e-4, 5e-4)).collect();
+        let balls = Balls::new(&centres, &radii, 2650.0);
+        let skin = 2e-4;
+        let found = candidate_pairs(&balls, skin);
+        assert_eq!(found.len(), n);
+        let mut pairs = 0;
+        for i in 0..n {
+            let expected: Vec<u32> = (i + 1..n)
+                .filter(|&j| {
+                    let (dx, dy) = (centres[j][0] - centres[i][0], centres[j][1] - centres[i][1]);
+                    let reach = radii[i] + radii[j] + skin;
+                    dx * dx + dy * dy < reach * reach
+                })
+                .map(|j| j as u32)
+                .collect();
+            assert_eq!(found.of(i), expected.as_slice(), "ball {i}");
+            pairs += expected.len();
+        }
+        // Dense enough that most balls have partners, so the comparison was not vacuous.
+        assert!(pairs > n, "{pairs} pairs for {n} balls");
+    }
 }

@@ -9,7 +9,7 @@
 
 mod contact_set;
 mod grid;
-pub use grid::candidate_pairs;
+pub use grid::{Candidates, candidate_pairs};
 pub mod meter;
 mod step;
 mod timestep;
