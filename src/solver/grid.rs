@@ -138,7 +138,7 @@ mod tests {
     use crate::rng::{stream, uniform};
 
     /// The grid finds exactly the pairs a brute-force scan finds, each once (i < j, increasing),
-    /// over several search tasks and with balls on the cell boundaries the skin reaches across.
+    /// over several search tasks; the balls are random, so many pairs straddle cell boundaries.
     #[test]
     fn candidate_pairs_are_the_brute_force_pairs() {
         let mut rng = stream(7, "test", "grid", 0);
