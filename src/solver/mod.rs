@@ -4,8 +4,10 @@
 //! when some ball or wall moved more than half the Verlet skin → force–displacement for every
 //! contact (parallel over contacts, each writes its own slot) → accumulation onto balls (parallel
 //! over balls through a fixed per-ball contact list, fixed order) → ball–wall contacts (serial, few)
-//! → break events (serial, in contact order). No reduction depends on scheduling, so results are
-//! bit-identical for any thread count.
+//! → break events (serial, in contact order). A rebuild's parts (candidate search, merge into the
+//! persistent list, per-ball lists, wall candidates, timestep) run in parallel too, each producing
+//! exactly what a serial pass in contact order would. No reduction depends on scheduling, so
+//! results are bit-identical for any thread count.
 
 mod contact_set;
 mod grid;
@@ -19,6 +21,10 @@ use crate::model::{Balls, Wall};
 use crate::record::BreakEvent;
 
 pub use step::PhaseTimes;
+
+/// Smallest number of items a rayon task handles: large enough that task overhead is small, and
+/// irrelevant to the results (every item writes only its own slot).
+const MIN_LEN: usize = 1024;
 
 /// A ball–ball contact: pieces i < j and the law with its state.
 #[derive(Debug, Clone, PartialEq)]

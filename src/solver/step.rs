@@ -1,6 +1,6 @@
 //! One cycle of the engine and the contact-detection rebuild.
 
-use super::{Contact, Solver, contact_set, grid, timestep};
+use super::{Contact, MIN_LEN, Solver, contact_set, grid, timestep};
 use crate::contact::{
     Body, ContactLaw, Kinematics, Law, Mode, clearly_apart, cross, kinematics,
     moments_about_centres,
@@ -11,10 +11,6 @@ use crate::geometry::polygon::segment_distance;
 use crate::record::BreakEvent;
 use rayon::prelude::*;
 use std::time::{Duration, Instant};
-
-/// Smallest number of items a rayon task handles: large enough that task overhead is small, and
-/// irrelevant to the results (every item writes only its own slot).
-const MIN_LEN: usize = 1024;
 
 /// Contacts per block of the force loop (one bit each in the block's break mask).
 const BLOCK: usize = 64;
@@ -54,8 +50,7 @@ pub(super) struct Broken {
 pub(super) struct Workspace {
     out: Vec<ContactOut>,
     broken: Vec<Broken>,
-    list_start: Vec<u32>,
-    list: Vec<u32>,
+    lists: contact_set::BallLists,
     ref_x: Vec<f64>,
     ref_y: Vec<f64>,
     wall_ref: Vec<Point>,
@@ -241,9 +236,7 @@ impl Solver {
         let candidates = grid::candidate_pairs(&self.balls, skin);
         let old = std::mem::take(&mut self.contacts);
         self.contacts = contact_set::merge(old, &candidates, &self.balls, &self.new_contacts);
-        let (start, list) = contact_set::ball_lists(&self.contacts, self.balls.len());
-        self.state.list_start = start;
-        self.state.list = list;
+        self.state.lists = contact_set::ball_lists(&self.contacts, self.balls.len());
         let old = std::mem::take(&mut self.wall_contacts);
         self.wall_contacts =
             contact_set::wall_candidates(old, &self.walls, &self.balls, skin, &self.new_contacts);
@@ -260,6 +253,7 @@ impl Solver {
             timestep::critical(
                 &self.balls,
                 &self.contacts,
+                &self.state.lists,
                 &self.wall_contacts,
                 self.settings.timestep_safety,
             )
@@ -374,7 +368,7 @@ impl Solver {
 
     fn accumulate(&mut self, dt: f64) {
         let out = &self.state.out;
-        let (start, list) = (&self.state.list_start, &self.state.list);
+        let lists = &self.state.lists;
         let b = &mut self.balls;
         b.fx.par_iter_mut()
             .zip(b.fy.par_iter_mut())
@@ -383,7 +377,7 @@ impl Solver {
             .with_min_len(MIN_LEN)
             .for_each(|(p, ((fx, fy), m))| {
                 let (mut sx, mut sy, mut sm) = (0.0, 0.0, 0.0);
-                for &e in &list[start[p] as usize..start[p + 1] as usize] {
+                for &e in lists.of(p) {
                     let o = &out[(e >> 1) as usize];
                     if e & 1 == 1 {
                         sx += o.force[0];
