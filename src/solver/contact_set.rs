@@ -191,7 +191,99 @@ pub fn wall_candidates(
 mod tests {
     use super::*;
     use crate::contact::Linear;
+    use crate::contact::flat_joint::{FlatJoint, FlatJointParams};
     use crate::rng::{stream, uniform};
+    use crate::solver::candidate_pairs;
+    use std::collections::BTreeMap;
+
+    /// Over several tasks of balls the merge keeps exactly what the rule keeps: every old contact
+    /// whose law persists, every old contact still a candidate (with its state), a fresh contact
+    /// for every new candidate, nothing else, sorted by (i, j).
+    #[test]
+    fn merge_keeps_persisting_and_candidate_contacts_and_adds_the_new_candidates() {
+        let mut rng = stream(13, "test", "merge", 0);
+        let n = 2 * MIN_LEN + 37;
+        let centres: Vec<[f64; 2]> = (0..n)
+            .map(|_| [uniform(&mut rng, 0.0, 0.04), uniform(&mut rng, 0.0, 0.02)])
+            .collect();
+        let radii: Vec<f64> = (0..n).map(|_| uniform(&mut rng, 3e-4, 5e-4)).collect();
+        let balls = Balls::new(&centres, &radii, 2650.0);
+        let candidates = candidate_pairs(&balls, 2e-4);
+        let new = NewContacts {
+            emod: vec![60e9],
+            kratio: 1.5,
+            friction: 0.5,
+            wall_emod: 60e9,
+            wall_friction: 0.0,
+        };
+        let params = FlatJointParams {
+            kn: 1e14,
+            ks: 5e13,
+            tensile: 1e7,
+            cohesion: 1e8,
+            tan_friction_angle: 0.2,
+            friction: 0.5,
+        };
+        // Old contacts: half the candidates, marked by their state, and as many pairs that are not
+        // candidates, half of them bonded flat joints (kept) and half linear contacts (dropped).
+        let mut old = BTreeMap::new();
+        for (i, js) in candidates.iter() {
+            for &j in js {
+                if uniform(&mut rng, 0.0, 1.0) < 0.5 {
+                    let mut l = Linear::new(1.0, 1.0, 0.5);
+                    l.normal_force = old.len() as f64 + 1.0;
+                    old.insert((i as u32, j), Law::Linear(l));
+                }
+            }
+        }
+        let marked = old.len();
+        while old.len() < 2 * marked {
+            let a = uniform(&mut rng, 0.0, n as f64) as u32;
+            let b = uniform(&mut rng, 0.0, n as f64) as u32;
+            let (i, j) = (a.min(b), a.max(b));
+            if i == j || candidates.of(i as usize).contains(&j) {
+                continue;
+            }
+            let law = if old.len() % 2 == 0 {
+                Law::FlatJoint(FlatJoint::bonded(
+                    params,
+                    radii[i as usize],
+                    radii[j as usize],
+                    4,
+                ))
+            } else {
+                Law::Linear(Linear::new(1.0, 1.0, 0.5))
+            };
+            old.insert((i, j), law);
+        }
+        let mut expected: BTreeMap<(u32, u32), Law> = old
+            .iter()
+            .filter(|((i, j), law)| law.persists() || candidates.of(*i as usize).contains(j))
+            .map(|(k, law)| (*k, law.clone()))
+            .collect();
+        for (i, js) in candidates.iter() {
+            for &j in js {
+                expected
+                    .entry((i as u32, j))
+                    .or_insert_with(|| Law::Linear(new.ball_ball(&balls, i, j as usize)));
+            }
+        }
+        let as_contacts = |m: BTreeMap<(u32, u32), Law>| -> Vec<Contact> {
+            m.into_iter()
+                .map(|((i, j), law)| Contact { i, j, law })
+                .collect()
+        };
+        let kept_flat = expected
+            .values()
+            .filter(|l| matches!(l, Law::FlatJoint(_)))
+            .count();
+        let merged = merge(as_contacts(old), &candidates, &balls, &new);
+        assert_eq!(merged, as_contacts(expected));
+        // Every case occurred: candidates kept with their state, flat joints kept, linear
+        // non-candidates dropped, fresh candidates added.
+        assert!(marked > n && kept_flat > 0 && kept_flat < marked);
+        assert!(merged.len() > marked + kept_flat);
+    }
 
     /// Every ball's list holds exactly its contacts, in contact order, each tagged with the ball's
     /// side — what one serial pass over the contacts gives — over several tasks of balls,
