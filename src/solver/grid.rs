@@ -95,22 +95,25 @@ pub fn candidate_pairs(balls: &Balls, skin: f64) -> Candidates {
             for i in balls_of_task {
                 let first = js.len();
                 let (cx, cy) = cells[i];
+                let (x, y, r) = (balls.x[i], balls.y[i], balls.radius[i]);
+                let (gx0, gx1) = (cx.saturating_sub(1), (cx + 1).min(nx - 1));
                 for gy in cy.saturating_sub(1)..=(cy + 1).min(ny - 1) {
-                    for gx in cx.saturating_sub(1)..=(cx + 1).min(nx - 1) {
-                        let c = gy * nx + gx;
-                        for &j in &members[start[c] as usize..start[c + 1] as usize] {
-                            let j = j as usize;
-                            if j <= i {
-                                continue;
-                            }
-                            let dx = balls.x[j] - balls.x[i];
-                            let dy = balls.y[j] - balls.y[i];
-                            let reach = balls.radius[i] + balls.radius[j] + skin;
-                            if dx * dx + dy * dy < reach * reach {
-                                js.push(j as u32);
-                            }
-                        }
+                    // A row's three cells are consecutive, so their members are one run. Every
+                    // member is written and kept only if it qualifies: no branch to mispredict.
+                    let run =
+                        &members[start[gy * nx + gx0] as usize..start[gy * nx + gx1 + 1] as usize];
+                    let at = js.len();
+                    js.resize(at + run.len(), 0);
+                    let mut kept = at;
+                    for &j in run {
+                        let k = j as usize;
+                        let dx = balls.x[k] - x;
+                        let dy = balls.y[k] - y;
+                        let reach = r + balls.radius[k] + skin;
+                        js[kept] = j;
+                        kept += ((k > i) & (dx * dx + dy * dy < reach * reach)) as usize;
                     }
+                    js.truncate(kept);
                 }
                 js[first..].sort_unstable();
                 lens.push((js.len() - first) as u32);
