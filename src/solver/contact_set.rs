@@ -194,6 +194,7 @@ mod tests {
     use crate::contact::flat_joint::{FlatJoint, FlatJointParams};
     use crate::rng::{stream, uniform};
     use crate::solver::candidate_pairs;
+    use crate::solver::grid::tests::random_balls;
     use std::collections::BTreeMap;
 
     /// Over several tasks of balls the merge keeps exactly what the rule keeps: every old contact
@@ -203,11 +204,7 @@ mod tests {
     fn merge_keeps_persisting_and_candidate_contacts_and_adds_the_new_candidates() {
         let mut rng = stream(13, "test", "merge", 0);
         let n = 2 * MIN_LEN + 37;
-        let centres: Vec<[f64; 2]> = (0..n)
-            .map(|_| [uniform(&mut rng, 0.0, 0.04), uniform(&mut rng, 0.0, 0.02)])
-            .collect();
-        let radii: Vec<f64> = (0..n).map(|_| uniform(&mut rng, 3e-4, 5e-4)).collect();
-        let balls = Balls::new(&centres, &radii, 2650.0);
+        let (_, radii, balls) = random_balls("merge", n);
         let candidates = candidate_pairs(&balls, 2e-4);
         let new = NewContacts {
             emod: vec![60e9],

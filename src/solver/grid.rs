@@ -136,21 +136,31 @@ pub fn candidate_pairs(balls: &Balls, skin: f64) -> Candidates {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::rng::{stream, uniform};
 
-    /// The grid finds exactly the pairs a brute-force scan finds, each once (i < j, increasing),
-    /// over several search tasks; the balls are random, so many pairs straddle cell boundaries.
-    #[test]
-    fn candidate_pairs_are_the_brute_force_pairs() {
-        let mut rng = stream(7, "test", "grid", 0);
-        let n = 3 * CHUNK + 17;
+    /// `n` balls of radii 0.3–0.5 mm at random in a 40 × 20 mm box, from the stream `name`: with
+    /// a 0.2 mm skin most balls have several candidates.
+    pub(in crate::solver) fn random_balls(
+        name: &str,
+        n: usize,
+    ) -> (Vec<[f64; 2]>, Vec<f64>, Balls) {
+        let mut rng = stream(7, "test", name, 0);
         let centres: Vec<[f64; 2]> = (0..n)
             .map(|_| [uniform(&mut rng, 0.0, 0.04), uniform(&mut rng, 0.0, 0.02)])
             .collect();
         let radii: Vec<f64> = (0..n).map(|_| uniform(&mut rng, 3e-4, 5e-4)).collect();
         let balls = Balls::new(&centres, &radii, 2650.0);
+        (centres, radii, balls)
+    }
+
+    /// The grid finds exactly the pairs a brute-force scan finds, each once (i < j, increasing),
+    /// over several search tasks; the balls are random, so many pairs straddle cell boundaries.
+    #[test]
+    fn candidate_pairs_are_the_brute_force_pairs() {
+        let n = 3 * CHUNK + 17;
+        let (centres, radii, balls) = random_balls("grid", n);
         let skin = 2e-4;
         let found = candidate_pairs(&balls, skin);
         assert_eq!(found.len(), n);
