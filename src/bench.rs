@@ -3,6 +3,8 @@
 //! case — loaded in uniaxial compression through the peak; times S steps after a warm-up. The platen velocity is set so that the peak falls inside the timed window, which makes
 //! the loading 10–30 times faster than the quick study's (the specimen is still several wave
 //! transits from start to peak): the window covers bond breakage at and after the peak.
+//! With `--ucs` ([`ucs`]) it times instead one whole UCS test of the study's specimen at the
+//! study's own loading, to its stop: the cost of one UCS instance of that study at its resolution.
 
 use crate::config::Study;
 use crate::contact::assignment::{MaterialTable, Materials, Multipliers};
@@ -10,10 +12,13 @@ use crate::error::Result;
 use crate::geometry::mtm::{Mtm, transform_cells};
 use crate::geometry::{seeds, voronoi};
 use crate::packing::assemble::{AssembledSpecimen, Outline, assemble};
+use crate::protocol::platens::StopReason;
 use crate::protocol::platens::{BOTTOM, TOP, add_platens};
 use crate::protocol::uniaxial;
-use crate::solver::{NewContacts, Solver};
+use crate::solver::{NewContacts, PhaseTimes, Solver};
 use crate::units::THICKNESS;
+use indicatif::ProgressBar;
+use std::collections::BTreeMap;
 use std::time::Instant;
 
 /// One benchmark measurement.
@@ -43,7 +48,7 @@ pub struct BenchResult {
     /// Timestep at the end [s].
     pub timestep_s: f64,
     /// Share of time per phase [-].
-    pub phase_share: std::collections::BTreeMap<String, f64>,
+    pub phase_share: BTreeMap<String, f64>,
     /// Speed of each platen after the ramp [m/s].
     pub platen_velocity_m_s: f64,
     /// Axial strain at the end [-].
@@ -190,19 +195,6 @@ pub fn run(b: &mut Bench, loading: &Loading) -> Result<BenchResult> {
     let steps = loading.steps;
     let length = s.walls[TOP].a[1] - s.walls[BOTTOM].a[1];
     let last = stress(s);
-    let t = s.times;
-    let phases = [
-        ("motion", t.motion),
-        ("detection", t.detection),
-        ("forces", t.forces),
-        ("accumulation", t.accumulation),
-        ("events", t.events),
-    ];
-    let total: f64 = phases
-        .iter()
-        .map(|p| p.1.as_secs_f64())
-        .sum::<f64>()
-        .max(1e-12);
     Ok(BenchResult {
         balls: s.balls.len(),
         contacts: s.contacts.len(),
@@ -215,15 +207,106 @@ pub fn run(b: &mut Bench, loading: &Loading) -> Result<BenchResult> {
         breaks: s.breaks.len(),
         rebuilds: s.rebuilds - rebuilds0,
         timestep_s: s.dt,
-        phase_share: phases
-            .iter()
-            .map(|(k, d)| (k.to_string(), d.as_secs_f64() / total))
-            .collect(),
+        phase_share: phase_shares(&s.times),
         platen_velocity_m_s: v,
         final_axial_strain: (b.length0 - length) / b.length0,
         peak_stress_mpa: track.peak * 1e-6,
         final_stress_mpa: last * 1e-6,
         peak_step: track.peak_step,
         through_peak: track.peak_step >= 0 && last < 0.9 * track.peak,
+    })
+}
+
+/// Share of the cycle's wall time per phase [-].
+fn phase_shares(t: &PhaseTimes) -> BTreeMap<String, f64> {
+    let phases = [
+        ("motion", t.motion),
+        ("detection", t.detection),
+        ("forces", t.forces),
+        ("accumulation", t.accumulation),
+        ("events", t.events),
+    ];
+    let total: f64 = phases
+        .iter()
+        .map(|p| p.1.as_secs_f64())
+        .sum::<f64>()
+        .max(1e-12);
+    phases
+        .iter()
+        .map(|(k, d)| (k.to_string(), d.as_secs_f64() / total))
+        .collect()
+}
+
+/// One whole UCS test, timed: what a study's UCS instance costs at its resolution and loading.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct UcsBench {
+    /// Balls in the specimen.
+    pub balls: usize,
+    /// Ball–ball contacts at the stop (bonded joints and detection candidates).
+    pub contacts: usize,
+    /// Rayon threads.
+    pub threads: usize,
+    /// Steps from the first to the stop, ramp included.
+    pub steps: u64,
+    /// Wall time of the test, from the specimen between platens to the stop [s].
+    pub wall_s: f64,
+    /// Wall time per step [ms].
+    pub ms_per_step: f64,
+    /// Balls × steps / s.
+    pub particle_steps_per_s: f64,
+    /// Contact-detection rebuilds.
+    pub rebuilds: u64,
+    /// Timestep at the stop [s].
+    pub timestep_s: f64,
+    /// Share of time per phase of the cycle [-].
+    pub phase_share: BTreeMap<String, f64>,
+    /// Speed of each platen after the ramp [m/s].
+    pub platen_velocity_m_s: f64,
+    /// Local damping coefficient [-].
+    pub local_damping: f64,
+    /// Peak axial stress [MPa].
+    pub peak_stress_mpa: f64,
+    /// Axial strain at the peak [-].
+    pub peak_strain: f64,
+    /// Young's modulus [GPa].
+    pub young_modulus_gpa: f64,
+    /// Why the test stopped.
+    pub stop: StopReason,
+    /// Bond elements broken by the stop.
+    pub breaks: usize,
+}
+
+/// Run the study's UCS test on `spec` with the study's uncalibrated materials, loaded as its
+/// `[loading]` says (platen velocity, ramp, damping, stop rule), and time it.
+pub fn ucs(study: &Study, spec: &AssembledSpecimen, bar: &ProgressBar) -> Result<UcsBench> {
+    let table = MaterialTable::new(&Materials::of(study), &Multipliers::default());
+    let t0 = Instant::now();
+    let (run, summary, s) = uniaxial::run(
+        spec,
+        &table,
+        &study.loading,
+        study.particles.density,
+        0,
+        bar,
+    )?;
+    let wall = t0.elapsed().as_secs_f64();
+    Ok(UcsBench {
+        balls: s.balls.len(),
+        contacts: s.contacts.len(),
+        threads: rayon::current_num_threads(),
+        steps: summary.steps,
+        wall_s: wall,
+        ms_per_step: wall * 1e3 / summary.steps.max(1) as f64,
+        particle_steps_per_s: s.balls.len() as f64 * summary.steps as f64 / wall,
+        rebuilds: s.rebuilds,
+        timestep_s: summary.timestep,
+        phase_share: phase_shares(&s.times),
+        platen_velocity_m_s: study.loading.platen_velocity,
+        local_damping: study.loading.local_damping,
+        peak_stress_mpa: summary.peak_stress * 1e-6,
+        peak_strain: summary.peak_strain,
+        young_modulus_gpa: summary.young_modulus * 1e-9,
+        stop: summary.stop,
+        breaks: run.cracks.len(),
     })
 }

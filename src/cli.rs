@@ -122,5 +122,11 @@ pub enum Command {
         /// cache if missing) instead of a synthetic one of --balls balls.
         #[arg(long)]
         study: Option<PathBuf>,
+        /// Time one whole UCS test of the --study specimen at the study's own loading (platen
+        /// velocity, ramp, damping, stop rule; uncalibrated materials) instead of the timed
+        /// window: what a UCS instance of that study costs. --steps, --warmup and
+        /// --final-strain do not apply.
+        #[arg(long)]
+        ucs: bool,
     },
 }

@@ -6,6 +6,7 @@ use anyhow::Context as _;
 use clap::Parser;
 use gbm2d::analysis::trends::{Evidence, evaluate};
 use gbm2d::config::Study;
+use gbm2d::packing::AssembledSpecimen;
 use gbm2d::pipeline::{self, Cache, Options, StageKind, Status};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -289,21 +290,58 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
             final_strain,
             json,
             study,
+            ucs,
         } => {
-            let mut b = match study {
-                None => gbm2d::bench::specimen(&Study::quick(), balls)?,
+            let studied = match study {
+                None => None,
                 Some(path) => {
                     let study = Study::load(&path)?;
                     let opts = upstream_options(cache_dir, cli.quiet);
                     let id = "assemble/ucs-R1.00-th000/r0";
                     let dir = pipeline::run_with_upstream(&study, &opts, id)?;
                     let file = dir.join("specimen.json");
-                    let spec = serde_json::from_slice(
+                    let spec: AssembledSpecimen = serde_json::from_slice(
                         &std::fs::read(&file).with_context(|| file.display().to_string())?,
                     )
                     .with_context(|| format!("{}: not an assembled specimen", file.display()))?;
-                    gbm2d::bench::loaded(&study, &spec)
+                    Some((study, spec))
                 }
+            };
+            if ucs {
+                let Some((study, spec)) = studied else {
+                    return Err(gbm2d::Error::Usage {
+                        what: "bench: --ucs needs --study FILE".into(),
+                    }
+                    .into());
+                };
+                let bar = if cli.quiet {
+                    indicatif::ProgressBar::hidden()
+                } else {
+                    indicatif::ProgressBar::new_spinner()
+                };
+                let r = gbm2d::bench::ucs(&study, &spec, &bar)?;
+                bar.finish_and_clear();
+                if json {
+                    println!("{}", serde_json::to_string(&r)?);
+                } else {
+                    println!(
+                        "UCS test, {} balls, {} threads: {} steps in {:.1} s ({:.3} ms/step, {} rebuilds), peak {:.2} MPa at strain {:.5}, stop {:?}",
+                        r.balls,
+                        r.threads,
+                        r.steps,
+                        r.wall_s,
+                        r.ms_per_step,
+                        r.rebuilds,
+                        r.peak_stress_mpa,
+                        r.peak_strain,
+                        r.stop
+                    );
+                }
+                return Ok(());
+            }
+            let mut b = match studied {
+                None => gbm2d::bench::specimen(&Study::quick(), balls)?,
+                Some((study, spec)) => gbm2d::bench::loaded(&study, &spec),
             };
             let loading = gbm2d::bench::Loading {
                 warmup,

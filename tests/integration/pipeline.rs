@@ -695,6 +695,44 @@ fn bench_study_loads_the_calibration_specimen_the_pipeline_assembles() {
     );
 }
 
+/// `bench --ucs` runs the study's own UCS protocol to its stop: at the study's platen velocity, past
+/// the ramp, the same test on 1 and 2 threads (same steps, same peak to the bit), and it needs a
+/// study to say what the loading is.
+#[test]
+fn bench_ucs_times_the_studys_own_test_to_its_stop_whatever_the_thread_count() {
+    let d = project();
+    let o = gbm2d(d.path(), &["--quiet", "bench", "--ucs"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("--ucs needs --study"), "{err}");
+    let run = |jobs: &str| -> serde_json::Value {
+        let out = ok(
+            d.path(),
+            &[
+                "--quiet",
+                "--jobs",
+                jobs,
+                "bench",
+                "--study",
+                "tiny.toml",
+                "--ucs",
+                "--json",
+            ],
+        );
+        serde_json::from_str(&out).unwrap()
+    };
+    let (one, two) = (run("1"), run("2"));
+    for key in ["steps", "peak_stress_mpa", "peak_strain", "breaks", "stop"] {
+        assert_eq!(one[key], two[key], "{key}: {one} vs {two}");
+    }
+    assert_eq!(one["platen_velocity_m_s"].as_f64(), Some(0.1), "{one}");
+    assert!(
+        one["steps"].as_u64().unwrap() > 2000,
+        "past the ramp: {one}"
+    );
+    assert!(one["peak_stress_mpa"].as_f64().unwrap() > 0.0, "{one}");
+}
+
 /// `status --cost` has nothing to scale from before any run on this host; after one, a study of
 /// the same size with another seed (every instance misses, the same work) is predicted to cost
 /// what the run measured, and `sbatch` sets every array's `--time` from those predictions.
