@@ -107,9 +107,14 @@ pub fn specimen(study: &Study, balls: usize) -> Result<Bench> {
     Ok(loaded(study, &spec))
 }
 
+/// The study's materials at its starting parameters (every calibration multiplier 1).
+fn uncalibrated(study: &Study) -> MaterialTable {
+    MaterialTable::new(&Materials::of(study), &Multipliers::default())
+}
+
 /// An assembled specimen between platens with the study's uncalibrated materials (not timed).
 pub fn loaded(study: &Study, spec: &AssembledSpecimen) -> Bench {
-    let table = MaterialTable::new(&Materials::of(study), &Multipliers::default());
+    let table = uncalibrated(study);
     let rmin = spec.radii.iter().copied().fold(f64::INFINITY, f64::min);
     let mut s = Solver::new(
         spec.balls(study.particles.density),
@@ -278,7 +283,7 @@ pub struct UcsBench {
 /// Run the study's UCS test on `spec` with the study's uncalibrated materials, loaded as its
 /// `[loading]` says (platen velocity, ramp, damping, stop rule), and time it.
 pub fn ucs(study: &Study, spec: &AssembledSpecimen, bar: &ProgressBar) -> Result<UcsBench> {
-    let table = MaterialTable::new(&Materials::of(study), &Multipliers::default());
+    let table = uncalibrated(study);
     let t0 = Instant::now();
     let (run, summary, s) = uniaxial::run(
         spec,
