@@ -59,6 +59,25 @@ pub(super) struct Workspace {
     bodies: Vec<Body>,
 }
 
+/// How many contacts ahead of its use the force loop hints a contact's cache lines into L1, and how
+/// many ahead the two bodies it reads (whose indices the first hint has brought in by then).
+const PREFETCH_CONTACT: usize = 16;
+const PREFETCH_BODIES: usize = 8;
+
+/// A hint to bring the cache line holding `p` into L1. It changes no value (results keep their
+/// bits) and never faults, so `p` may lie past the end of an allocation (hence `wrapping_add`
+/// at the call sites). A no-op off x86-64.
+#[inline(always)]
+fn prefetch<T>(p: *const T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: PREFETCHT0 (SSE, part of x86-64) reads no memory architecturally and never faults.
+    unsafe {
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(p.cast());
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = p;
+}
+
 #[inline]
 fn body(b: &crate::model::Balls, i: usize) -> Body {
     Body {
@@ -295,7 +314,20 @@ impl Solver {
                     // The others are sorted into one bit mask per law, so the second loop runs
                     // each law over its own contacts instead of branching on the law per contact.
                     let mut by_law = [0u64; 3];
-                    for (k, c) in contacts.iter_mut().enumerate() {
+                    // The contact stream and the bodies it gathers miss the cache often enough
+                    // that hints ahead of use pay (README "Performance"). The hint for a contact
+                    // past this block lands in the next one, which this task usually takes next.
+                    let base = contacts.as_ptr();
+                    for k in 0..contacts.len() {
+                        let ahead = base.wrapping_add(k + PREFETCH_CONTACT).cast::<u8>();
+                        for line in (0..size_of::<Contact>()).step_by(64) {
+                            prefetch(ahead.wrapping_add(line));
+                        }
+                        if let Some(a) = contacts.get(k + PREFETCH_BODIES) {
+                            prefetch(bodies.as_ptr().wrapping_add(a.i as usize));
+                            prefetch(bodies.as_ptr().wrapping_add(a.j as usize));
+                        }
+                        let c = &mut contacts[k];
                         let (b1, b2) = (&bodies[c.i as usize], &bodies[c.j as usize]);
                         let law = match &mut c.law {
                             Law::Linear(l) if clearly_apart(b1, b2) => {
