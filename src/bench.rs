@@ -6,9 +6,9 @@
 //! With `--ucs` ([`ucs`]) it times instead one whole UCS test of the study's specimen at the
 //! study's own loading, to its stop: the cost of one UCS instance of that study at its resolution.
 
-use crate::config::Study;
+use crate::config::{Approach, Study};
 use crate::contact::assignment::{MaterialTable, Materials, Multipliers};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::geometry::mtm::{Mtm, transform_cells};
 use crate::geometry::{seeds, voronoi};
 use crate::packing::assemble::{AssembledSpecimen, Outline, assemble};
@@ -278,6 +278,41 @@ pub struct UcsBench {
     pub stop: StopReason,
     /// Bond elements broken by the stop.
     pub breaks: usize,
+    /// The faster first phase, if the loading had one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub approach: Option<ApproachReport>,
+}
+
+/// Where a UCS test's faster first phase ended.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct ApproachReport {
+    /// Speed of each platen in the first phase [m/s].
+    pub velocity_m_s: f64,
+    /// Axial stress that ended it [MPa].
+    pub until_mpa: f64,
+    /// Step of the sample that ended it (none: the stress never got there).
+    pub end_step: Option<u64>,
+    /// Axial strain of that sample [-].
+    pub end_strain: Option<f64>,
+}
+
+/// The faster first phase of `--approach-velocity V --approach-until-mpa S` for a UCS test of
+/// `spec`, checked: a platen speed in (0, 1] m/s and a positive stress.
+pub fn approach(velocity: f64, until_mpa: f64, spec: &AssembledSpecimen) -> Result<Approach> {
+    if !(velocity.is_finite() && velocity > 0.0 && velocity <= 1.0) {
+        return Err(Error::Usage {
+            what: format!("bench: --approach-velocity {velocity}: must be in (0, 1] m/s"),
+        });
+    }
+    if !(until_mpa.is_finite() && until_mpa > 0.0) {
+        return Err(Error::Usage {
+            what: format!("bench: --approach-until-mpa {until_mpa}: must be a positive stress"),
+        });
+    }
+    Ok(Approach {
+        velocity,
+        until_force: until_mpa * 1e6 * uniaxial::spec_width(spec) * THICKNESS,
+    })
 }
 
 /// Run the study's UCS test on `spec` with the study's uncalibrated materials, loaded as its
@@ -312,5 +347,14 @@ pub fn ucs(study: &Study, spec: &AssembledSpecimen, bar: &ProgressBar) -> Result
         young_modulus_gpa: summary.young_modulus * 1e-9,
         stop: summary.stop,
         breaks: run.cracks.len(),
+        approach: study.loading.approach.map(|a| {
+            let end = run.samples.iter().find(|x| x.force >= a.until_force);
+            ApproachReport {
+                velocity_m_s: a.velocity,
+                until_mpa: a.until_force / (uniaxial::spec_width(spec) * THICKNESS) * 1e-6,
+                end_step: end.map(|x| x.step),
+                end_strain: end.map(|x| x.axial_strain),
+            }
+        }),
     })
 }

@@ -128,5 +128,13 @@ pub enum Command {
         /// --final-strain do not apply.
         #[arg(long)]
         ucs: bool,
+        /// With --ucs: a faster first phase, the platens moving at this speed [m/s] until the
+        /// axial stress reaches --approach-until-mpa, then slowing to the study's platen velocity
+        /// over its ramp steps (an experiment on where the loading rate matters).
+        #[arg(long, requires = "approach_until_mpa")]
+        approach_velocity: Option<f64>,
+        /// With --approach-velocity: the axial stress that ends the fast phase [MPa].
+        #[arg(long, requires = "approach_velocity")]
+        approach_until_mpa: Option<f64>,
     },
 }

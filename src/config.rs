@@ -529,6 +529,7 @@ impl RawLoading {
             timestep_safety: c.unit_right("loading.timestep_safety", l.timestep_safety)?,
             stop_fraction: c.open_unit("loading.stop_fraction", l.stop_fraction)?,
             max_axial_strain: c.open_unit("loading.max_axial_strain", l.max_axial_strain)?,
+            approach: None,
         };
         if loading.platen_velocity > 1.0 {
             return Err(c.fail(
@@ -792,6 +793,20 @@ pub struct Loading {
     pub stop_fraction: f64,
     /// Hard axial-strain limit [-].
     pub max_axial_strain: f64,
+    /// A faster first phase of the loading: set only by `gbm2d bench --ucs --approach-*`
+    /// experiments, never by a study file; absent, it is left out of serialisations (cache keys).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub approach: Option<Approach>,
+}
+
+/// The platens' first phase: they move at `velocity` until the window-mean platen force first
+/// reaches `until_force`, then slow down to the loading's platen velocity over its ramp steps.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+pub struct Approach {
+    /// Speed of each platen during the first phase [m/s].
+    pub velocity: f64,
+    /// Mean platen reaction that ends the first phase [N/m].
+    pub until_force: f64,
 }
 
 /// Calibration targets: Table 2 (experiment) with its ±.

@@ -291,6 +291,8 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
             json,
             study,
             ucs,
+            approach_velocity,
+            approach_until_mpa,
         } => {
             let studied = match study {
                 None => None,
@@ -307,13 +309,22 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
                     Some((study, spec))
                 }
             };
+            if approach_velocity.is_some() && !ucs {
+                return Err(gbm2d::Error::Usage {
+                    what: "bench: --approach-velocity needs --ucs".into(),
+                }
+                .into());
+            }
             if ucs {
-                let Some((study, spec)) = studied else {
+                let Some((mut study, spec)) = studied else {
                     return Err(gbm2d::Error::Usage {
                         what: "bench: --ucs needs --study FILE".into(),
                     }
                     .into());
                 };
+                if let (Some(v), Some(mpa)) = (approach_velocity, approach_until_mpa) {
+                    study.loading.approach = Some(gbm2d::bench::approach(v, mpa, &spec)?);
+                }
                 let bar = if cli.quiet {
                     indicatif::ProgressBar::hidden()
                 } else {

@@ -358,6 +358,29 @@ pub fn window_steps(loading: &Loading) -> u64 {
     (loading.ramp_steps / 20).max(10)
 }
 
+/// Speed of each platen in step `k` + 1 [m/s]: ramped up linearly over the first `ramp_steps` to
+/// the loading's platen velocity or, with an [`Approach`](crate::config::Approach), to its
+/// velocity; once the approach has ended with step `approach_end`, down linearly from the speed
+/// it had to the platen velocity over another `ramp_steps`, so neither change of speed sends a
+/// step-like wave through the specimen.
+fn platen_speed(loading: &Loading, k: u64, approach_end: Option<u64>) -> f64 {
+    let ramp = |k: u64| {
+        if loading.ramp_steps == 0 {
+            1.0
+        } else {
+            ((k + 1) as f64 / loading.ramp_steps as f64).min(1.0)
+        }
+    };
+    match (loading.approach, approach_end) {
+        (None, _) => loading.platen_velocity * ramp(k),
+        (Some(a), None) => a.velocity * ramp(k),
+        (Some(a), Some(end)) => {
+            let slow = loading.platen_velocity;
+            slow + (a.velocity * ramp(end - 1) - slow) * (1.0 - ramp(k - end))
+        }
+    }
+}
+
 /// Drive the platens until the stop rule fires. `length0` is the initial platen separation [m].
 /// Every step's platen force, axial and lateral strain enter the sampling window's mean.
 /// `series_states`: how many states in between to keep at least ([`PlatenRun::series`]).
@@ -375,13 +398,9 @@ pub fn run(
     let mut series = Series::new(series_states);
     let mut at_peak = snapshot(s);
     let mut k: u64 = 0;
+    let mut approach_end = None;
     let stop = loop {
-        let ramp = if loading.ramp_steps == 0 {
-            1.0
-        } else {
-            ((k + 1) as f64 / loading.ramp_steps as f64).min(1.0)
-        };
-        let v = loading.platen_velocity * ramp;
+        let v = platen_speed(loading, k, approach_end);
         s.walls[BOTTOM].velocity = [0.0, v];
         s.walls[TOP].velocity = [0.0, -v];
         sides.control(s);
@@ -397,6 +416,13 @@ pub fn run(
             continue;
         }
         let sample = window.take(s.step, s.time, s.breaks.len());
+        if approach_end.is_none()
+            && loading
+                .approach
+                .is_some_and(|a| sample.force >= a.until_force)
+        {
+            approach_end = Some(k);
+        }
         let (new_peak, stop) = watch.observe(sample, k > loading.ramp_steps);
         if new_peak {
             at_peak = snapshot(s);
@@ -519,5 +545,46 @@ mod tests {
         let mut none = Series::<u8>::new(0);
         none.offer(0, || unreachable!("no state is taken when none is wanted"));
         assert!(none.into_states().is_empty());
+    }
+
+    #[test]
+    fn an_approach_ramps_up_to_its_speed_then_down_to_the_platen_velocity_without_a_jump() {
+        let mut loading = crate::config::Study::quick().loading;
+        let (slow, fast, r) = (loading.platen_velocity, 8.0 * loading.platen_velocity, 100);
+        loading.ramp_steps = r;
+        // Without an approach: the plain ramp to the platen velocity.
+        assert_eq!(platen_speed(&loading, 0, None), slow * (1.0 / r as f64));
+        assert_eq!(platen_speed(&loading, r - 1, None), slow);
+        assert_eq!(platen_speed(&loading, 10 * r, Some(5)), slow);
+        loading.approach = Some(crate::config::Approach {
+            velocity: fast,
+            until_force: 1.0,
+        });
+        assert_eq!(platen_speed(&loading, r - 1, None), fast);
+        assert_eq!(platen_speed(&loading, 10 * r, None), fast);
+        // Ended after step 3r: from the speed of that step down to `slow` in r steps, no faster
+        // than the ramp's own rate of change, then constant.
+        let end = 3 * r;
+        let speeds: Vec<f64> = (end..end + 3 * r)
+            .map(|k| platen_speed(&loading, k, Some(end)))
+            .collect();
+        let step = (fast - slow) / r as f64;
+        let mut previous = platen_speed(&loading, end - 1, None);
+        for &v in &speeds {
+            assert!(
+                v <= previous && previous - v <= step * (1.0 + 1e-12),
+                "{v} {previous}"
+            );
+            previous = v;
+        }
+        assert!((speeds[(r - 1) as usize] - slow).abs() <= 1e-15 * fast);
+        assert!(
+            speeds[r as usize..]
+                .iter()
+                .all(|&v| v == speeds[r as usize])
+        );
+        // Ended during the first ramp, at a quarter of the fast speed: down from there.
+        let early = platen_speed(&loading, r / 4, Some(r / 4));
+        assert!(early < fast / 4.0 && early > slow, "{early}");
     }
 }

@@ -731,6 +731,64 @@ fn bench_ucs_times_the_studys_own_test_to_its_stop_whatever_the_thread_count() {
         "past the ramp: {one}"
     );
     assert!(one["peak_stress_mpa"].as_f64().unwrap() > 0.0, "{one}");
+    // A first phase at four times the speed up to half the peak: fewer steps, ended before the
+    // peak at a stress of at least the one asked for; bad values and a missing --ucs: exit 2.
+    let half = 0.5 * one["peak_stress_mpa"].as_f64().unwrap();
+    let arg = half.to_string();
+    let base = [
+        "--quiet",
+        "bench",
+        "--study",
+        "tiny.toml",
+        "--ucs",
+        "--json",
+    ];
+    let fast = ok(
+        d.path(),
+        &[
+            &base[..],
+            &["--approach-velocity", "0.4", "--approach-until-mpa", &arg],
+        ]
+        .concat(),
+    );
+    let fast: serde_json::Value = serde_json::from_str(&fast).unwrap();
+    let a = &fast["approach"];
+    assert!(fast["steps"].as_u64() < one["steps"].as_u64(), "{fast}");
+    assert!(
+        a["end_step"].as_u64().unwrap() < fast["steps"].as_u64().unwrap(),
+        "{fast}"
+    );
+    assert!(
+        a["end_strain"].as_f64() < fast["peak_strain"].as_f64(),
+        "{fast}"
+    );
+    assert!(
+        (a["until_mpa"].as_f64().unwrap() - half).abs() < 1e-9 * half,
+        "{fast}"
+    );
+    for bad in [
+        &["--approach-velocity", "0", "--approach-until-mpa", "1"][..],
+        &["--approach-velocity", "0.4", "--approach-until-mpa", "0"][..],
+    ] {
+        let o = gbm2d(d.path(), &[&base[..], bad].concat());
+        assert_eq!(o.status.code(), Some(2), "{bad:?}");
+        assert!(
+            String::from_utf8_lossy(&o.stderr).contains("--approach-"),
+            "{bad:?}"
+        );
+    }
+    let o = gbm2d(
+        d.path(),
+        &[
+            "--quiet",
+            "bench",
+            "--approach-velocity",
+            "0.4",
+            "--approach-until-mpa",
+            "1",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(2));
 }
 
 /// `status --cost` has nothing to scale from before any run on this host; after one, a study of
