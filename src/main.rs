@@ -294,6 +294,12 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
             approach_velocity,
             approach_until_mpa,
         } => {
+            if approach_velocity.is_some() && !ucs {
+                return Err(gbm2d::Error::Usage {
+                    what: "bench: --approach-velocity needs --ucs".into(),
+                }
+                .into());
+            }
             let studied = match study {
                 None => None,
                 Some(path) => {
@@ -309,12 +315,6 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
                     Some((study, spec))
                 }
             };
-            if approach_velocity.is_some() && !ucs {
-                return Err(gbm2d::Error::Usage {
-                    what: "bench: --approach-velocity needs --ucs".into(),
-                }
-                .into());
-            }
             if ucs {
                 let Some((mut study, spec)) = studied else {
                     return Err(gbm2d::Error::Usage {
