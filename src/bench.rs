@@ -8,10 +8,14 @@
 
 use crate::config::{Approach, Study};
 use crate::contact::assignment::{MaterialTable, Materials, Multipliers};
-use crate::error::{Error, Result};
+use crate::error::{Error, IoContext, Result};
 use crate::geometry::mtm::{Mtm, transform_cells};
 use crate::geometry::{seeds, voronoi};
 use crate::packing::assemble::{AssembledSpecimen, Outline, assemble};
+use crate::packing::pack::SizeLaw;
+use crate::pipeline::cache::{BENCH_STAGE, Cache};
+use crate::pipeline::key::{FORMAT, KeyRecord};
+use crate::pipeline::{StageKind, executor::environment};
 use crate::protocol::platens::{BOTTOM, StopReason, TOP, add_platens};
 use crate::protocol::uniaxial;
 use crate::solver::{NewContacts, PhaseTimes, Solver};
@@ -77,6 +81,12 @@ pub struct Loading {
 
 /// Build the specimen (not timed).
 pub fn specimen(study: &Study, balls: usize) -> Result<Bench> {
+    Ok(loaded(study, &assembled(study, balls)?))
+}
+
+/// The assembled synthetic specimen of about `balls` balls: packed, tessellated (R = 1) and
+/// bonded from the study's `bench` streams.
+fn assembled(study: &Study, balls: usize) -> Result<AssembledSpecimen> {
     let p = &study.particles;
     let (a, b) = (p.radius_min, p.radius_max());
     let mean_area = std::f64::consts::PI * (a * a + a * b + b * b) / 3.0;
@@ -97,14 +107,110 @@ pub fn specimen(study: &Study, balls: usize) -> Result<Bench> {
         &Mtm::new(1.0, 0.0),
     );
     let mut rng = crate::rng::stream(study.seed, "bench", "assemble", 0);
-    let spec = assemble(
+    assemble(
         &grains,
         &packing,
         Outline::Rectangle(w, h),
         p.installation_gap_ratio,
         &mut rng,
-    )?;
-    Ok(loaded(study, &spec))
+    )
+}
+
+/// Bumped whenever [`assembled`] would give another specimen for the same inputs beyond what the
+/// stage versions in its key record already say.
+const SPECIMEN_VERSION: u32 = 1;
+
+/// What [`assembled`] reads of the study: the params of its key record.
+#[derive(Debug, serde::Serialize)]
+struct SpecimenParams {
+    /// Requested number of balls [-].
+    balls: usize,
+    /// Study seed [-].
+    seed: u64,
+    /// Radii [m], porosity [-] and density [kg/m³] of the packing.
+    size_law: SizeLaw,
+    /// Installation gap as a fraction of min(R1, R2) [-].
+    installation_gap_ratio: f64,
+    /// Mineral area fractions [-].
+    area_fractions: Vec<f64>,
+    /// Mineral seed diameters, (min, max) [m].
+    seed_diameters_m: Vec<(f64, f64)>,
+    /// `VERSION` of each stage whose code [`assembled`] shares: what moves their outputs moves
+    /// this specimen too.
+    stage_versions: BTreeMap<String, u32>,
+}
+
+fn specimen_record(study: &Study, balls: usize) -> KeyRecord {
+    let p = &study.particles;
+    let params = SpecimenParams {
+        balls,
+        seed: study.seed,
+        size_law: p.into(),
+        installation_gap_ratio: p.installation_gap_ratio,
+        area_fractions: study.area_fractions(),
+        seed_diameters_m: study.seed_diameters(),
+        stage_versions: [
+            StageKind::Pack,
+            StageKind::Tessellate,
+            StageKind::Transform,
+            StageKind::Assemble,
+        ]
+        .into_iter()
+        .map(|s| (s.name().to_string(), s.version()))
+        .collect(),
+    };
+    KeyRecord {
+        format: FORMAT,
+        stage: BENCH_STAGE.to_string(),
+        stage_version: SPECIMEN_VERSION,
+        instance: format!("synthetic-{balls}"),
+        params: serde_json::to_value(&params).expect("bench params serialize"),
+        upstream: BTreeMap::new(),
+        environment: environment(),
+    }
+}
+
+/// The synthetic specimen through `cache` (packing 40k balls takes minutes, the benchmark a
+/// fraction of that): a verified hit is read back bit for bit, a miss is built and published. A
+/// damaged entry is discarded and rebuilt; its description comes back for a warning.
+pub fn specimen_cached(
+    study: &Study,
+    balls: usize,
+    cache: &Cache,
+) -> Result<(Bench, Option<String>)> {
+    const FILE: &str = "specimen.json";
+    let record = specimen_record(study, balls);
+    let key = record.key();
+    let _lock = cache.lock(&key)?;
+    let mut damaged = None;
+    let hit = match cache.lookup(BENCH_STAGE, &key) {
+        Ok(e) => e,
+        Err(e @ Error::CorruptEntry { .. }) => {
+            damaged = Some(e.to_string());
+            cache.discard(BENCH_STAGE, &key)?;
+            None
+        }
+        Err(e) => return Err(e),
+    };
+    let spec = match hit {
+        Some(entry) => {
+            let file = entry.dir.join(FILE);
+            let bytes = std::fs::read(&file).at(&file)?;
+            serde_json::from_slice(&bytes).map_err(|e| Error::CorruptEntry {
+                path: entry.dir.clone(),
+                why: format!("{FILE} is not an assembled specimen: {e}"),
+            })?
+        }
+        None => {
+            let t0 = Instant::now();
+            let spec = assembled(study, balls)?;
+            let bytes = serde_json::to_vec(&spec).expect("specimens serialize");
+            let outputs = BTreeMap::from([(FILE.to_string(), bytes)]);
+            cache.publish(&record, &outputs, t0.elapsed().as_secs_f64())?;
+            spec
+        }
+    };
+    Ok((loaded(study, &spec), damaged))
 }
 
 /// The study's materials at its starting parameters (every calibration multiplier 1).

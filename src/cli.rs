@@ -103,7 +103,8 @@ pub enum Command {
     },
     /// Benchmark the engine on a bonded GBM specimen in uniaxial compression.
     Bench {
-        /// Approximate number of balls.
+        /// Approximate number of balls of the synthetic specimen (kept in the cache under
+        /// `bench/`: packing 40k balls takes minutes, so later runs skip it).
         #[arg(long, default_value_t = 10_000)]
         balls: usize,
         /// Timed steps.

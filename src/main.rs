@@ -304,7 +304,7 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
                 None => None,
                 Some(path) => {
                     let study = Study::load(&path)?;
-                    let opts = upstream_options(cache_dir, cli.quiet);
+                    let opts = upstream_options(cache_dir.clone(), cli.quiet);
                     let id = "assemble/ucs-R1.00-th000/r0";
                     let dir = pipeline::run_with_upstream(&study, &opts, id)?;
                     let file = dir.join("specimen.json");
@@ -351,7 +351,15 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
                 return Ok(());
             }
             let mut b = match studied {
-                None => gbm2d::bench::specimen(&Study::quick(), balls)?,
+                None => {
+                    let cache = Cache::new(&cache_dir);
+                    let (b, damaged) =
+                        gbm2d::bench::specimen_cached(&Study::quick(), balls, &cache)?;
+                    if let Some(d) = damaged {
+                        eprintln!("warning: discarded damaged cache entry and recomputed it: {d}");
+                    }
+                    b
+                }
                 Some((study, spec)) => gbm2d::bench::loaded(&study, &spec),
             };
             let loading = gbm2d::bench::Loading {

@@ -10,6 +10,10 @@ use std::path::{Path, PathBuf};
 /// Name of the manifest inside an entry.
 pub const MANIFEST: &str = "manifest.json";
 
+/// The store's folder of `gbm2d bench`'s synthetic specimens (not a study stage: no study uses
+/// them, so `gc` with a keep set removes them).
+pub const BENCH_STAGE: &str = "bench";
+
 /// An entry's manifest.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Manifest {
@@ -272,8 +276,9 @@ impl Cache {
         if let Some(keep) = keep
             && self.root.exists()
         {
-            for stage in super::StageKind::ALL {
-                let sdir = self.root.join(stage.name());
+            let stages = super::StageKind::ALL.iter().map(|s| s.name());
+            for stage in stages.chain([BENCH_STAGE]) {
+                let sdir = self.root.join(stage);
                 if !sdir.exists() {
                     continue;
                 }

@@ -46,7 +46,8 @@ pub struct RunReport {
 /// parser is off by one ulp for ~10 % of the numbers in a specimen file).
 const JSON_FLOATS: &str = "serde_json float_roundtrip";
 
-fn environment() -> BTreeMap<String, String> {
+/// The `environment` of every key record (the bench's synthetic specimens' too).
+pub(crate) fn environment() -> BTreeMap<String, String> {
     BTreeMap::from([
         ("rng".to_string(), crate::rng::RNG_CRATES.to_string()),
         ("json_floats".to_string(), JSON_FLOATS.to_string()),

@@ -42,6 +42,10 @@
 //! `<cache>/rates/<host>.json` adds up what the runs on that host computed and what it cost
 //! (CPU time, metered engine work per stage), so that `gbm2d status --cost` and `gbm2d sbatch`
 //! can predict what the missing instances will take ([`cost`]); it is never read by a stage.
+//! `<cache>/bench/` holds `gbm2d bench`'s synthetic specimens as entries of the same form, keyed
+//! by a record of what building one reads (ball count, seed, size law, mineral shares and seed
+//! sizes, installation gap) and the `VERSION`s of the pack, tessellate, transform and assemble
+//! stages whose code it runs; no study reads them, so `gbm2d gc --keep` removes them.
 
 pub mod cache;
 pub mod cost;

@@ -695,6 +695,59 @@ fn bench_study_loads_the_calibration_specimen_the_pipeline_assembles() {
     );
 }
 
+/// `bench --balls N` keeps its synthetic specimen in the cache (packing is most of a 40k-ball
+/// bench's wall time): a second run reads it back and loads it to the same bits, a damaged entry
+/// is discarded with a warning and rebuilt to the same bits, and `gc --keep` removes it, as no
+/// study uses it.
+#[test]
+fn bench_reuses_its_cached_synthetic_specimen_bit_for_bit() {
+    let d = project();
+    let args = [
+        "--quiet", "bench", "--balls", "300", "--steps", "300", "--warmup", "100", "--json",
+    ];
+    let numbers = |out: &str| -> Vec<serde_json::Value> {
+        let v: serde_json::Value = serde_json::from_str(out).expect("bench JSON");
+        [
+            "balls",
+            "contacts",
+            "breaks",
+            "timestep_s",
+            "peak_stress_mpa",
+            "final_stress_mpa",
+        ]
+        .iter()
+        .map(|k| v[*k].clone())
+        .collect()
+    };
+    let first = numbers(&ok(d.path(), &args));
+    let store = d.path().join("pipeline/.cache/bench");
+    let specimens: Vec<_> = tree(&store)
+        .into_iter()
+        .filter(|(p, _)| p.ends_with("specimen.json"))
+        .collect();
+    assert_eq!(specimens.len(), 1, "one cached specimen");
+    let file = &store.join(&specimens[0].0);
+    assert_eq!(
+        numbers(&ok(d.path(), &args)),
+        first,
+        "a hit loads other bits"
+    );
+    // The run after this damage reads the entry (and finds the damage).
+    std::fs::write(file, b"{}").unwrap();
+    let o = gbm2d(d.path(), &args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("discarded damaged cache entry"), "{err}");
+    assert_eq!(numbers(&String::from_utf8_lossy(&o.stdout)), first);
+    assert_eq!(
+        std::fs::read(file).unwrap(),
+        specimens[0].1,
+        "rebuilt to other bytes"
+    );
+    ok(d.path(), &["gc", "--keep", "tiny.toml"]);
+    assert!(!file.exists(), "gc --keep left a bench specimen");
+}
+
 /// `bench --ucs` runs the study's own UCS protocol to its stop: at the study's platen velocity, past
 /// the ramp, the same test on 1 and 2 threads (same steps, same peak to the bit), and it needs a
 /// study to say what the loading is.
