@@ -183,16 +183,7 @@ pub fn specimen_cached(
     let key = record.key();
     let _lock = cache.lock(&key)?;
     let mut damaged = None;
-    let hit = match cache.lookup(BENCH_STAGE, &key) {
-        Ok(e) => e,
-        Err(e @ Error::CorruptEntry { .. }) => {
-            damaged = Some(e.to_string());
-            cache.discard(BENCH_STAGE, &key)?;
-            None
-        }
-        Err(e) => return Err(e),
-    };
-    let spec = match hit {
+    let spec = match cache.lookup_or_discard(BENCH_STAGE, &key, &mut damaged)? {
         Some(entry) => {
             let file = entry.dir.join(FILE);
             let bytes = std::fs::read(&file).at(&file)?;

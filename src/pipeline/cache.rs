@@ -100,6 +100,24 @@ impl Cache {
         Ok(Some(Entry { dir, manifest }))
     }
 
+    /// [`Cache::lookup`], except that a damaged entry is discarded (so the caller recomputes it)
+    /// and described in `damaged`.
+    pub fn lookup_or_discard(
+        &self,
+        stage: &str,
+        key: &str,
+        damaged: &mut Option<String>,
+    ) -> Result<Option<Entry>> {
+        match self.lookup(stage, key) {
+            Err(e @ Error::CorruptEntry { .. }) => {
+                *damaged = Some(e.to_string());
+                self.discard(stage, key)?;
+                Ok(None)
+            }
+            found => found,
+        }
+    }
+
     /// Move a damaged entry out of the way (atomically: rename into tmp/, then delete).
     pub fn discard(&self, stage: &str, key: &str) -> Result<()> {
         let dir = self.entry_dir(stage, key);

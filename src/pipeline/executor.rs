@@ -248,17 +248,7 @@ fn run_one(
     let stage = inst.stage.name();
     let forced = opts.force.contains(&inst.stage);
     let mut damaged = None;
-    let mut check = |cache: &Cache| -> Result<Option<Entry>> {
-        match cache.lookup(stage, &key) {
-            Ok(e) => Ok(e),
-            Err(e @ Error::CorruptEntry { .. }) => {
-                damaged = Some(e.to_string());
-                cache.discard(stage, &key)?;
-                Ok(None)
-            }
-            Err(e) => Err(e),
-        }
-    };
+    let mut check = |cache: &Cache| cache.lookup_or_discard(stage, &key, &mut damaged);
     if !forced && let Some(e) = check(cache)? {
         cache.set_last_record(&study.name, &rec)?;
         return Ok((Status::Hit { key }, Some(e), damaged));
