@@ -172,12 +172,8 @@ fn specimen_record(study: &Study, balls: usize) -> KeyRecord {
 
 /// The synthetic specimen through `cache` (packing 40k balls takes minutes, the benchmark a
 /// fraction of that): a verified hit is read back bit for bit, a miss is built and published. A
-/// damaged entry is discarded and rebuilt; its description comes back for a warning.
-pub fn specimen_cached(
-    study: &Study,
-    balls: usize,
-    cache: &Cache,
-) -> Result<(Bench, Option<String>)> {
+/// damaged entry is discarded (with a warning, as a study run gives one) and rebuilt.
+pub fn specimen_cached(study: &Study, balls: usize, cache: &Cache) -> Result<Bench> {
     const FILE: &str = "specimen.json";
     let record = specimen_record(study, balls);
     let key = record.key();
@@ -201,7 +197,10 @@ pub fn specimen_cached(
             spec
         }
     };
-    Ok((loaded(study, &spec), damaged))
+    if let Some(d) = damaged {
+        crate::pipeline::cache::warn_discarded(&d);
+    }
+    Ok(loaded(study, &spec))
 }
 
 /// The study's materials at its starting parameters (every calibration multiplier 1).

@@ -94,7 +94,7 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
             };
             let report = pipeline::run(&study, &opts)?;
             for c in &report.corrupt {
-                eprintln!("warning: discarded damaged cache entry and recomputed it: {c}");
+                pipeline::cache::warn_discarded(c);
             }
             let computed = report
                 .instances
@@ -352,13 +352,7 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
             }
             let mut b = match studied {
                 None => {
-                    let cache = Cache::new(&cache_dir);
-                    let (b, damaged) =
-                        gbm2d::bench::specimen_cached(&Study::quick(), balls, &cache)?;
-                    if let Some(d) = damaged {
-                        eprintln!("warning: discarded damaged cache entry and recomputed it: {d}");
-                    }
-                    b
+                    gbm2d::bench::specimen_cached(&Study::quick(), balls, &Cache::new(&cache_dir))?
                 }
                 Some((study, spec)) => gbm2d::bench::loaded(&study, &spec),
             };

@@ -14,6 +14,11 @@ pub const MANIFEST: &str = "manifest.json";
 /// them, so `gc` with a keep set removes them).
 pub const BENCH_STAGE: &str = "bench";
 
+/// Tell the user (stderr) that a damaged entry, described by `what`, was discarded and recomputed.
+pub fn warn_discarded(what: &str) {
+    eprintln!("warning: discarded damaged cache entry and recomputed it: {what}");
+}
+
 /// An entry's manifest.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Manifest {

@@ -515,7 +515,7 @@ pub fn run_instance(study: &Study, opts: &Options, id: &str) -> Result<Status> {
     statuses[i] = status.clone();
     recorder.finish(study, &plan, &statuses, &cache)?;
     if let Some(d) = damaged {
-        eprintln!("warning: discarded damaged cache entry and recomputed it: {d}");
+        super::cache::warn_discarded(&d);
     }
     Ok(status)
 }
