@@ -182,6 +182,10 @@ struct RawParticles {
     density_kg_m3: f64,
     installation_gap_ratio: f64,
     #[serde(default)]
+    bonding_gap_ratio: Option<f64>,
+    #[serde(default)]
+    far_pairs: FarPairs,
+    #[serde(default)]
     resolution_limited: bool,
 }
 
@@ -217,6 +221,7 @@ impl RawParticles {
             },
             installation_gap_ratio: c
                 .non_negative("particles.installation_gap_ratio", p.installation_gap_ratio)?,
+            microstructure: p.microstructure(c)?,
             resolution_limited: p.resolution_limited,
         };
         let smallest_side = specimen
@@ -231,6 +236,41 @@ impl RawParticles {
             ));
         }
         Ok(particles)
+    }
+
+    /// The flat-jointed microstructure by distance: `far_pairs` other than `bonded` needs a
+    /// `bonding_gap_ratio` within the installation gap, and a bonding gap needs `far_pairs`.
+    fn microstructure(&self, c: &Checker) -> Result<Microstructure> {
+        match (self.far_pairs, self.bonding_gap_ratio) {
+            (FarPairs::Bonded, None) => Ok(Microstructure::default()),
+            (FarPairs::Bonded, Some(v)) => Err(c.fail(
+                "particles.bonding_gap_ratio",
+                v,
+                "needs particles.far_pairs = \"slit\" or \"gapped\" (with \"bonded\" every installed pair is bonded)",
+            )),
+            (_, None) => Err(c.fail(
+                "particles.far_pairs",
+                format!("{:?}", self.far_pairs).to_lowercase(),
+                "needs particles.bonding_gap_ratio (the gap below which a pair is bonded)",
+            )),
+            (far_pairs, Some(v)) => {
+                let v = c.non_negative("particles.bonding_gap_ratio", v)?;
+                if v > self.installation_gap_ratio {
+                    return Err(c.fail(
+                        "particles.bonding_gap_ratio",
+                        v,
+                        &format!(
+                            "must be <= particles.installation_gap_ratio ({})",
+                            self.installation_gap_ratio
+                        ),
+                    ));
+                }
+                Ok(Microstructure {
+                    bonding_gap_ratio: v,
+                    far_pairs,
+                })
+            }
+        }
     }
 }
 
@@ -379,6 +419,10 @@ struct RawGrainBoundary {
     alpha_friction_angle: f64,
     sj_friction: f64,
     sj_dilation_angle_deg: f64,
+    #[serde(default)]
+    kinematics: BoundaryKinematics,
+    #[serde(default)]
+    kratio: Option<f64>,
 }
 
 impl RawGrainBoundary {
@@ -400,6 +444,11 @@ impl RawGrainBoundary {
                 g.sj_dilation_angle_deg,
                 90.0,
             )?,
+            kinematics: g.kinematics,
+            kratio: g
+                .kratio
+                .map(|v| c.positive("grain_boundary.kratio", v))
+                .transpose()?,
         };
         for (i, m) in minerals.iter().enumerate() {
             for n in &minerals[i..] {
@@ -425,6 +474,8 @@ impl RawGrainBoundary {
 struct RawDefaultContact {
     kratio: f64,
     friction: f64,
+    #[serde(default)]
+    model: NewContactModel,
 }
 
 impl RawDefaultContact {
@@ -433,6 +484,7 @@ impl RawDefaultContact {
         Ok(DefaultContact {
             kratio: c.positive("default_contact.kratio", self.kratio)?,
             friction: c.non_negative("default_contact.friction", self.friction)?,
+            model: self.model,
         })
     }
 }
@@ -690,6 +742,10 @@ pub struct Particles {
     pub density: f64,
     /// Installation gap g_i as a fraction of min(R1, R2) [-].
     pub installation_gap_ratio: f64,
+    /// Which installed pairs are bonded, by their gap (off: all of them). Left out of the
+    /// serialized study while off, so that a study without it keeps its digest.
+    #[serde(default, skip_serializing_if = "Microstructure::is_off")]
+    pub microstructure: Microstructure,
     /// The resolution ladder (README) found this R_min too coarse: the report labels the study's
     /// results resolution-limited.
     pub resolution_limited: bool,
@@ -756,15 +812,100 @@ pub struct GrainBoundary {
     pub sj_friction: f64,
     /// Smooth-joint dilation angle ψ [rad].
     pub sj_dilation_angle: f64,
+    /// The law of the boundary contacts (left out of serialisations while `smooth`).
+    #[serde(default, skip_serializing_if = "BoundaryKinematics::is_smooth")]
+    pub kinematics: BoundaryKinematics,
+    /// The boundary contacts' own normal-to-shear stiffness ratio κ, in place of α_k × the mean
+    /// of the two minerals' (calibrated) κ*; `None`: the α_k rule [-].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kratio: Option<f64>,
 }
 
-/// Linear model of contacts created during a test.
+/// Model of contacts created during a test.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
 pub struct DefaultContact {
     /// Normal-to-shear stiffness ratio [-].
     pub kratio: f64,
     /// Friction coefficient [-].
     pub friction: f64,
+    /// Their law (left out of serialisations while `linear`).
+    #[serde(default, skip_serializing_if = "NewContactModel::is_linear")]
+    pub model: NewContactModel,
+}
+
+/// Potyondy's flat-jointed microstructure by distance: of the pairs installed within the
+/// installation gap, those whose surface gap exceeds `bonding_gap_ratio`·min(R1, R2) are
+/// installed unbonded (`far_pairs`), so they add compression, friction and interlocking but no
+/// tension; the nearer ones keep the random bonded/gapped/slit draw of their mineral.
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize, PartialEq)]
+pub struct Microstructure {
+    /// Bonding gap over min(R1, R2) [-].
+    pub bonding_gap_ratio: f64,
+    /// How the farther pairs are installed (`bonded`: off, every pair by its draw).
+    pub far_pairs: FarPairs,
+}
+
+impl Microstructure {
+    /// Whether every installed pair is bonded by its draw (today's model).
+    pub fn is_off(&self) -> bool {
+        self.far_pairs == FarPairs::Bonded
+    }
+
+    /// Whether a pair of radii r1, r2 [m] with surface gap `gap` [m] at installation is far.
+    pub fn is_far(&self, gap: f64, r1: f64, r2: f64) -> bool {
+        !self.is_off() && gap > self.bonding_gap_ratio * r1.min(r2)
+    }
+}
+
+/// Installation of the pairs beyond the bonding gap.
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum FarPairs {
+    /// Bonded like the near ones (no distance rule).
+    #[default]
+    Bonded,
+    /// Unbonded and touching (g_0 = 0): compression and friction at once, never tension.
+    Slit,
+    /// Unbonded with their real gap as g_0: nothing until the gap closes.
+    Gapped,
+}
+
+/// The law of grain-boundary contacts.
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum BoundaryKinematics {
+    /// Smooth joints (the paper): frictional planes along the boundary, no rolling resistance.
+    #[default]
+    Smooth,
+    /// Flat joints with the attenuated boundary values (rolling resistance; a stated departure
+    /// from the paper).
+    Flat,
+}
+
+impl BoundaryKinematics {
+    /// Whether boundaries are smooth joints (the default).
+    pub fn is_smooth(&self) -> bool {
+        *self == BoundaryKinematics::Smooth
+    }
+}
+
+/// The law of contacts created during a test.
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum NewContactModel {
+    /// Linear point contacts (physics.md §5).
+    #[default]
+    Linear,
+    /// Unbonded flat joints (Itasca's 2D rock-testing example): compression, friction and the
+    /// rolling resistance of their interface.
+    FlatJoint,
+}
+
+impl NewContactModel {
+    /// Whether new contacts are linear (the default).
+    pub fn is_linear(&self) -> bool {
+        *self == NewContactModel::Linear
+    }
 }
 
 /// The orientation study's sweep.
@@ -1085,5 +1226,75 @@ mod tests {
             )
         });
         assert!(e.contains("minerals[0].fj_radius_multiplier = 0"), "{e}");
+        let gap = "installation_gap_ratio = 0.1";
+        let e = bad(|s| s.replace(gap, &format!("{gap}\nfar_pairs = \"slit\"")));
+        assert!(e.contains("particles.far_pairs = slit"), "{e}");
+        let e = bad(|s| s.replace(gap, &format!("{gap}\nbonding_gap_ratio = 0.0")));
+        assert!(e.contains("particles.bonding_gap_ratio = 0"), "{e}");
+        let e = bad(|s| {
+            s.replace(
+                gap,
+                &format!("{gap}\nbonding_gap_ratio = 0.2\nfar_pairs = \"gapped\""),
+            )
+        });
+        assert!(
+            e.contains("must be <= particles.installation_gap_ratio"),
+            "{e}"
+        );
+        let e = bad(|s| s.replace(gap, &format!("{gap}\nfar_pairs = \"glued\"")));
+        assert!(e.contains("particles.far_pairs"), "{e}");
+        let e = bad(|s| s.replace("sj_friction = 0.5", "sj_friction = 0.5\nkratio = 0.0"));
+        assert!(e.contains("grain_boundary.kratio = 0"), "{e}");
+        let e = bad(|s| {
+            s.replace(
+                "kratio = 1.5\nfriction",
+                "kratio = 1.5\nmodel = \"bonded\"\nfriction",
+            )
+        });
+        assert!(e.contains("default_contact.model"), "{e}");
+    }
+
+    #[test]
+    fn model_options_are_off_by_default_and_absent_from_the_serialized_study() {
+        let q = Study::quick();
+        assert!(q.particles.microstructure.is_off());
+        assert_eq!(q.grain_boundary.kinematics, BoundaryKinematics::Smooth);
+        assert_eq!(
+            (q.grain_boundary.kratio, q.default_contact.model),
+            (None, NewContactModel::Linear)
+        );
+        let text = serde_json::to_string(&q).unwrap();
+        for key in ["microstructure", "kinematics", "\"kratio\":1.0", "model"] {
+            assert!(!text.contains(key), "{key} in {text}");
+        }
+        let on = Study::parse(
+            &QUICK_STUDY
+                .replace(
+                    "installation_gap_ratio = 0.1",
+                    "installation_gap_ratio = 0.3\nbonding_gap_ratio = 0.0\nfar_pairs = \"slit\"",
+                )
+                .replace(
+                    "sj_friction = 0.5",
+                    "sj_friction = 0.5\nkinematics = \"flat\"\nkratio = 1.0",
+                )
+                .replace(
+                    "kratio = 1.5\nfriction",
+                    "kratio = 1.5\nmodel = \"flat_joint\"\nfriction",
+                ),
+            "on.toml",
+        )
+        .unwrap();
+        assert_eq!(
+            on.particles.microstructure,
+            Microstructure {
+                bonding_gap_ratio: 0.0,
+                far_pairs: FarPairs::Slit
+            }
+        );
+        assert_eq!(on.grain_boundary.kinematics, BoundaryKinematics::Flat);
+        assert_eq!(on.grain_boundary.kratio, Some(1.0));
+        assert_eq!(on.default_contact.model, NewContactModel::FlatJoint);
+        let text = serde_json::to_string(&on).unwrap();
+        assert!(text.contains("\"far_pairs\":\"slit\""), "{text}");
     }
 }

@@ -23,13 +23,12 @@ impl CrackCounts {
     /// Count the given cracks.
     pub fn of(cracks: &[BreakEvent]) -> CrackCounts {
         let mut c = CrackCounts::default();
-        for e in cracks {
-            match (e.law, e.mode) {
-                (LawKind::FlatJoint, Mode::Tension) => c.intra_tension += 1,
-                (LawKind::FlatJoint, Mode::Shear) => c.intra_shear += 1,
-                (LawKind::SmoothJoint, Mode::Tension) => c.inter_tension += 1,
-                (LawKind::SmoothJoint, Mode::Shear) => c.inter_shear += 1,
-                (LawKind::Linear, _) => {}
+        for e in cracks.iter().filter(|e| e.law != LawKind::Linear) {
+            match (e.inter_granular(), e.mode) {
+                (false, Mode::Tension) => c.intra_tension += 1,
+                (false, Mode::Shear) => c.intra_shear += 1,
+                (true, Mode::Tension) => c.inter_tension += 1,
+                (true, Mode::Shear) => c.inter_shear += 1,
             }
         }
         c
@@ -118,21 +117,21 @@ pub struct Classification {
 }
 
 fn roses(cracks: &[BreakEvent], w: f64) -> Roses {
-    let pick = |law: LawKind, mode: Mode| {
+    let pick = |inter: bool, mode: Mode| {
         Rose::of(
             cracks
                 .iter()
-                .filter(|c| c.law == law && c.mode == mode)
+                .filter(|c| c.inter_granular() == inter && c.mode == mode)
                 .map(BreakEvent::segment_orientation_deg),
             w,
         )
     };
     Roses {
         all: Rose::of(cracks.iter().map(BreakEvent::segment_orientation_deg), w),
-        intra_tension: pick(LawKind::FlatJoint, Mode::Tension),
-        intra_shear: pick(LawKind::FlatJoint, Mode::Shear),
-        inter_tension: pick(LawKind::SmoothJoint, Mode::Tension),
-        inter_shear: pick(LawKind::SmoothJoint, Mode::Shear),
+        intra_tension: pick(false, Mode::Tension),
+        intra_shear: pick(false, Mode::Shear),
+        inter_tension: pick(true, Mode::Tension),
+        inter_shear: pick(true, Mode::Shear),
     }
 }
 
@@ -178,6 +177,7 @@ mod tests {
             length: 1e-4,
             joint_normal: [0.0, 1.0],
             minerals: [0, 1],
+            flat_boundary: false,
         };
         let mut cracks = Vec::new();
         for k in 0..37 {

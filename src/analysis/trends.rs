@@ -1017,6 +1017,7 @@ mod tests {
             length: 1e-4,
             joint_normal: [1.0, 0.0],
             minerals: [0, 0],
+            flat_boundary: false,
         };
         (0..intra)
             .map(|_| e(LawKind::FlatJoint))

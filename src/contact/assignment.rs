@@ -7,6 +7,14 @@
 //! | ball–ball created later | linear | E* = mean of the two minerals, default κ*, μ |
 //! | ball–platen | linear | μ = 0, E* = area-weighted mean mineral modulus |
 //!
+//! Model options of the granite-ratio family (physics.md, Decisions; all off by default):
+//! `particles.far_pairs` installs the pairs whose gap at installation exceeds the bonding gap
+//! unbonded — slit (touching) or gapped (their real gap) — whatever their draw;
+//! `grain_boundary.kinematics = "flat"` makes boundary contacts flat joints of the boundary's
+//! values (bonded, the fewer elements of the two minerals, λ = 1), and `grain_boundary.kratio`
+//! gives them their own κ; `default_contact.model = "flat_joint"` makes contacts created later
+//! unbonded flat joints ([`crate::solver::NewContacts`]).
+//!
 //! The micro-parameters are Table 3 times the calibration [`Multipliers`], which keep the per-mineral
 //! ratios and the grain-boundary attenuation factors.
 //!
@@ -17,8 +25,11 @@
 
 use super::flat_joint::{FlatJointParams, Installation};
 use super::smooth_joint::SmoothJointParams;
-use super::{FlatJoint, Linear, SmoothJoint};
-use crate::config::{DefaultContact, GrainBoundary, Mineral, Study, boundary_pairs};
+use super::{FlatJoint, Law, Linear, SmoothJoint};
+use crate::config::{
+    BoundaryKinematics, DefaultContact, FarPairs, GrainBoundary, Microstructure, Mineral,
+    NewContactModel, Study, boundary_pairs,
+};
 use crate::geometry::Point;
 
 /// What the micro-parameters are made of: Table 3 (per mineral), the grain-boundary attenuation
@@ -32,6 +43,10 @@ pub struct Materials {
     pub grain_boundary: GrainBoundary,
     /// Linear model for contacts created during a test.
     pub default_contact: DefaultContact,
+    /// Which installed pairs are bonded, by their gap (left out of serialisations while off, so
+    /// that the stages' keys stay those of a study without it).
+    #[serde(default, skip_serializing_if = "Microstructure::is_off")]
+    pub microstructure: Microstructure,
 }
 
 impl Materials {
@@ -41,6 +56,7 @@ impl Materials {
             minerals: study.minerals.clone(),
             grain_boundary: study.grain_boundary,
             default_contact: study.default_contact,
+            microstructure: study.particles.microstructure,
         }
     }
 }
@@ -141,6 +157,16 @@ pub struct MaterialTable {
     /// contacts, without the moment of their interface.
     #[serde(default)]
     pub point_contacts_when_broken: bool,
+    /// Which installed pairs are bonded, by their gap. The three model options below are left
+    /// out of serialisations at their defaults, so a table of today's model keeps its bytes.
+    #[serde(default, skip_serializing_if = "Microstructure::is_off")]
+    pub microstructure: Microstructure,
+    /// The law of grain-boundary contacts.
+    #[serde(default, skip_serializing_if = "BoundaryKinematics::is_smooth")]
+    pub boundary_kinematics: BoundaryKinematics,
+    /// The law of contacts created during a test.
+    #[serde(default, skip_serializing_if = "NewContactModel::is_linear")]
+    pub new_contacts: NewContactModel,
 }
 
 /// Index of the unordered mineral pair (a, b) among n(n+1)/2: rows before a hold
@@ -173,7 +199,7 @@ impl MaterialTable {
                 let mean = |f: fn(&GroupValues) -> f64| 0.5 * (f(p) + f(q));
                 GroupValues {
                     emod: g.alpha_emod * mean(|v| v.emod),
-                    kratio: g.alpha_kratio * mean(|v| v.kratio),
+                    kratio: g.kratio.unwrap_or(g.alpha_kratio * mean(|v| v.kratio)),
                     tensile: mult.boundary_strength * g.alpha_tensile * mean(|v| v.tensile),
                     cohesion: mult.boundary_strength * g.alpha_cohesion * mean(|v| v.cohesion),
                     friction_angle: g.alpha_friction_angle * mean(|v| v.friction_angle),
@@ -207,12 +233,86 @@ impl MaterialTable {
             default_friction: study.default_contact.friction,
             platen_emod,
             point_contacts_when_broken: false,
+            microstructure: study.microstructure,
+            boundary_kinematics: g.kinematics,
+            new_contacts: study.default_contact.model,
         }
     }
 
-    /// A flat joint inside a grain of `mineral`, installed by the bond's draw u ∈ [0, 1).
-    pub fn flat_joint(&self, mineral: usize, r1: f64, r2: f64, draw: f64) -> FlatJoint {
-        let v = &self.minerals[mineral];
+    /// How a pair installed with surface gap `gap` [m] starts: `None` when it is near (within the
+    /// bonding gap, or no distance rule), else its far installation.
+    fn far_installation(&self, r1: f64, r2: f64, gap: f64) -> Option<Installation> {
+        if !self.microstructure.is_far(gap, r1, r2) {
+            return None;
+        }
+        Some(match self.microstructure.far_pairs {
+            FarPairs::Gapped => Installation::Gapped(gap),
+            FarPairs::Slit | FarPairs::Bonded => Installation::Slit,
+        })
+    }
+
+    /// The law of a bond installed between balls of radii r1, r2 [m] with surface gap `gap` [m]:
+    /// inside a grain of `mineral` (`boundary` = None) a flat joint of the mineral's row, installed
+    /// by the bond's draw u ∈ [0, 1) when near; across a boundary between minerals a and b with
+    /// joint normal n̂_j a bonded smooth joint, or a flat joint of the boundary's values when the
+    /// boundaries are `flat`. A far pair (beyond the bonding gap) is installed unbonded.
+    pub fn bond(
+        &self,
+        mineral: usize,
+        boundary: Option<(usize, [f64; 2])>,
+        r1: f64,
+        r2: f64,
+        gap: f64,
+        draw: f64,
+    ) -> Law {
+        let far = self.far_installation(r1, r2, gap);
+        match boundary {
+            None => {
+                let rule = &self.installation[mineral];
+                Law::FlatJoint(self.flat_joint_of(
+                    &self.minerals[mineral],
+                    self.elements[mineral],
+                    rule.radius_multiplier,
+                    r1,
+                    r2,
+                    far.unwrap_or_else(|| rule.installation(draw, r1, r2)),
+                ))
+            }
+            Some((other, normal)) => {
+                let v = &self.boundaries[pair_index(mineral, other, self.minerals.len())];
+                match self.boundary_kinematics {
+                    BoundaryKinematics::Smooth => {
+                        let mut joint = self.smooth_joint(mineral, other, r1, r2, normal);
+                        if let Some(install) = far {
+                            joint.unbond(match install {
+                                Installation::Gapped(g) => g,
+                                _ => 0.0,
+                            });
+                        }
+                        Law::SmoothJoint(joint)
+                    }
+                    BoundaryKinematics::Flat => Law::FlatJoint(self.flat_joint_of(
+                        v,
+                        self.elements[mineral].min(self.elements[other]),
+                        1.0,
+                        r1,
+                        r2,
+                        far.unwrap_or(Installation::Bonded),
+                    )),
+                }
+            }
+        }
+    }
+
+    fn flat_joint_of(
+        &self,
+        v: &GroupValues,
+        elements: u8,
+        radius_multiplier: f64,
+        r1: f64,
+        r2: f64,
+        installation: Installation,
+    ) -> FlatJoint {
         let kn = v.emod / (r1 + r2);
         let params = FlatJointParams {
             kn,
@@ -222,15 +322,7 @@ impl MaterialTable {
             tan_friction_angle: v.friction_angle.tan(),
             friction: v.friction,
         };
-        let rule = &self.installation[mineral];
-        let mut joint = FlatJoint::new(
-            params,
-            r1,
-            r2,
-            self.elements[mineral],
-            rule.radius_multiplier,
-            rule.installation(draw, r1, r2),
-        );
+        let mut joint = FlatJoint::new(params, r1, r2, elements, radius_multiplier, installation);
         joint.point_when_broken = self.point_contacts_when_broken;
         joint
     }
@@ -249,12 +341,6 @@ impl MaterialTable {
             tan_dilation: self.dilation_angle.tan(),
         };
         SmoothJoint::bonded(params, r1, r2, normal)
-    }
-
-    /// A contact created during a test between balls of minerals a and b.
-    pub fn default_contact(&self, a: usize, b: usize, r1: f64, r2: f64) -> Linear {
-        let emod = 0.5 * (self.minerals[a].emod + self.minerals[b].emod);
-        Linear::ball_ball(r1, r2, emod, self.default_kratio, self.default_friction)
     }
 
     /// A frictionless ball–platen contact.
@@ -289,6 +375,138 @@ mod tests {
         assert!((v.emod - 40.95e9).abs() < 1e-3);
         assert!((v.cohesion - 124.25e6).abs() < 1e-6);
         assert!((v.kratio - 3.75).abs() < 1e-12);
+    }
+
+    use crate::contact::{Body, ContactLaw, single};
+
+    /// The quick study's Table 3 with the far-pair rule `far` beyond a bonding gap of 0.
+    fn table_with(
+        far: FarPairs,
+        boundary: BoundaryKinematics,
+        kratio: Option<f64>,
+    ) -> MaterialTable {
+        let mut s = Study::quick();
+        s.particles.microstructure = Microstructure {
+            bonding_gap_ratio: 0.0,
+            far_pairs: far,
+        };
+        s.grain_boundary.kinematics = boundary;
+        s.grain_boundary.kratio = kratio;
+        MaterialTable::new(&Materials::of(&s), &Multipliers::default())
+    }
+
+    /// Two 1 mm balls on the x axis, surfaces `gap` apart [m].
+    fn pair(gap: f64) -> (Body, Body) {
+        let r = 1e-3;
+        let b = |x: f64| Body {
+            position: [x, 0.0],
+            radius: r,
+            ..Body::default()
+        };
+        (b(0.0), b(2.0 * r + gap))
+    }
+
+    /// Moves piece 2 by (dx, dy) in one step of the law and returns the response.
+    fn shift(
+        law: &mut Law,
+        pieces: &mut (Body, Body),
+        dx: f64,
+        dy: f64,
+    ) -> crate::contact::Response {
+        let dt = 1e-6;
+        pieces.1.velocity = [dx / dt, dy / dt];
+        let (r, _, _) = single(law, &pieces.0, &pieces.1, dt);
+        pieces.1.position = [pieces.1.position[0] + dx, pieces.1.position[1] + dy];
+        r
+    }
+
+    #[test]
+    fn a_far_slit_pair_carries_compression_and_friction_but_never_tension() {
+        let t = table_with(FarPairs::Slit, BoundaryKinematics::Smooth, None);
+        let (r, gap) = (1e-3, 2e-5);
+        let mut law = t.bond(0, None, r, r, gap, 0.5);
+        assert_eq!(law.bonded_elements(), 0, "{law:?}");
+        let mut p = pair(gap);
+        // Pulled apart: no force at all, no break.
+        for _ in 0..5 {
+            let resp = shift(&mut law, &mut p, 1e-7, 0.0);
+            assert_eq!((resp.normal_force, resp.broken), (0.0, 0), "{resp:?}");
+        }
+        // Pushed back by 5e-7 and on by 1e-7: touching at installation, so compressed by 1e-7
+        // at once, K_n = k_n A = E*/(r1 + r2) · 2r · t.
+        let resp = shift(&mut law, &mut p, -6e-7, 0.0);
+        let kn = t.minerals[0].emod / (2.0 * r) * 2.0 * r;
+        assert!(
+            (resp.normal_force + kn * 1e-7).abs() <= 1e-9 * kn * 1e-7,
+            "{resp:?}"
+        );
+        // Sliding: the shear force is capped at μ|F_n|.
+        let mut last = resp;
+        for _ in 0..20 {
+            last = shift(&mut law, &mut p, 0.0, 1e-7);
+        }
+        let cap = t.minerals[0].friction * last.normal_force.abs();
+        assert!(last.shear_force.abs() <= cap * (1.0 + 1e-12), "{last:?}");
+        assert!(last.shear_force.abs() >= 0.99 * cap, "{last:?}");
+        // A near pair (overlapping) of the same table is bonded and carries tension.
+        let mut near = t.bond(0, None, r, r, -1e-6, 0.5);
+        assert_eq!(near.bonded_elements(), 4);
+        let mut q = pair(-1e-6);
+        assert!(shift(&mut near, &mut q, 1e-8, 0.0).normal_force > 0.0);
+    }
+
+    #[test]
+    fn a_far_gapped_pair_carries_nothing_until_its_real_gap_closes() {
+        let t = table_with(FarPairs::Gapped, BoundaryKinematics::Smooth, None);
+        let (r, gap) = (1e-3, 2e-6);
+        for boundary in [None, Some((2, [1.0, 0.0]))] {
+            let mut law = t.bond(0, boundary, r, r, gap, 0.5);
+            assert_eq!(law.bonded_elements(), 0, "{law:?}");
+            let mut p = pair(gap);
+            for _ in 0..19 {
+                let resp = shift(&mut law, &mut p, -1e-7, 0.0);
+                assert_eq!(
+                    (resp.normal_force, resp.shear_force),
+                    (0.0, 0.0),
+                    "{resp:?}"
+                );
+            }
+            // 2e-6 closed after 20 steps of 1e-7; one more step compresses it by 1e-7.
+            shift(&mut law, &mut p, -1e-7, 0.0);
+            let resp = shift(&mut law, &mut p, -1e-7, 0.0);
+            assert!(resp.normal_force < 0.0, "{boundary:?}: {resp:?}");
+        }
+    }
+
+    #[test]
+    fn boundary_contacts_take_the_boundary_values_in_the_chosen_law() {
+        let (r1, r2) = (1e-3, 1.5e-3);
+        let n = [0.0, 1.0];
+        let flat = table_with(FarPairs::Bonded, BoundaryKinematics::Flat, None);
+        let v = flat.boundaries[pair_index(0, 2, 4)];
+        let Law::FlatJoint(j) = flat.bond(0, Some((2, n)), r1, r2, 0.0, 0.5) else {
+            panic!("a flat boundary is a flat joint")
+        };
+        assert_eq!(j.params.kn, v.emod / (r1 + r2));
+        assert_eq!(j.params.ks, j.params.kn / v.kratio);
+        assert_eq!(
+            (j.params.tensile, j.params.cohesion),
+            (v.tensile, v.cohesion)
+        );
+        assert_eq!(j.params.friction, v.friction);
+        assert_eq!(j.bonded_elements(), 4);
+        // Smooth with its own κ: k_s = k_n / κ whatever α_k and the minerals' κ*.
+        let own = table_with(FarPairs::Bonded, BoundaryKinematics::Smooth, Some(1.0));
+        let Law::SmoothJoint(sj) = own.bond(0, Some((2, n)), r1, r2, 0.0, 0.5) else {
+            panic!("a smooth boundary is a smooth joint")
+        };
+        assert_eq!(sj.params.ks, sj.params.kn);
+        assert!(sj.bonded);
+        let paper = table_with(FarPairs::Bonded, BoundaryKinematics::Smooth, None);
+        let Law::SmoothJoint(sj) = paper.bond(0, Some((2, n)), r1, r2, 0.0, 0.5) else {
+            panic!("a smooth boundary is a smooth joint")
+        };
+        assert!((sj.params.kn / sj.params.ks - 3.75).abs() < 1e-12);
     }
 
     #[test]

@@ -90,7 +90,9 @@ pub struct FlatJoint {
 pub enum Installation {
     /// Every element bonded, touching and stress-free.
     Bonded,
-    /// No element bonded; the notional surfaces start apart by this gap g_0 > 0 [m].
+    /// No element bonded; the notional surfaces start apart by this gap g_0 [m]: > 0 for a
+    /// gapped joint at installation; a contact formed during a test starts at its present
+    /// surface gap, of either sign.
     Gapped(f64),
     /// No element bonded, touching (g_0 = 0).
     Slit,

@@ -85,6 +85,13 @@ impl SmoothJoint {
         }
     }
 
+    /// Make an installed joint unbonded with its surfaces `gap` apart along the joint normal
+    /// (0: touching): it carries compression and friction once closed, never tension [m].
+    pub fn unbond(&mut self, gap: f64) {
+        self.bonded = false;
+        self.opening = gap;
+    }
+
     /// Joint tangent t̂_j = ẑ×n̂_j.
     pub fn tangent(&self) -> Point {
         [-self.normal[1], self.normal[0]]

@@ -322,33 +322,27 @@ impl AssembledSpecimen {
         b
     }
 
-    /// Solver contacts: the bonds with the material table's parameters.
+    /// Solver contacts: the bonds with the material table's laws and parameters, each installed
+    /// with the surface gap its pair had at assembly.
     pub fn contacts(
         &self,
         table: &crate::contact::assignment::MaterialTable,
     ) -> Vec<crate::solver::Contact> {
-        use crate::contact::Law;
         self.bonds
             .iter()
             .map(|b| {
                 let (i, j) = (b.i as usize, b.j as usize);
                 let (r1, r2) = (self.radii[i], self.radii[j]);
-                let law = match b.kind {
-                    BondKind::FlatJoint => {
-                        Law::FlatJoint(table.flat_joint(self.mineral[i] as usize, r1, r2, b.draw))
-                    }
-                    BondKind::SmoothJoint(n) => Law::SmoothJoint(table.smooth_joint(
-                        self.mineral[i] as usize,
-                        self.mineral[j] as usize,
-                        r1,
-                        r2,
-                        n,
-                    )),
+                let (a, c) = (self.centres[i], self.centres[j]);
+                let gap = (c[0] - a[0]).hypot(c[1] - a[1]) - r1 - r2;
+                let boundary = match b.kind {
+                    BondKind::FlatJoint => None,
+                    BondKind::SmoothJoint(n) => Some((self.mineral[j] as usize, n)),
                 };
                 crate::solver::Contact {
                     i: b.i,
                     j: b.j,
-                    law,
+                    law: table.bond(self.mineral[i] as usize, boundary, r1, r2, gap, b.draw),
                 }
             })
             .collect()

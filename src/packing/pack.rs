@@ -110,13 +110,7 @@ pub fn pack(width: f64, height: f64, p: &SizeLaw, rng: &mut ChaCha8Rng) -> Resul
         max_speed: 1e4,
         fixed_timestep: None,
     };
-    let new = NewContacts {
-        emod: vec![PACKING_EMOD],
-        kratio: 1.0,
-        friction: 0.0,
-        wall_emod: PACKING_EMOD,
-        wall_friction: 0.0,
-    };
+    let new = NewContacts::linear(PACKING_EMOD, 1.0, 0.0);
     let scaled: Vec<f64> = radii.iter().map(|r| r * STAGES[0]).collect();
     // Density is irrelevant to the equilibrium reached; use the real one for honest timesteps.
     let mut s = Solver::new(

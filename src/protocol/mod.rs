@@ -1,8 +1,9 @@
 //! Laboratory tests between rigid frictionless platens: uniaxial compression (UCS) and the
-//! Brazilian disc test, with their stop rule and measurements.
+//! Brazilian disc test, with their stop rule and measurements; and direct tension between grips.
 
 pub mod biaxial;
 pub mod brazilian;
+pub mod direct_tension;
 pub mod platens;
 pub mod uniaxial;
 
@@ -33,13 +34,13 @@ pub fn history_tables(
     area: f64,
     file: &str,
 ) -> Result<(Vec<u8>, Vec<u8>)> {
-    use crate::contact::{LawKind, Mode};
+    use crate::contact::Mode;
     use polars::prelude::{Column, DataFrame};
     let mut classes = vec![[0u64; 4]; samples.len()];
     let (mut seen, mut count) = (0, [0u64; 4]);
     for (x, c) in samples.iter().zip(&mut classes) {
         for e in &catalog[seen..x.cracks.min(catalog.len())] {
-            let inter = usize::from(e.law == LawKind::SmoothJoint);
+            let inter = usize::from(e.inter_granular());
             count[2 * inter + usize::from(e.mode == Mode::Shear)] += 1;
         }
         seen = seen.max(x.cracks.min(catalog.len()));

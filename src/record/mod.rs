@@ -30,6 +30,11 @@ pub struct BreakEvent {
     pub joint_normal: Point,
     /// Minerals of the two balls.
     pub minerals: [u8; 2],
+    /// A flat joint on a grain boundary (boundary kinematics `flat`): inter-granular although
+    /// its law is a flat joint. Left out of serialisations while false, so catalogs of the
+    /// paper's model keep their bytes.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub flat_boundary: bool,
 }
 
 /// A direction folded into [0°, 180°) from the x axis [deg].
@@ -38,6 +43,11 @@ fn folded_deg(d: Point) -> f64 {
 }
 
 impl BreakEvent {
+    /// Whether the crack lies on a grain boundary: a smooth joint, or a flat boundary joint.
+    pub fn inter_granular(&self) -> bool {
+        self.law == LawKind::SmoothJoint || self.flat_boundary
+    }
+
     /// Crack orientation: the contact-plane direction folded into [0°, 180°) from the x axis [deg].
     pub fn orientation_deg(&self) -> f64 {
         folded_deg(self.direction)
@@ -90,6 +100,7 @@ mod tests {
             length: 2e-4,
             joint_normal: n,
             minerals: [0, 1],
+            flat_boundary: false,
         };
         let (a, b) = e.segment();
         let d = [b[0] - a[0], b[1] - a[1]];

@@ -4,7 +4,6 @@
 
 use super::grid::Candidates;
 use super::{Contact, MIN_LEN, NewContacts, WallContact};
-use crate::contact::Law;
 use crate::geometry::polygon::segment_distance;
 use crate::model::{Balls, Wall};
 use rayon::prelude::*;
@@ -72,7 +71,7 @@ pub fn merge(
             Slot::New(i, j) => Contact {
                 i,
                 j,
-                law: Law::Linear(new.ball_ball(balls, i as usize, j as usize)),
+                law: new.ball_ball(balls, i as usize, j as usize),
             },
         })
         .collect()
@@ -190,8 +189,8 @@ pub fn wall_candidates(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::contact::Linear;
     use crate::contact::flat_joint::{FlatJoint, FlatJointParams};
+    use crate::contact::{Law, Linear};
     use crate::rng::{stream, uniform};
     use crate::solver::candidate_pairs;
     use crate::solver::grid::tests::random_balls;
@@ -206,13 +205,7 @@ mod tests {
         let n = 2 * MIN_LEN + 37;
         let (_, radii, balls) = random_balls("merge", n);
         let candidates = candidate_pairs(&balls, 2e-4);
-        let new = NewContacts {
-            emod: vec![60e9],
-            kratio: 1.5,
-            friction: 0.5,
-            wall_emod: 60e9,
-            wall_friction: 0.0,
-        };
+        let new = NewContacts::linear(60e9, 1.5, 0.5);
         let params = FlatJointParams {
             kn: 1e14,
             ks: 5e13,
@@ -262,7 +255,7 @@ mod tests {
             for &j in js {
                 expected
                     .entry((i as u32, j))
-                    .or_insert_with(|| Law::Linear(new.ball_ball(&balls, i, j as usize)));
+                    .or_insert_with(|| new.ball_ball(&balls, i, j as usize));
             }
         }
         let as_contacts = |m: BTreeMap<(u32, u32), Law>| -> Vec<Contact> {
@@ -316,5 +309,72 @@ mod tests {
             assert_eq!(lists.of(b), expected.as_slice(), "ball {b}");
         }
         assert!(serial[5].is_empty() && contacts.len() > 3 * n);
+    }
+}
+
+#[cfg(test)]
+mod new_contact_tests {
+    use crate::config::NewContactModel;
+    use crate::contact::{Body, ContactLaw, Law, single};
+    use crate::model::Balls;
+    use crate::solver::NewContacts;
+
+    /// With `default_contact.model = "flat_joint"` a contact found during a test is an unbonded
+    /// flat joint of the new-contact stiffness and friction whose surfaces start at the pair's
+    /// present gap: nothing while apart, compression once they touch, never tension.
+    #[test]
+    fn a_new_flat_joint_contact_starts_unbonded_at_the_pairs_present_gap() {
+        let (r, gap) = (1e-3, 3e-7);
+        let balls = Balls::new(&[[0.0, 0.0], [2.0 * r + gap, 0.0]], &[r, r], 2650.0);
+        let new = NewContacts {
+            model: NewContactModel::FlatJoint,
+            ..NewContacts::linear(60e9, 1.5, 0.5)
+        };
+        let mut law = new.ball_ball(&balls, 0, 1);
+        let Law::FlatJoint(fj) = &law else {
+            panic!("{law:?}")
+        };
+        assert_eq!(fj.bonded_elements(), 0);
+        assert!((fj.gap - gap).abs() < 1e-18, "{}", fj.gap);
+        assert_eq!(fj.params.kn, 60e9 / (2.0 * r));
+        assert_eq!(
+            (fj.params.ks, fj.params.friction),
+            (fj.params.kn / 1.5, 0.5)
+        );
+        let dt = 1e-6;
+        let b1 = Body {
+            radius: r,
+            ..Body::default()
+        };
+        let mut b2 = Body {
+            position: [2.0 * r + gap, 0.0],
+            velocity: [-1e-7 / dt, 0.0],
+            radius: r,
+            ..Body::default()
+        };
+        for k in 0..3 {
+            let (resp, _, _) = single(&mut law, &b1, &b2, dt);
+            // The third step closes the gap to within rounding.
+            assert!(
+                resp.normal_force.abs() <= if k < 2 { 0.0 } else { 1e-3 },
+                "{resp:?}"
+            );
+            b2.position[0] -= 1e-7;
+        }
+        // 3e-7 closed; one more step of 1e-7 compresses by K_n = k_n · 2r · t over 1e-7.
+        let (resp, _, _) = single(&mut law, &b1, &b2, dt);
+        let k = 60e9 / (2.0 * r) * 2.0 * r;
+        assert!(
+            (resp.normal_force + k * 1e-7).abs() < 1e-6 * k * 1e-7,
+            "{resp:?}"
+        );
+        b2.velocity = [1e-6 / dt, 0.0];
+        let (resp, _, _) = single(&mut law, &b1, &b2, dt);
+        assert_eq!((resp.normal_force, resp.broken), (0.0, 0));
+        // The linear default is unchanged.
+        assert!(matches!(
+            NewContacts::linear(60e9, 1.5, 0.5).ball_ball(&balls, 0, 1),
+            Law::Linear(_)
+        ));
     }
 }

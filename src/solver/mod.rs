@@ -61,6 +61,10 @@ pub struct NewContacts {
     pub wall_emod: f64,
     /// Ball–wall friction [-].
     pub wall_friction: f64,
+    /// Law of new ball–ball contacts.
+    pub model: crate::config::NewContactModel,
+    /// Flat-joint elements per mineral; a new flat joint takes the fewer of its two balls' [-].
+    pub elements: Vec<u8>,
 }
 
 impl NewContacts {
@@ -72,18 +76,57 @@ impl NewContacts {
             friction: t.default_friction,
             wall_emod: t.platen_emod,
             wall_friction: 0.0,
+            model: t.new_contacts,
+            elements: t.elements.clone(),
         }
     }
 
-    fn ball_ball(&self, balls: &Balls, i: usize, j: usize) -> Linear {
-        let e = 0.5 * (self.emod[balls.mineral[i] as usize] + self.emod[balls.mineral[j] as usize]);
-        Linear::ball_ball(
-            balls.radius[i],
-            balls.radius[j],
-            e,
-            self.kratio,
-            self.friction,
-        )
+    /// Linear contacts of modulus `emod` [Pa] for one mineral, with frictionless walls of the same
+    /// modulus (packing and engine tests).
+    pub fn linear(emod: f64, kratio: f64, friction: f64) -> NewContacts {
+        NewContacts {
+            emod: vec![emod],
+            kratio,
+            friction,
+            wall_emod: emod,
+            wall_friction: 0.0,
+            model: crate::config::NewContactModel::Linear,
+            elements: vec![crate::contact::flat_joint::MAX_ELEMENTS as u8],
+        }
+    }
+
+    /// A contact between balls i and j that detection has just found: linear, or an unbonded flat
+    /// joint whose notional surfaces start at the pair's present surface gap (so it pushes only
+    /// once they touch, as the linear law does).
+    fn ball_ball(&self, balls: &Balls, i: usize, j: usize) -> Law {
+        let (mi, mj) = (balls.mineral[i] as usize, balls.mineral[j] as usize);
+        let e = 0.5 * (self.emod[mi] + self.emod[mj]);
+        let (r1, r2) = (balls.radius[i], balls.radius[j]);
+        match self.model {
+            crate::config::NewContactModel::Linear => {
+                Law::Linear(Linear::ball_ball(r1, r2, e, self.kratio, self.friction))
+            }
+            crate::config::NewContactModel::FlatJoint => {
+                let kn = e / (r1 + r2);
+                let params = crate::contact::flat_joint::FlatJointParams {
+                    kn,
+                    ks: kn / self.kratio,
+                    tensile: 0.0,
+                    cohesion: 0.0,
+                    tan_friction_angle: 0.0,
+                    friction: self.friction,
+                };
+                let gap = (balls.x[j] - balls.x[i]).hypot(balls.y[j] - balls.y[i]) - r1 - r2;
+                Law::FlatJoint(crate::contact::FlatJoint::new(
+                    params,
+                    r1,
+                    r2,
+                    self.elements[mi].min(self.elements[mj]),
+                    1.0,
+                    crate::contact::flat_joint::Installation::Gapped(gap),
+                ))
+            }
+        }
     }
 
     fn ball_wall(&self, balls: &Balls, i: usize) -> Linear {

@@ -465,6 +465,8 @@ impl Solver {
                 length: 0.0,
                 joint_normal: [0.0, 0.0],
                 minerals,
+                flat_boundary: matches!(c.law, Law::FlatJoint(_))
+                    && self.balls.grain[i] != self.balls.grain[j],
             };
             match &c.law {
                 Law::FlatJoint(fj) => {

@@ -179,13 +179,7 @@ fn a_gapped_flat_joint_carries_nothing_until_its_gap_closes() {
 
 /// A solver without walls; `settings` = (local damping, timestep safety, Verlet skin [m]).
 fn solver(balls: Balls, contacts: Vec<Contact>, settings: (f64, f64, f64)) -> Solver {
-    let new = NewContacts {
-        emod: vec![60e9],
-        kratio: 1.5,
-        friction: 0.5,
-        wall_emod: 60e9,
-        wall_friction: 0.0,
-    };
+    let new = NewContacts::linear(60e9, 1.5, 0.5);
     let (damping, timestep_safety, skin) = settings;
     let settings = Settings {
         damping,

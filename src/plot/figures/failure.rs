@@ -13,7 +13,7 @@ fn segments(u: &UcsData) -> Vec<(Point, Point, bool)> {
         .iter()
         .map(|k| {
             let (a, b) = k.segment();
-            (a, b, k.law == crate::contact::LawKind::SmoothJoint)
+            (a, b, k.inter_granular())
         })
         .collect()
 }

@@ -30,6 +30,8 @@
 //! unreachable target cannot pull the others out. [`explain`] says, per target, whether it was
 //! reached and, when not, what the sensitivities say about why.
 
+pub mod variant;
+
 use crate::config::Calibration as Targets;
 use crate::contact::assignment::Multipliers;
 use crate::error::Result;

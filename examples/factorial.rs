@@ -1,0 +1,458 @@
+//! The granite-ratio factorial (issue 31): model variants of the isotropic specimen (R = 1),
+//! each brought back to the calibrated model's E and σ_t by the variant calibration
+//! ([`gbm2d::calibration::variant`]) so that they are compared at equal E and σ_t, then reported
+//! with UCS, σ_t, UCS/σ_t, E, ν, the shear-crack share at the UCS stop, the coordination numbers
+//! and the cost.
+//!
+//! A cell is `gap=G,far=F,boundary=B[,new=N]`: installation gap ratio G; far pairs F = `bonded`
+//! (every installed pair bonded, today's model) or `slit` / `gapped` (pairs with a positive
+//! surface gap at installation installed unbonded: Potyondy's bonding gap 0); boundaries
+//! B = `smooth` (the paper), `smooth1` (smooth joints with k_s = k_n) or `flat`; new contacts
+//! N = `linear` (default) or `flat` (unbonded flat joints).
+//!
+//! ```text
+//! cargo run --release --example factorial -- run CACHE_DIR STUDY OUT.csv REPLICAS BUDGET CELL ...
+//! cargo run --release --example factorial -- summarize OUT_DIR TITLE IN.csv ...
+//! ```
+//!
+//! `run` needs nothing in the cache beforehand: it computes the study's calibrate entry (the
+//! starting multipliers and the starting Jacobian; the targets are the study's Table 2) — or that
+//! of the study file named by `GBM2D_FACTORIAL_START`, e.g. a coarser study's — and each cell's
+//! specimens into CACHE_DIR, and appends one CSV line per (cell, replica) to OUT.csv, skipping the pairs the
+//! file already holds (so several processes, one per core, can share the cells and an
+//! interrupted run resumes). `summarize` reads such files and writes `factorial.csv`,
+//! `factorial.md` (means ± sample sd over replicas) and `factorial.svg` into OUT_DIR.
+
+use anyhow::Context as _;
+use gbm2d::calibration::variant::{VariantOutcome, calibrate_modulus_and_tensile, start_jacobian};
+use gbm2d::calibration::{Calibrated, Measured};
+use gbm2d::config::{BoundaryKinematics, FarPairs, Microstructure, NewContactModel, Study};
+use gbm2d::contact::assignment::{MaterialTable, Materials};
+use gbm2d::contact::{ContactLaw, Mode};
+use gbm2d::packing::AssembledSpecimen;
+use gbm2d::pipeline::{Options, run_with_upstream};
+use gbm2d::protocol::{brazilian, direct_tension, uniaxial};
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+/// One cell of the factorial.
+#[derive(Clone, Copy, Debug)]
+struct Cell {
+    gap: f64,
+    far: FarPairs,
+    boundary: BoundaryKinematics,
+    boundary_kratio: Option<f64>,
+    new: NewContactModel,
+}
+
+impl Cell {
+    fn parse(s: &str) -> anyhow::Result<Cell> {
+        let mut c = Cell {
+            gap: 0.1,
+            far: FarPairs::Bonded,
+            boundary: BoundaryKinematics::Smooth,
+            boundary_kratio: None,
+            new: NewContactModel::Linear,
+        };
+        for part in s.split(',') {
+            let (k, v) = part
+                .split_once('=')
+                .with_context(|| format!("cell {s:?}: {part:?} is not key=value"))?;
+            match (k, v) {
+                ("gap", v) => c.gap = v.parse().with_context(|| format!("cell {s:?}: gap"))?,
+                ("far", "bonded") => c.far = FarPairs::Bonded,
+                ("far", "slit") => c.far = FarPairs::Slit,
+                ("far", "gapped") => c.far = FarPairs::Gapped,
+                ("boundary", "smooth") => {}
+                ("boundary", "smooth1") => c.boundary_kratio = Some(1.0),
+                ("boundary", "flat") => c.boundary = BoundaryKinematics::Flat,
+                ("new", "linear") => {}
+                ("new", "flat") => c.new = NewContactModel::FlatJoint,
+                _ => anyhow::bail!("cell {s:?}: unknown {part:?}"),
+            }
+        }
+        Ok(c)
+    }
+
+    /// The cell's name in the tables (also its key in the CSV files).
+    fn name(&self) -> String {
+        let far = match self.far {
+            FarPairs::Bonded => "bonded",
+            FarPairs::Slit => "slit",
+            FarPairs::Gapped => "gapped",
+        };
+        let boundary = match (self.boundary, self.boundary_kratio) {
+            (BoundaryKinematics::Flat, _) => "flat",
+            (_, Some(_)) => "smooth1",
+            _ => "smooth",
+        };
+        let new = match self.new {
+            NewContactModel::Linear => "",
+            NewContactModel::FlatJoint => " new=flat",
+        };
+        format!("gap={} far={far} boundary={boundary}{new}", self.gap)
+    }
+
+    fn study(&self, base: &Study, replicas: u32) -> Study {
+        let mut s = base.clone();
+        s.replicas = replicas;
+        s.particles.installation_gap_ratio = self.gap;
+        s.particles.microstructure = Microstructure {
+            bonding_gap_ratio: 0.0,
+            far_pairs: self.far,
+        };
+        s.grain_boundary.kinematics = self.boundary;
+        s.grain_boundary.kratio = self.boundary_kratio;
+        s.default_contact.model = self.new;
+        s
+    }
+}
+
+const HEADER: &str = "cell,replica,ucs_mpa,tensile_mpa,ucs_over_tensile,young_gpa,poisson,shear_share,intra_share,coordination_installed,coordination_bonded,modulus_multiplier,tensile_multiplier,evaluations,converged,steps,wall_s,direct_tension_mpa,ucs_over_direct_tension";
+
+fn specimen(
+    study: &Study,
+    opts: &Options,
+    kind: &str,
+    r: u32,
+) -> anyhow::Result<AssembledSpecimen> {
+    let dir = run_with_upstream(study, opts, &format!("assemble/{kind}-R1.00-th000/r{r}"))?;
+    Ok(serde_json::from_slice(&std::fs::read(
+        dir.join("specimen.json"),
+    )?)?)
+}
+
+/// One evaluation's extra results: the UCS test's crack mix and both tests' steps.
+struct Extra {
+    shear_share: f64,
+    intra_share: f64,
+    steps: u64,
+}
+
+fn run_cell(
+    cell: &Cell,
+    replica: u32,
+    base: &Study,
+    opts: &Options,
+    calibrated: &Calibrated,
+    budget: u32,
+) -> anyhow::Result<String> {
+    let s = cell.study(base, replica + 1);
+    let ucs_spec = specimen(&s, opts, "ucs", replica)?;
+    let braz_spec = specimen(&s, opts, "brazilian", replica)?;
+    let materials = Materials::of(&s);
+    let bar = indicatif::ProgressBar::hidden();
+    let t = std::time::Instant::now();
+    let (outcome, extras): (VariantOutcome, Vec<Extra>) = calibrate_modulus_and_tensile(
+        &s.calibration,
+        calibrated.multipliers,
+        start_jacobian(&calibrated.sensitivities),
+        budget,
+        |m| {
+            let table = MaterialTable::new(&materials, m);
+            let (run, u, _) =
+                uniaxial::run(&ucs_spec, &table, &s.loading, s.particles.density, 0, &bar)?;
+            let (_, b) = brazilian::run(&braz_spec, &table, &s.loading, s.particles.density, &bar)?;
+            let cracks = &run.cracks[..u.cracks_at_stop.min(run.cracks.len())];
+            let share = |f: &dyn Fn(&gbm2d::record::BreakEvent) -> bool| {
+                cracks.iter().filter(|c| f(c)).count() as f64 / cracks.len().max(1) as f64
+            };
+            eprintln!(
+                "{} r{replica}: modulus ×{:.3} tensile ×{:.3}: E {:.1} GPa, σt {:.2} MPa, UCS {:.1} MPa",
+                cell.name(),
+                m.modulus,
+                m.tensile,
+                u.young_modulus * 1e-9,
+                b.tensile_strength * 1e-6,
+                u.peak_stress * 1e-6
+            );
+            Ok((
+                Measured {
+                    young_modulus: u.young_modulus,
+                    poisson_ratio: u.poisson_ratio,
+                    ucs: u.peak_stress,
+                    tensile_strength: b.tensile_strength,
+                },
+                Extra {
+                    shear_share: share(&|c| c.mode == Mode::Shear),
+                    intra_share: share(&|c| {
+                        ucs_spec.grain[c.ball1 as usize] == ucs_spec.grain[c.ball2 as usize]
+                    }),
+                    steps: u.steps + b.steps,
+                },
+            ))
+        },
+    )?;
+    let chosen = outcome.trace[outcome.chosen];
+    let m = chosen.measured;
+    let x = &extras[outcome.chosen];
+    let table = MaterialTable::new(&materials, &chosen.multipliers);
+    let (_, dt, _) = direct_tension::run(&ucs_spec, &table, &s.loading, s.particles.density, &bar)?;
+    let bonded = ucs_spec
+        .contacts(&table)
+        .iter()
+        .filter(|c| c.law.bonded_elements() > 0)
+        .count();
+    Ok(format!(
+        "{},{replica},{:.2},{:.3},{:.2},{:.2},{:.3},{:.4},{:.4},{:.3},{:.3},{:.4},{:.4},{},{},{},{:.0},{:.3},{:.2}\n",
+        cell.name(),
+        m.ucs * 1e-6,
+        m.tensile_strength * 1e-6,
+        m.ucs / m.tensile_strength,
+        m.young_modulus * 1e-9,
+        m.poisson_ratio,
+        x.shear_share,
+        x.intra_share,
+        ucs_spec.stats.mean_coordination,
+        2.0 * bonded as f64 / ucs_spec.stats.balls.max(1) as f64,
+        chosen.multipliers.modulus,
+        chosen.multipliers.tensile,
+        outcome.trace.len(),
+        outcome.converged,
+        extras.iter().map(|e| e.steps).sum::<u64>() + dt.steps,
+        t.elapsed().as_secs_f64(),
+        dt.tensile_strength * 1e-6,
+        m.ucs / dt.tensile_strength
+    ))
+}
+
+fn run(args: &[String]) -> anyhow::Result<()> {
+    let usage = "usage: factorial run CACHE_DIR STUDY OUT.csv REPLICAS BUDGET CELL ...";
+    anyhow::ensure!(args.len() >= 6, "{usage}");
+    let cache_dir = PathBuf::from(&args[0]);
+    let base = Study::load(Path::new(&args[1]))?;
+    let out = PathBuf::from(&args[2]);
+    let replicas: u32 = args[3].parse().context(usage)?;
+    let budget: u32 = args[4].parse().context(usage)?;
+    let cells: Vec<Cell> = args[5..]
+        .iter()
+        .map(|a| Cell::parse(a))
+        .collect::<anyhow::Result<_>>()?;
+    let opts = Options {
+        cache_dir: cache_dir.clone(),
+        out_root: cache_dir.join("factorial-out"),
+        force: vec![],
+        quiet: true,
+    };
+    // The starting multipliers: this study's calibration, or another study's (a coarser one
+    // whose calibrate entry is at hand) named by GBM2D_FACTORIAL_START.
+    let start = match std::env::var("GBM2D_FACTORIAL_START") {
+        Ok(path) => Study::load(Path::new(&path))?,
+        Err(_) => base.clone(),
+    };
+    let cal_dir = run_with_upstream(&start, &opts, "calibrate")?;
+    let calibrated: Calibrated =
+        serde_json::from_slice(&std::fs::read(cal_dir.join("calibrated.json"))?)?;
+    for cell in &cells {
+        for r in 0..replicas {
+            let done = std::fs::read_to_string(&out).unwrap_or_default();
+            let prefix = format!("{},{r},", cell.name());
+            if done.lines().any(|l| l.starts_with(&prefix)) {
+                continue;
+            }
+            let line = run_cell(cell, r, &base, &opts, &calibrated, budget)?;
+            print!("{line}");
+            let mut f = std::fs::OpenOptions::new()
+                .create(true)
+                .append(true)
+                .open(&out)?;
+            if f.metadata()?.len() == 0 {
+                writeln!(f, "{HEADER}")?;
+            }
+            f.write_all(line.as_bytes())?;
+        }
+    }
+    Ok(())
+}
+
+/// (mean, sample sd) of a column over a cell's rows.
+fn stat(rows: &[Vec<f64>], k: usize) -> (f64, f64) {
+    let n = rows.len() as f64;
+    let mean = rows.iter().map(|r| r[k]).sum::<f64>() / n;
+    let var = rows.iter().map(|r| (r[k] - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
+    (mean, var.sqrt())
+}
+
+/// A scatter of UCS/σ_t against the shear-crack share, one labelled point per cell with ± sd bars.
+fn figure(title: &str, cells: &[(String, Vec<Vec<f64>>)]) -> String {
+    let esc = |t: &str| t.replace('&', "&amp;").replace('<', "&lt;");
+    let (w, h, left, top, pw, ph) = (900.0, 640.0, 80.0, 60.0, 520.0, 480.0);
+    let xmax = cells
+        .iter()
+        .map(|(_, r)| {
+            let (m, s) = stat(r, 5);
+            100.0 * (m + s)
+        })
+        .fold(10.0, f64::max)
+        * 1.1;
+    let ymax = cells
+        .iter()
+        .map(|(_, r)| {
+            let (m, s) = stat(r, 2);
+            m + s
+        })
+        .fold(27.0, f64::max)
+        * 1.1;
+    let x = |v: f64| left + pw * (v / xmax).clamp(0.0, 1.0);
+    let y = |v: f64| top + ph * (1.0 - (v / ymax).clamp(0.0, 1.0));
+    let mut s = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"10\" y=\"24\" font-size=\"14\">{}</text>\n<rect x=\"{left}\" y=\"{top}\" width=\"{pw}\" height=\"{ph}\" fill=\"none\" stroke=\"black\"/>\n",
+        esc(title)
+    );
+    for t in 0..=5 {
+        let (vx, vy) = (xmax * f64::from(t) / 5.0, ymax * f64::from(t) / 5.0);
+        s.push_str(&format!(
+            "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"11\" text-anchor=\"middle\">{vx:.0}</text>\n<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"11\" text-anchor=\"end\">{vy:.0}</text>\n",
+            x(vx),
+            top + ph + 16.0,
+            left - 6.0,
+            y(vy) + 4.0
+        ));
+    }
+    s.push_str(&format!(
+        "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"12\" text-anchor=\"middle\">shear cracks at the UCS stop (%)</text>\n<text x=\"20\" y=\"{:.1}\" font-size=\"12\" transform=\"rotate(-90 20 {:.1})\" text-anchor=\"middle\">UCS / σt (Brazilian)</text>\n",
+        left + 0.5 * pw,
+        top + ph + 36.0,
+        top + 0.5 * ph,
+        top + 0.5 * ph
+    ));
+    for (v, label) in [(27.0, "Table 2: 27"), (20.0, "target: 20")] {
+        s.push_str(&format!(
+            "<line x1=\"{left}\" y1=\"{0:.1}\" x2=\"{1:.1}\" y2=\"{0:.1}\" stroke=\"#d55e00\" stroke-dasharray=\"5,4\"/>\n<text x=\"{2:.1}\" y=\"{3:.1}\" font-size=\"11\" fill=\"#d55e00\">{label}</text>\n",
+            y(v),
+            left + pw,
+            left + 4.0,
+            y(v) - 4.0
+        ));
+    }
+    let colours = [
+        "#0072b2", "#e69f00", "#009e73", "#cc79a7", "#56b4e9", "#d55e00",
+    ];
+    for (k, (name, rows)) in cells.iter().enumerate() {
+        let ((mx, sx), (my, sy)) = (stat(rows, 5), stat(rows, 2));
+        let (mx, sx) = (100.0 * mx, 100.0 * sx);
+        let c = colours[k % colours.len()];
+        s.push_str(&format!(
+            "<line x1=\"{:.1}\" y1=\"{:.1}\" x2=\"{:.1}\" y2=\"{:.1}\" stroke=\"{c}\"/>\n<line x1=\"{:.1}\" y1=\"{:.1}\" x2=\"{:.1}\" y2=\"{:.1}\" stroke=\"{c}\"/>\n",
+            x(mx - sx),
+            y(my),
+            x(mx + sx),
+            y(my),
+            x(mx),
+            y(my + sy),
+            x(mx),
+            y(my - sy)
+        ));
+        s.push_str(&format!(
+            "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"4\" fill=\"{c}\"/>\n<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"11\">{}</text>\n",
+            x(mx),
+            y(my),
+            left + pw + 20.0,
+            top + 14.0 + 17.0 * k as f64,
+            esc(&format!("{} {name}", k + 1))
+        ));
+        s.push_str(&format!(
+            "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"10\" fill=\"{c}\">{}</text>\n",
+            x(mx) + 5.0,
+            y(my) - 5.0,
+            k + 1
+        ));
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+fn summarize(args: &[String]) -> anyhow::Result<()> {
+    anyhow::ensure!(
+        args.len() >= 3,
+        "usage: factorial summarize OUT_DIR TITLE IN.csv ..."
+    );
+    let out = PathBuf::from(&args[0]);
+    let mut lines = Vec::new();
+    for path in &args[2..] {
+        let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {path}"))?;
+        lines.extend(
+            text.lines()
+                .filter(|l| !l.starts_with("cell,"))
+                .map(str::to_string),
+        );
+    }
+    // Cells in first-seen order, each with its numeric columns (from ucs_mpa on).
+    let mut cells: Vec<(String, Vec<Vec<f64>>)> = Vec::new();
+    let columns = HEADER.split(',').count();
+    for l in &lines {
+        let f: Vec<&str> = l.split(',').collect();
+        anyhow::ensure!(f.len() == columns, "bad line {l:?}");
+        let nums: Vec<f64> = f[2..]
+            .iter()
+            .map(|v| match *v {
+                "true" => Ok(1.0),
+                "false" => Ok(0.0),
+                v => v.parse::<f64>(),
+            })
+            .collect::<Result<_, _>>()
+            .with_context(|| format!("bad number in {l:?}"))?;
+        match cells.iter_mut().find(|(n, _)| n == f[0]) {
+            Some((_, rows)) => rows.push(nums),
+            None => cells.push((f[0].to_string(), vec![nums])),
+        }
+    }
+    // Columns of `nums`: 0 ucs, 1 σt, 2 ratio, 3 E, 4 ν, 5 shear, 6 intra, 7 CN installed,
+    // 8 CN bonded, 9 modulus ×, 10 tensile ×, 11 evaluations, 12 converged, 13 steps, 14 wall,
+    // 15 DTS, 16 UCS/DTS.
+    let mut md = String::from(
+        "| # | cell | n | UCS (MPa) | σt Brazilian (MPa) | UCS/σt | DTS (MPa) | UCS/DTS | E (GPa) | ν | shear cracks (%) | intra-granular (%) | CN installed | CN bonded | modulus × | FJ tensile × | E, σt reached | evaluations | wall per replica (s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for (k, (name, rows)) in cells.iter().enumerate() {
+        let c = |col: usize, digits: usize, scale: f64| {
+            let (m, s) = stat(rows, col);
+            if rows.len() > 1 {
+                format!("{:.digits$} ± {:.digits$}", scale * m, scale * s)
+            } else {
+                format!("{:.digits$}", scale * m)
+            }
+        };
+        let reached = rows.iter().filter(|r| r[12] == 1.0).count();
+        md.push_str(&format!(
+            "| {} | {name} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {reached} of {} | {} | {} |\n",
+            k + 1,
+            rows.len(),
+            c(0, 1, 1.0),
+            c(1, 2, 1.0),
+            c(2, 1, 1.0),
+            c(15, 2, 1.0),
+            c(16, 1, 1.0),
+            c(3, 1, 1.0),
+            c(4, 3, 1.0),
+            c(5, 1, 100.0),
+            c(6, 1, 100.0),
+            c(7, 2, 1.0),
+            c(8, 2, 1.0),
+            c(9, 3, 1.0),
+            c(10, 3, 1.0),
+            rows.len(),
+            c(11, 0, 1.0),
+            c(14, 0, 1.0),
+        ));
+    }
+    std::fs::create_dir_all(&out)?;
+    let mut csv = format!("{HEADER}\n");
+    for l in &lines {
+        csv.push_str(l);
+        csv.push('\n');
+    }
+    std::fs::write(out.join("factorial.csv"), csv)?;
+    std::fs::write(out.join("factorial.md"), &md)?;
+    std::fs::write(out.join("factorial.svg"), figure(&args[1], &cells))?;
+    println!("{md}");
+    Ok(())
+}
+
+fn main() -> anyhow::Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match args.first().map(String::as_str) {
+        Some("run") => run(&args[1..]),
+        Some("summarize") => summarize(&args[1..]),
+        _ => anyhow::bail!("usage: factorial run … | factorial summarize … (see the file's doc)"),
+    }
+}
