@@ -315,26 +315,31 @@ pub fn unmet(m: &Measured, t: &Targets) -> Vec<String> {
 /// The evaluation to use: the last one inside every tolerance, else the one meeting the most
 /// targets, ties broken by the smallest tolerance-weighted squared error.
 pub fn choose(history: &[Step], t: &Targets) -> usize {
-    if let Some(k) = history.iter().rposition(|s| within(&s.measured, t)) {
+    let d: Vec<[f64; 4]> = history.iter().map(|s| deviations(&s.measured, t)).collect();
+    best_by_deviations(&d)
+}
+
+/// Index of the row of deviations (in tolerances) to use: the last one with every deviation
+/// inside its tolerance, else the one with the most inside, ties broken by the smallest sum of
+/// squares (a non-finite deviation counts 10¹²); 0 when there is none.
+pub(crate) fn best_by_deviations<const N: usize>(rows: &[[f64; N]]) -> usize {
+    if let Some(k) = rows
+        .iter()
+        .rposition(|d| d.iter().all(|&x| inside_tolerance(x)))
+    {
         return k;
     }
-    let met = |s: &Step| {
-        deviations(&s.measured, t)
-            .iter()
-            .filter(|&&d| inside_tolerance(d))
-            .count()
-    };
-    let err = |s: &Step| {
-        deviations(&s.measured, t)
-            .iter()
-            .map(|d| if d.is_finite() { d * d } else { 1e12 })
+    let met = |d: &[f64; N]| d.iter().filter(|&&x| inside_tolerance(x)).count();
+    let err = |d: &[f64; N]| {
+        d.iter()
+            .map(|x| if x.is_finite() { x * x } else { 1e12 })
             .sum::<f64>()
     };
-    (0..history.len())
+    (0..rows.len())
         .min_by(|&a, &b| {
-            met(&history[b])
-                .cmp(&met(&history[a]))
-                .then(err(&history[a]).total_cmp(&err(&history[b])))
+            met(&rows[b])
+                .cmp(&met(&rows[a]))
+                .then(err(&rows[a]).total_cmp(&err(&rows[b])))
         })
         .unwrap_or(0)
 }

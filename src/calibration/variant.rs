@@ -156,25 +156,11 @@ pub fn calibrate_modulus_and_tensile<T>(
         m.modulus *= dx[0].exp();
         m.tensile *= dx[1].exp();
     }
-    let chosen = trace
+    let d: Vec<[f64; 2]> = trace
         .iter()
-        .rposition(|s| inside(&s.measured, targets) == [true, true])
-        .unwrap_or_else(|| {
-            let met = |s: &VariantStep| inside(&s.measured, targets).iter().filter(|&&k| k).count();
-            let err = |s: &VariantStep| {
-                deviations(&s.measured, targets)
-                    .iter()
-                    .map(|d| if d.is_finite() { d * d } else { f64::INFINITY })
-                    .sum::<f64>()
-            };
-            (0..trace.len())
-                .min_by(|&a, &b| {
-                    met(&trace[b])
-                        .cmp(&met(&trace[a]))
-                        .then(err(&trace[a]).total_cmp(&err(&trace[b])))
-                })
-                .unwrap_or(0)
-        });
+        .map(|s| deviations(&s.measured, targets))
+        .collect();
+    let chosen = super::best_by_deviations(&d);
     let converged = inside(&trace[chosen].measured, targets) == [true, true];
     Ok((
         VariantOutcome {

@@ -5,6 +5,8 @@
 //! tensile strength (DTS) stands beside the Brazilian one (what Itasca's UCS/σt ratios quote;
 //! LdB lab: DTS ≈ 6.9 MPa against BTS ≈ 8.8 MPa).
 //!
+//! The grips move at the platens' speed, ramped alike ([`super::platens`]).
+//!
 //! A grip ball is made kinematic by giving it infinite mass and moment of inertia: the leapfrog
 //! update then leaves its velocity as set (F/m = 0, the damping term too) and its spin at 0,
 //! its timestep bound drops out of the minimum, and the engine needs no special case. The grip
@@ -12,7 +14,7 @@
 //! nothing else acts on), + tension; the bottom grip's is its mirror up to the inertia of the
 //! free part.
 
-use super::platens::{PeakWatch, Window, window_steps};
+use super::platens::{PeakWatch, Window, platen_speed, show_progress, window_steps};
 use super::{Sample, StopReason};
 use crate::config::Loading;
 use crate::contact::assignment::MaterialTable;
@@ -78,12 +80,7 @@ pub fn pull(
     let mut window = Window::default();
     let mut k: u64 = 0;
     let stop = loop {
-        let ramp = if loading.ramp_steps == 0 {
-            1.0
-        } else {
-            ((k + 1) as f64 / loading.ramp_steps as f64).min(1.0)
-        };
-        let v = loading.platen_velocity * ramp;
+        let v = platen_speed(loading, k, None);
         for (set, vy) in [(bottom, -v), (top, v)] {
             for &i in set {
                 s.balls.vx[i] = 0.0;
@@ -100,12 +97,7 @@ pub fn pull(
         }
         let sample = window.take(s.step, s.time, s.breaks.len());
         let (_, stop) = watch.observe(sample, k > loading.ramp_steps);
-        bar.set_message(format!(
-            "ε = {:.3e}, F/F_peak = {:.2}, cracks {}",
-            sample.axial_strain,
-            sample.force / watch.samples[watch.peak].force.max(f64::MIN_POSITIVE),
-            sample.cracks
-        ));
+        show_progress(bar, &watch, &sample);
         if let Some(reason) = stop {
             break reason;
         }

@@ -363,7 +363,7 @@ pub fn window_steps(loading: &Loading) -> u64 {
 /// velocity; once the approach has ended with step `approach_end`, down linearly from the speed
 /// it had to the platen velocity over another `ramp_steps`, so neither change of speed sends a
 /// step-like wave through the specimen.
-fn platen_speed(loading: &Loading, k: u64, approach_end: Option<u64>) -> f64 {
+pub(super) fn platen_speed(loading: &Loading, k: u64, approach_end: Option<u64>) -> f64 {
     let ramp = |k: u64| {
         if loading.ramp_steps == 0 {
             1.0
@@ -379,6 +379,16 @@ fn platen_speed(loading: &Loading, k: u64, approach_end: Option<u64>) -> f64 {
             slow + (a.velocity * ramp(end - 1) - slow) * (1.0 - ramp(k - end))
         }
     }
+}
+
+/// The progress line of a test: strain, load over the peak so far, cracks.
+pub(super) fn show_progress(bar: &indicatif::ProgressBar, watch: &PeakWatch, sample: &Sample) {
+    bar.set_message(format!(
+        "ε = {:.3e}, F/F_peak = {:.2}, cracks {}",
+        sample.axial_strain,
+        sample.force / watch.samples[watch.peak].force.max(f64::MIN_POSITIVE),
+        sample.cracks
+    ));
 }
 
 /// Drive the platens until the stop rule fires. `length0` is the initial platen separation [m].
@@ -428,12 +438,7 @@ pub fn run(
             at_peak = snapshot(s);
         }
         series.offer(watch.samples.len() - 1, || snapshot(s));
-        bar.set_message(format!(
-            "ε = {:.3e}, F/F_peak = {:.2}, cracks {}",
-            sample.axial_strain,
-            sample.force / watch.samples[watch.peak].force.max(f64::MIN_POSITIVE),
-            sample.cracks
-        ));
+        show_progress(bar, &watch, &sample);
         if let Some(reason) = stop {
             break reason;
         }
