@@ -302,7 +302,7 @@ fn figure(title: &str, cells: &[(String, Vec<Vec<f64>>)]) -> String {
     for t in 0..=5 {
         let (vx, vy) = (xmax * f64::from(t) / 5.0, ymax * f64::from(t) / 5.0);
         s.push_str(&format!(
-            "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"11\" text-anchor=\"middle\">{vx:.0}</text>\n<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"11\" text-anchor=\"end\">{vy:.0}</text>\n",
+            "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"11\" text-anchor=\"middle\">{vx:.1}</text>\n<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"11\" text-anchor=\"end\">{vy:.0}</text>\n",
             x(vx),
             top + ph + 16.0,
             left - 6.0,
