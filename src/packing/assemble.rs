@@ -322,6 +322,13 @@ impl AssembledSpecimen {
         b
     }
 
+    /// Surface gap of bond `k`'s pair at assembly [m].
+    pub fn bond_gap(&self, k: usize) -> f64 {
+        let b = &self.bonds[k];
+        let (a, c) = (self.centres[b.i as usize], self.centres[b.j as usize]);
+        (c[0] - a[0]).hypot(c[1] - a[1]) - self.radii[b.i as usize] - self.radii[b.j as usize]
+    }
+
     /// Solver contacts: the bonds with the material table's laws and parameters, each installed
     /// with the surface gap its pair had at assembly.
     pub fn contacts(
@@ -330,11 +337,11 @@ impl AssembledSpecimen {
     ) -> Vec<crate::solver::Contact> {
         self.bonds
             .iter()
-            .map(|b| {
+            .enumerate()
+            .map(|(k, b)| {
                 let (i, j) = (b.i as usize, b.j as usize);
                 let (r1, r2) = (self.radii[i], self.radii[j]);
-                let (a, c) = (self.centres[i], self.centres[j]);
-                let gap = (c[0] - a[0]).hypot(c[1] - a[1]) - r1 - r2;
+                let gap = self.bond_gap(k);
                 let boundary = match b.kind {
                     BondKind::FlatJoint => None,
                     BondKind::SmoothJoint(n) => Some((self.mineral[j] as usize, n)),

@@ -63,12 +63,22 @@ pub fn solver(
     density: f64,
 ) -> Solver {
     let rmin = spec.radii.iter().copied().fold(f64::INFINITY, f64::min);
+    let mut settings = settings(loading, rmin);
+    // Far pairs are installed unbonded, and an unbonded contact lives only while detection finds
+    // it: the skin must reach the widest installed gap (PFC's detection range covers its
+    // installation gap), or those pairs vanish at the first rebuild.
+    if !table.microstructure.is_off() {
+        let widest = (0..spec.bonds.len())
+            .map(|k| spec.bond_gap(k))
+            .fold(0.0, f64::max);
+        settings.skin = settings.skin.max(1.01 * widest);
+    }
     Solver::new(
         spec.balls(density),
         Vec::new(),
         spec.contacts(table),
         NewContacts::from_table(table),
-        settings(loading, rmin),
+        settings,
     )
 }
 
@@ -162,4 +172,49 @@ pub struct RateCheckResult {
     pub relative_change: f64,
     /// |relative change| < 2 %.
     pub quasi_static: bool,
+}
+
+#[cfg(test)]
+mod far_pair_tests {
+    use super::*;
+    use crate::config::{FarPairs, Microstructure, Study};
+    use crate::contact::ContactLaw;
+    use crate::contact::assignment::{Materials, Multipliers};
+    use crate::packing::assemble::{AssemblyStats, BondKind, BondSpec, Outline};
+
+    /// A far pair installed slit with a gap well beyond the default skin (0.2 R_min) is still a
+    /// contact after the solver's first rebuild, unbonded; without the far-pair rule the same
+    /// pair is a bonded flat joint.
+    #[test]
+    fn a_far_slit_pair_beyond_the_default_skin_survives_the_first_rebuild() {
+        let r = 1e-3;
+        let spec = AssembledSpecimen {
+            outline: Outline::Rectangle(1.0, 1.0),
+            centres: vec![[0.0, 0.0], [2.4 * r, 0.0]],
+            radii: vec![r, r],
+            grain: vec![0, 0],
+            mineral: vec![0, 0],
+            bonds: vec![BondSpec {
+                i: 0,
+                j: 1,
+                kind: BondKind::FlatJoint,
+                draw: 0.5,
+            }],
+            stats: AssemblyStats::default(),
+        };
+        let mut study = Study::quick();
+        let loading = study.loading;
+        let paper = MaterialTable::new(&Materials::of(&study), &Multipliers::default());
+        study.particles.microstructure = Microstructure {
+            bonding_gap_ratio: 0.0,
+            far_pairs: FarPairs::Slit,
+        };
+        let far = MaterialTable::new(&Materials::of(&study), &Multipliers::default());
+        let s = solver(&spec, &far, &loading, 2650.0);
+        assert_eq!(s.contacts.len(), 1, "the slit far pair was dropped");
+        assert_eq!(s.contacts[0].law.bonded_elements(), 0);
+        let s = solver(&spec, &paper, &loading, 2650.0);
+        assert_eq!(s.contacts[0].law.bonded_elements(), 4);
+        assert_eq!(s.settings.skin, 0.2 * r);
+    }
 }
