@@ -307,6 +307,7 @@ fn main() -> anyhow::Result<()> {
         out_root: cache_dir.join("ablation-out"),
         force: vec![],
         quiet: true,
+        cost_limit_core_hours: None,
     };
     // (row name, replica, CSV line) of an earlier run.
     let resumed: Vec<(String, u32, String)> = match std::env::var("GBM2D_ABLATION_RESUME") {

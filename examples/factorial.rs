@@ -233,6 +233,7 @@ fn run(args: &[String]) -> anyhow::Result<()> {
         out_root: cache_dir.join("factorial-out"),
         force: vec![],
         quiet: true,
+        cost_limit_core_hours: None,
     };
     // The starting multipliers: this study's calibration, or another study's (a coarser one
     // whose calibrate entry is at hand) named by GBM2D_FACTORIAL_START.

@@ -177,7 +177,12 @@ pub fn specimen_cached(study: &Study, balls: usize, cache: &Cache) -> Result<Ben
     const FILE: &str = "specimen.json";
     let record = specimen_record(study, balls);
     let key = record.key();
-    let _lock = cache.lock(&key)?;
+    let _lock = cache.lock(&key, |path| {
+        eprintln!(
+            "bench: waiting for another gbm2d process building the same specimen (holds {})",
+            path.display()
+        )
+    })?;
     let mut damaged = None;
     let spec = match cache.lookup_or_discard(BENCH_STAGE, &key, &mut damaged)? {
         Some(entry) => {

@@ -16,6 +16,10 @@ pub struct Cli {
     /// No progress bars.
     #[arg(long, global = true)]
     pub quiet: bool,
+    /// Run a study even when its missing instances are predicted to take more than the cost
+    /// limit (2000 core-hours at the reference engine rate; `gbm2d status --cost` predicts it).
+    #[arg(long, global = true, env = "GBM2D_ALLOW_COST")]
+    pub allow_cost: bool,
     /// The command.
     #[command(subcommand)]
     pub command: Command,
@@ -56,6 +60,9 @@ pub enum Command {
         /// Keep the embedded quick study's entries too.
         #[arg(long)]
         keep_quick: bool,
+        /// Folder holding figures/ and paper/, whose temporaries of dead writers go too.
+        #[arg(long, default_value = ".")]
+        out_dir: PathBuf,
     },
     /// Print the verification table of the published trends; exit 1 if a required one fails.
     Verify {
@@ -77,14 +84,14 @@ pub enum Command {
     Sbatch {
         /// Study file.
         study: Option<PathBuf>,
-        /// Slurm partition.
-        #[arg(long)]
+        /// Slurm partition (letters, digits, `-`, `_`, `.`; a comma separates several).
+        #[arg(long, value_parser = partition)]
         partition: Option<String>,
         /// CPUs per array task.
-        #[arg(long, default_value_t = 2)]
+        #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(1..=1024))]
         cpus_per_task: u32,
         /// At most this many tasks of an array at once.
-        #[arg(long)]
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
         throttle: Option<u32>,
         /// Submit with sbatch --parsable, chained with afterok.
         #[arg(long)]
@@ -105,16 +112,16 @@ pub enum Command {
     Bench {
         /// Approximate number of balls of the synthetic specimen (kept in the cache under
         /// `bench/`: packing 40k balls takes minutes, so later runs skip it).
-        #[arg(long, default_value_t = 10_000)]
-        balls: usize,
+        #[arg(long, default_value_t = 10_000, value_parser = clap::value_parser!(u64).range(100..=1_000_000))]
+        balls: u64,
         /// Timed steps.
-        #[arg(long, default_value_t = 20_000)]
+        #[arg(long, default_value_t = 20_000, value_parser = clap::value_parser!(u64).range(1..=100_000_000))]
         steps: u64,
         /// Untimed warm-up steps (the platen velocity ramps up over them).
         #[arg(long, default_value_t = 2_000)]
         warmup: u64,
-        /// Axial strain at the end of the timed steps; sets the platen velocity [-].
-        #[arg(long, default_value_t = 0.015)]
+        /// Axial strain at the end of the timed steps, in (0, 0.5]; sets the platen velocity [-].
+        #[arg(long, default_value_t = 0.015, value_parser = final_strain)]
         final_strain: f64,
         /// Print one JSON object instead of the one-line summary.
         #[arg(long)]
@@ -138,4 +145,25 @@ pub enum Command {
         #[arg(long, requires = "approach_velocity")]
         approach_until_mpa: Option<f64>,
     },
+}
+
+/// A Slurm partition list: a newline or a `#` would write a line of its own into the job script.
+fn partition(s: &str) -> Result<String, String> {
+    if !s.is_empty()
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || "-_.,".contains(c))
+    {
+        Ok(s.to_string())
+    } else {
+        Err("use letters, digits, '-', '_', '.' and ',' only".into())
+    }
+}
+
+/// An axial strain in (0, 0.5].
+fn final_strain(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v > 0.0 && v <= 0.5 => Ok(v),
+        Ok(_) => Err("must be in (0, 0.5]".into()),
+        Err(e) => Err(e.to_string()),
+    }
 }

@@ -163,12 +163,14 @@ struct RawSpecimen {
 impl RawSpecimen {
     /// The `[specimen]` section, SI.
     fn validate(&self, c: &Checker) -> Result<Specimen> {
+        let side = |field: &str, v: f64| c.within(field, v, SPECIMEN_RANGE_MM, "mm");
         Ok(Specimen {
-            ucs_width: mm(c.positive("specimen.ucs_width_mm", self.ucs_width_mm)?),
-            ucs_height: mm(c.positive("specimen.ucs_height_mm", self.ucs_height_mm)?),
-            brazilian_diameter: mm(
-                c.positive("specimen.brazilian_diameter_mm", self.brazilian_diameter_mm)?
-            ),
+            ucs_width: mm(side("specimen.ucs_width_mm", self.ucs_width_mm)?),
+            ucs_height: mm(side("specimen.ucs_height_mm", self.ucs_height_mm)?),
+            brazilian_diameter: mm(side(
+                "specimen.brazilian_diameter_mm",
+                self.brazilian_diameter_mm,
+            )?),
         })
     }
 }
@@ -193,7 +195,14 @@ impl RawParticles {
     /// The `[particles]` section, SI; the largest ball must be small against the specimen.
     fn validate(&self, c: &Checker, specimen: &Specimen) -> Result<Particles> {
         let p = self;
-        let radius_min = mm(c.positive("particles.radius_min_mm", p.radius_min_mm)?);
+        if !(p.radius_min_mm.is_finite() && p.radius_min_mm >= 1e-3) {
+            return Err(c.fail(
+                "particles.radius_min_mm",
+                p.radius_min_mm,
+                "must be >= 0.001 mm (a micrometre)",
+            ));
+        }
+        let radius_min = mm(p.radius_min_mm);
         if !(p.radius_ratio.is_finite() && p.radius_ratio >= 1.0) {
             return Err(c.fail(
                 "particles.radius_ratio",
@@ -318,6 +327,27 @@ fn validate_minerals(c: &Checker, raw: &[RawMineral], smallest_side: f64) -> Res
         if m.short.is_empty() || m.name.is_empty() {
             return Err(c.fail(&f("short"), &m.short, "name and short must be non-empty"));
         }
+        // The short label names a DXF layer and a table column; the name is printed in tables and
+        // the report, so neither may carry a line break, a delimiter or a path separator.
+        if m.short.len() > 8 || !m.short.chars().all(|ch| ch.is_ascii_alphanumeric()) {
+            return Err(c.fail(
+                &f("short"),
+                format!("{:?}", m.short),
+                "must be 1 to 8 ASCII letters or digits (it names a DXF layer and table columns)",
+            ));
+        }
+        if m.name.chars().count() > 40
+            || !m
+                .name
+                .chars()
+                .all(|ch| ch.is_alphanumeric() || " -_().'".contains(ch))
+        {
+            return Err(c.fail(
+                &f("name"),
+                format!("{:?}", m.name),
+                "must be at most 40 letters, digits, spaces and - _ ( ) . '",
+            ));
+        }
         if minerals.iter().any(|o: &Mineral| o.short == m.short) {
             return Err(c.fail(&f("short"), &m.short, "must be unique"));
         }
@@ -354,8 +384,8 @@ fn validate_minerals(c: &Checker, raw: &[RawMineral], smallest_side: f64) -> Res
             area_fraction,
             seed_diameter_min: mm(dmin),
             seed_diameter_max: mm(dmax),
-            fj_emod: gpa(c.positive(&f("fj_emod_gpa"), m.fj_emod_gpa)?),
-            fj_kratio: c.positive(&f("fj_kratio"), m.fj_kratio)?,
+            fj_emod: gpa(c.modulus_gpa(&f("fj_emod_gpa"), m.fj_emod_gpa)?),
+            fj_kratio: c.kratio(&f("fj_kratio"), m.fj_kratio)?,
             fj_friction: c.non_negative(&f("fj_friction"), m.fj_friction)?,
             fj_elements: m.fj_elements,
             fj_cohesion: mpa(c.non_negative(&f("fj_cohesion_mpa"), m.fj_cohesion_mpa)?),
@@ -430,11 +460,21 @@ impl RawGrainBoundary {
     fn validate(&self, c: &Checker, minerals: &[Mineral]) -> Result<GrainBoundary> {
         let g = self;
         let grain_boundary = GrainBoundary {
-            alpha_emod: c.positive("grain_boundary.alpha_emod", g.alpha_emod)?,
-            alpha_kratio: c.positive("grain_boundary.alpha_kratio", g.alpha_kratio)?,
-            alpha_cohesion: c.non_negative("grain_boundary.alpha_cohesion", g.alpha_cohesion)?,
-            alpha_tensile: c.non_negative("grain_boundary.alpha_tensile", g.alpha_tensile)?,
-            alpha_friction_angle: c.non_negative(
+            alpha_emod: c.within(
+                "grain_boundary.alpha_emod",
+                g.alpha_emod,
+                ALPHA_STIFFNESS_RANGE,
+                "a boundary's modulus as a multiple of its grains'",
+            )?,
+            alpha_kratio: c.within(
+                "grain_boundary.alpha_kratio",
+                g.alpha_kratio,
+                ALPHA_STIFFNESS_RANGE,
+                "a boundary's k_n/k_s as a multiple of its grains'",
+            )?,
+            alpha_cohesion: c.alpha_strength("grain_boundary.alpha_cohesion", g.alpha_cohesion)?,
+            alpha_tensile: c.alpha_strength("grain_boundary.alpha_tensile", g.alpha_tensile)?,
+            alpha_friction_angle: c.alpha_strength(
                 "grain_boundary.alpha_friction_angle",
                 g.alpha_friction_angle,
             )?,
@@ -447,7 +487,7 @@ impl RawGrainBoundary {
             kinematics: g.kinematics,
             kratio: g
                 .kratio
-                .map(|v| c.positive("grain_boundary.kratio", v))
+                .map(|v| c.kratio("grain_boundary.kratio", v))
                 .transpose()?,
         };
         for (i, m) in minerals.iter().enumerate() {
@@ -482,7 +522,7 @@ impl RawDefaultContact {
     /// The `[default_contact]` section.
     fn validate(&self, c: &Checker) -> Result<DefaultContact> {
         Ok(DefaultContact {
-            kratio: c.positive("default_contact.kratio", self.kratio)?,
+            kratio: c.kratio("default_contact.kratio", self.kratio)?,
             friction: c.non_negative("default_contact.friction", self.friction)?,
             model: self.model,
         })
@@ -533,7 +573,7 @@ impl RawSweep {
         ] {
             for (i, v) in list.iter().enumerate() {
                 if list[..i].contains(v) {
-                    return Err(c.fail(&format!("{name}[{i}]"), v, "duplicate value"));
+                    return Err(c.fail(&format!("{name}[{i}]"), *v, "duplicate value"));
                 }
             }
         }
@@ -583,11 +623,21 @@ impl RawLoading {
             max_axial_strain: c.open_unit("loading.max_axial_strain", l.max_axial_strain)?,
             approach: None,
         };
-        if loading.platen_velocity > 1.0 {
+        if loading.platen_velocity > VELOCITY_RANGE.1 {
             return Err(c.fail(
                 "loading.platen_velocity_m_s",
                 l.platen_velocity_m_s,
                 "must be <= 1 m/s (quasi-static loading)",
+            ));
+        }
+        if loading.platen_velocity < VELOCITY_RANGE.0 {
+            return Err(c.fail(
+                "loading.platen_velocity_m_s",
+                l.platen_velocity_m_s,
+                &format!(
+                    "must be >= {} m/s (slower only multiplies the steps: 0.003 m/s is already quasi-static at R_min 0.15 mm)",
+                    VELOCITY_RANGE.0
+                ),
             ));
         }
         Ok(loading)
@@ -653,6 +703,31 @@ impl RawCalibration {
 /// room on both sides; outside it the time step (∝ √density) leaves the range the protocols are
 /// tuned for.
 pub const DENSITY_RANGE: (f64, f64) = (500.0, 25_000.0);
+
+/// Specimen sides accepted [mm]: from a thin section to a block of 10 m.
+pub const SPECIMEN_RANGE_MM: (f64, f64) = (0.1, 1e4);
+
+/// Contact moduli accepted [GPa]: from a soft sediment's to above diamond's. A larger one only
+/// shrinks the time step (∝ 1/√E) until a test takes years.
+pub const EMOD_RANGE_GPA: (f64, f64) = (0.1, 2000.0);
+
+/// Normal-to-shear stiffness ratios κ = k_n/k_s accepted [-]: rock models use 1–5. Below 0.1 the
+/// shear spring dominates the time step (a κ of 1e-300 gave a NaN position at step 0).
+pub const KRATIO_RANGE: (f64, f64) = (0.1, 20.0);
+
+/// Grain-boundary stiffness multipliers α_emod, α_kratio accepted [-]: a boundary ten times
+/// softer or stiffer than its grains is already far outside the GBM literature.
+pub const ALPHA_STIFFNESS_RANGE: (f64, f64) = (0.01, 10.0);
+
+/// Largest grain-boundary strength multiplier α_c, α_t, α_φ accepted [-] (0 means no strength).
+pub const ALPHA_STRENGTH_MAX: f64 = 10.0;
+
+/// Platen velocities accepted [m/s]: above 1 m/s a test is dynamic; below 1e-5 m/s it is no more
+/// quasi-static, only up to 300 times longer than at the paper's 0.003 m/s.
+pub const VELOCITY_RANGE: (f64, f64) = (1e-5, 1.0);
+
+/// Largest study file read [B].
+pub const MAX_STUDY_BYTES: u64 = 1 << 20;
 
 /// Longest velocity ramp accepted [steps]: 10⁷ steps of a 10⁴-ball specimen already take hours.
 pub const MAX_RAMP_STEPS: u64 = 10_000_000;
@@ -988,9 +1063,23 @@ impl Study {
 
     /// Read and validate a study file.
     pub fn load(path: &Path) -> Result<Study> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::Usage {
+        use std::io::Read as _;
+        let cannot = |e: String| Error::Usage {
             what: format!("cannot read study file {}: {e}", path.display()),
-        })?;
+        };
+        // Read at most one byte past the cap: `/dev/zero` or a mistyped huge file is refused at
+        // once instead of growing in memory.
+        let mut bytes = Vec::new();
+        std::fs::File::open(path)
+            .and_then(|f| f.take(MAX_STUDY_BYTES + 1).read_to_end(&mut bytes))
+            .map_err(|e| cannot(e.to_string()))?;
+        if bytes.len() as u64 > MAX_STUDY_BYTES {
+            return Err(cannot(format!(
+                "larger than {} KiB (a study file is a few KiB of TOML)",
+                MAX_STUDY_BYTES / 1024
+            )));
+        }
+        let text = String::from_utf8(bytes).map_err(|e| cannot(format!("not UTF-8 text ({e})")))?;
         Study::parse(&text, &path.display().to_string())
     }
 
@@ -1072,9 +1161,35 @@ struct Checker<'a> {
     source: &'a str,
 }
 
+/// A value as an error message shows it: floats far from 1 in exponent form (`1e-300`, not 300
+/// digits), everything else as written.
+trait Shown {
+    fn shown(&self) -> String;
+}
+
+impl Shown for f64 {
+    fn shown(&self) -> String {
+        let a = self.abs();
+        if a != 0.0 && a.is_finite() && !(1e-6..1e9).contains(&a) {
+            format!("{self:e}")
+        } else {
+            self.to_string()
+        }
+    }
+}
+
+macro_rules! shown_as_written {
+    ($($t:ty),*) => {$(impl Shown for $t {
+        fn shown(&self) -> String {
+            self.to_string()
+        }
+    })*};
+}
+shown_as_written!(u64, u32, usize, String, &String, &str);
+
 impl Checker<'_> {
-    fn fail(&self, field: &str, value: impl ToString, rule: &str) -> Error {
-        Error::config(self.source, field, Some(value.to_string()), rule)
+    fn fail(&self, field: &str, value: impl Shown, rule: &str) -> Error {
+        Error::config(self.source, field, Some(value.shown()), rule)
     }
     fn positive(&self, field: &str, v: f64) -> Result<f64> {
         if v.is_finite() && v > 0.0 {
@@ -1111,6 +1226,32 @@ impl Checker<'_> {
             Err(self.fail(field, v, "must be in (0, 1]"))
         }
     }
+    fn within(&self, field: &str, v: f64, (lo, hi): (f64, f64), what: &str) -> Result<f64> {
+        if v.is_finite() && (lo..=hi).contains(&v) {
+            Ok(v)
+        } else {
+            Err(self.fail(field, v, &format!("must be in [{lo}, {hi}] ({what})")))
+        }
+    }
+    fn modulus_gpa(&self, field: &str, v: f64) -> Result<f64> {
+        self.within(
+            field,
+            v,
+            EMOD_RANGE_GPA,
+            "GPa, a rock-forming mineral's contact modulus",
+        )
+    }
+    fn kratio(&self, field: &str, v: f64) -> Result<f64> {
+        self.within(field, v, KRATIO_RANGE, "k_n/k_s")
+    }
+    fn alpha_strength(&self, field: &str, v: f64) -> Result<f64> {
+        self.within(
+            field,
+            v,
+            (0.0, ALPHA_STRENGTH_MAX),
+            "a boundary's strength as a multiple of its grains'",
+        )
+    }
     fn angle_deg(&self, field: &str, v: f64, hi: f64) -> Result<f64> {
         if v.is_finite() && (0.0..hi).contains(&v) {
             Ok(deg(v))
@@ -1139,9 +1280,11 @@ fn validate(r: RawStudy, source: &str) -> Result<Study> {
     }
     let specimen = r.specimen.validate(&c)?;
     let particles = r.particles.validate(&c, &specimen)?;
-    let domain_margin = mm(c.non_negative(
+    let domain_margin = mm(c.within(
         "tessellation.domain_margin_mm",
         r.tessellation.domain_margin_mm,
+        (0.0, SPECIMEN_RANGE_MM.1),
+        "mm",
     )?);
 
     let smallest_side = specimen

@@ -63,6 +63,18 @@ pub enum Error {
         /// What was wrong.
         what: String,
     },
+    /// A stage computed a number that is not finite; nothing is published.
+    #[error("{file}: {path} = {value} is not a finite number; nothing was cached ({likely})")]
+    NonFinite {
+        /// The output file.
+        file: String,
+        /// Path of the value inside it, e.g. `young_modulus`.
+        path: String,
+        /// The value (NaN or ±∞).
+        value: f64,
+        /// The study field that most likely caused it, in words.
+        likely: String,
+    },
     /// File-system failure with the path involved.
     #[error("{path}: {source}")]
     Io {
@@ -95,12 +107,26 @@ impl Error {
         rule: impl Into<String>,
     ) -> Self {
         Error::Config {
-            source_name: source_name.to_string(),
-            field: field.into(),
-            value,
-            rule: rule.into(),
+            source_name: printable(source_name),
+            field: printable(&field.into()),
+            value: value.as_deref().map(printable),
+            rule: printable(&rule.into()),
         }
     }
+}
+
+/// `s` with control characters escaped (`\n`, `\u{0}`): a message naming a user's text stays
+/// on one line.
+fn printable(s: &str) -> String {
+    s.chars()
+        .flat_map(|c| {
+            if c.is_control() {
+                c.escape_default().collect::<Vec<_>>()
+            } else {
+                vec![c]
+            }
+        })
+        .collect()
 }
 
 /// Attach a path to an `io::Error`.

@@ -18,15 +18,24 @@ fn load(study: Option<&Path>) -> gbm2d::Result<Study> {
     }
 }
 
-fn describe(s: &Status) -> String {
-    match s {
-        Status::Hit { .. } => "hit".into(),
-        Status::Miss { reasons, .. } => format!("miss: {}", reasons.join("; ")),
-        Status::Pending { upstream } => {
-            format!("pending: {upstream} runs first (may still hit after early cutoff)")
+/// Print a line on stdout; a closed pipe (`gbm2d status --json | head -1`) ends the program
+/// quietly instead of panicking.
+macro_rules! say {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let mut out = std::io::stdout().lock();
+        if let Err(e) = writeln!(out, $($t)*).and_then(|()| out.flush()) {
+            if e.kind() == std::io::ErrorKind::BrokenPipe {
+                std::process::exit(0);
+            }
+            return Err(anyhow::Error::new(e).context("writing to stdout"));
         }
-        Status::Computed { seconds, .. } => format!("computed in {seconds:.2} s"),
-    }
+    }};
+}
+
+/// The cost limit of `run` and `sbatch`: none with `--allow-cost`.
+fn cost_limit(allow_cost: bool) -> Option<f64> {
+    (!allow_cost).then_some(pipeline::cost::COST_LIMIT_CORE_HOURS)
 }
 
 /// Options for computing single instances into the cache (nothing is exported).
@@ -36,7 +45,39 @@ fn upstream_options(cache_dir: PathBuf, quiet: bool) -> Options {
         out_root: PathBuf::from("."),
         force: Vec::new(),
         quiet,
+        cost_limit_core_hours: None,
     }
+}
+
+/// A usage error (exit status 2) unless the cache folder can be used: it (or the folder it would
+/// be made in) must be a directory, and with `write` it must take a new file.
+fn check_cache_dir(dir: &Path, write: bool) -> gbm2d::Result<()> {
+    let bad = |why: String| gbm2d::Error::Usage {
+        what: format!("--cache-dir {}: {why}", dir.display()),
+    };
+    if dir.exists() && !dir.is_dir() {
+        return Err(bad("exists and is not a directory".into()));
+    }
+    if let Some(file) = dir.ancestors().skip(1).find(|a| a.is_file()) {
+        return Err(bad(format!(
+            "{} is a file, not a directory",
+            file.display()
+        )));
+    }
+    if write {
+        // A probe file in the folder, or in the nearest one that exists (so that a command refused
+        // later for a bad study leaves no empty cache behind).
+        let base = dir
+            .ancestors()
+            .find(|a| a.as_os_str().is_empty() || a.is_dir())
+            .filter(|a| !a.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        let probe = base.join(format!(".gbm2d-probe-{}.tmp", std::process::id()));
+        std::fs::write(&probe, b"")
+            .and_then(|()| std::fs::remove_file(&probe))
+            .map_err(|e| bad(format!("not writable: {e}")))?;
+    }
+    Ok(())
 }
 
 fn real_main(cli: cli::Cli) -> anyhow::Result<()> {
@@ -66,15 +107,15 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
         .cache_dir
         .clone()
         .unwrap_or_else(|| PathBuf::from("pipeline/.cache"));
-    if cache_dir.exists() && !cache_dir.is_dir() {
-        return Err(gbm2d::Error::Usage {
-            what: format!(
-                "--cache-dir {}: exists and is not a directory",
-                cache_dir.display()
-            ),
-        }
-        .into());
-    }
+    // Commands that compute or remove need a cache they can write; the others only read it.
+    let writes = matches!(
+        cli.command,
+        cli::Command::Run { .. }
+            | cli::Command::RunOne { .. }
+            | cli::Command::Gc { .. }
+            | cli::Command::Bench { .. }
+    );
+    check_cache_dir(&cache_dir, writes)?;
     match cli.command {
         cli::Command::Run {
             study,
@@ -91,6 +132,7 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
                 out_root: out_dir,
                 force,
                 quiet: cli.quiet,
+                cost_limit_core_hours: cost_limit(cli.allow_cost),
             };
             let report = pipeline::run(&study, &opts)?;
             for c in &report.corrupt {
@@ -109,11 +151,15 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
             if !cli.quiet {
                 for (id, s) in &report.instances {
                     if matches!(s, Status::Computed { .. }) {
-                        println!("{id}: {}", describe(s));
+                        say!("{id}: {s}");
                     }
                 }
             }
-            println!(
+            // figures/<study>/ and paper/<study>/ hold what the study produces and nothing else.
+            for p in &report.removed {
+                say!("removed {} (not an output of this study)", p.display());
+            }
+            say!(
                 "study {}: {computed} computed, {hits} cached; {} files written, {} removed",
                 study.name,
                 report.written.len(),
@@ -130,11 +176,11 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
             let (estimates, rates) =
                 pipeline::cost::missing(&study, &Cache::new(&cache_dir), threads)?;
             if json {
-                println!("{}", serde_json::to_string_pretty(&estimates)?);
+                say!("{}", serde_json::to_string_pretty(&estimates)?);
             } else {
-                print!(
+                say!(
                     "{}",
-                    pipeline::cost::describe(&study, &estimates, &rates, threads)
+                    pipeline::cost::describe(&study, &estimates, &rates, threads).trim_end()
                 );
             }
         }
@@ -146,14 +192,18 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
                     .iter()
                     .map(|(id, s)| serde_json::json!({"instance": id, "status": s}))
                     .collect();
-                println!("{}", serde_json::to_string_pretty(&v)?);
+                say!("{}", serde_json::to_string_pretty(&v)?);
             } else {
                 for (id, s) in &st {
-                    println!("{id}: {}", describe(s));
+                    say!("{id}: {s}");
                 }
             }
         }
-        cli::Command::Gc { keep, keep_quick } => {
+        cli::Command::Gc {
+            keep,
+            keep_quick,
+            out_dir,
+        } => {
             let cache = Cache::new(&cache_dir);
             let keep_set = if keep.is_empty() && !keep_quick {
                 None
@@ -175,8 +225,16 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
                 }
                 Some(set)
             };
-            let (entries, tmp) = cache.gc(keep_set.as_ref())?;
-            println!("removed {entries} cache entries and {tmp} temporary files or stale locks");
+            let (entries, mut tmp) = cache.gc(keep_set.as_ref())?;
+            for folder in ["figures", "paper"] {
+                let Ok(studies) = std::fs::read_dir(out_dir.join(folder)) else {
+                    continue;
+                };
+                for d in studies.flatten() {
+                    tmp += pipeline::cache::remove_dead_export_temporaries(&d.path())?;
+                }
+            }
+            say!("removed {entries} cache entries and {tmp} temporary files or stale locks");
         }
         cli::Command::Verify { study } => {
             let study = load(study.as_deref())?;
@@ -189,7 +247,7 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
             let mut failed = Vec::new();
             for r in &rows {
                 let required = study.required_trends.contains(&r.id);
-                println!(
+                say!(
                     "{:>4} {:<15} {}{}\n     paper: {}\n     measured: {}\n     measure: {}",
                     r.id,
                     r.verdict.label(),
@@ -231,7 +289,7 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
                 } else {
                     std::fs::create_dir_all(&dir)?;
                     std::fs::write(&path, fresh)?;
-                    println!("wrote {}", path.display());
+                    say!("wrote {}", path.display());
                 }
             }
             if !stale.is_empty() {
@@ -242,7 +300,7 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
                 return Err(anyhow::anyhow!(Failure));
             }
             if check {
-                println!("report of study {} is current", study.name);
+                say!("report of study {} is current", study.name);
             }
         }
         cli::Command::Sbatch {
@@ -259,29 +317,34 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
                 None => gbm2d::config::QUICK_STUDY.to_string(),
             };
             let study = load(study.as_deref())?;
+            if let Some(limit) = cost_limit(cli.allow_cost) {
+                pipeline::cost::guard(&study, &Cache::new(&cache_dir), limit)?;
+            }
+            // Found now, not by the gather job after the whole study has computed.
+            pipeline::check_output_folders(&study, &out_dir)?;
             let opts = pipeline::slurm::SbatchOptions {
                 partition,
-                cpus_per_task: cpus_per_task.max(1),
+                cpus_per_task,
                 throttle,
                 out_dir,
                 cache_dir,
             };
             let scripts = pipeline::slurm::write(&study, &text, &opts, Path::new("."))?;
-            println!(
+            say!(
                 "{}: {}",
                 scripts.dir.display(),
                 pipeline::slurm::describe(&gbm2d::pipeline::Plan::new(&study), &scripts)
             );
             if submit {
                 let ids = pipeline::slurm::submit(&scripts)?;
-                println!("submitted jobs {}", ids.join(" "));
+                say!("submitted jobs {}", ids.join(" "));
             }
         }
         cli::Command::RunOne { study, instance } => {
             let study = Study::load(&study)?;
             let opts = upstream_options(cache_dir, cli.quiet);
             let s = pipeline::run_instance(&study, &opts, &instance)?;
-            println!("{instance}: {}", describe(&s));
+            say!("{instance}: {s}");
         }
         cli::Command::Bench {
             balls,
@@ -333,9 +396,9 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
                 let r = gbm2d::bench::ucs(&study, &spec, &bar)?;
                 bar.finish_and_clear();
                 if json {
-                    println!("{}", serde_json::to_string(&r)?);
+                    say!("{}", serde_json::to_string(&r)?);
                 } else {
-                    println!(
+                    say!(
                         "UCS test, {} balls, {} threads: {} steps in {:.1} s ({:.3} ms/step, {} rebuilds), peak {:.2} MPa at strain {:.5}, stop {:?}",
                         r.balls,
                         r.threads,
@@ -352,6 +415,7 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
             }
             let mut b = match studied {
                 None => {
+                    let balls = usize::try_from(balls).expect("--balls is at most 1e6");
                     gbm2d::bench::specimen_cached(&Study::quick(), balls, &Cache::new(&cache_dir))?
                 }
                 Some((study, spec)) => gbm2d::bench::loaded(&study, &spec),
@@ -370,14 +434,14 @@ fn run_command(cli: cli::Cli) -> anyhow::Result<()> {
                 );
             }
             if json {
-                println!("{}", serde_json::to_string(&r)?);
+                say!("{}", serde_json::to_string(&r)?);
             } else {
                 let shares: Vec<String> = r
                     .phase_share
                     .iter()
                     .map(|(k, v)| format!("{k} {:.0}%", v * 100.0))
                     .collect();
-                println!(
+                say!(
                     "{} balls, {} contacts (FJ {}, SJ {}, linear {} touching + {} apart), {} threads: {:.1} M contact-steps/s ({} steps in {:.1} s, {} rebuilds; {})",
                     r.balls,
                     r.contacts,

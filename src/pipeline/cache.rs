@@ -201,8 +201,9 @@ impl Cache {
         }
     }
 
-    /// Take the per-key lock (blocks while another process computes the same key).
-    pub fn lock(&self, key: &str) -> Result<fs::File> {
+    /// Take the per-key lock; while another process computes the same key, call `waiting` with
+    /// the lock file's path once, then block.
+    pub fn lock(&self, key: &str, waiting: impl FnOnce(&Path)) -> Result<fs::File> {
         let dir = self.root.join("locks");
         fs::create_dir_all(&dir).at(&dir)?;
         let path = dir.join(format!("{key}.lock"));
@@ -212,7 +213,14 @@ impl Cache {
             .write(true)
             .open(&path)
             .at(&path)?;
-        f.lock().at(&path)?;
+        match f.try_lock() {
+            Ok(()) => {}
+            Err(fs::TryLockError::WouldBlock) => {
+                waiting(&path);
+                f.lock().at(&path)?;
+            }
+            Err(fs::TryLockError::Error(e)) => return Err(e).at(&path),
+        }
         Ok(f)
     }
 
@@ -250,31 +258,10 @@ impl Cache {
     /// the number removed.
     pub fn remove_orphans(&self) -> Result<usize> {
         let tmp = self.root.join("tmp");
-        if !tmp.is_dir() || !Path::new("/proc/self").exists() {
+        if !tmp.is_dir() {
             return Ok(0);
         }
-        let mut removed = 0;
-        for e in fs::read_dir(&tmp).at(&tmp)? {
-            let p = e.at(&tmp)?.path();
-            let name = p.file_name().and_then(|n| n.to_str()).unwrap_or_default();
-            // unique() ends names with "-{pid}-{nanos}-{counter}".
-            let Some(pid) = name.rsplit('-').nth(2).and_then(|s| s.parse::<u32>().ok()) else {
-                continue;
-            };
-            if Path::new(&format!("/proc/{pid}")).exists() {
-                continue;
-            }
-            match if p.is_dir() {
-                fs::remove_dir_all(&p)
-            } else {
-                fs::remove_file(&p)
-            } {
-                Ok(()) => removed += 1,
-                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-                Err(e) => return Err(e).at(&p),
-            }
-        }
-        Ok(removed)
+        remove_dead_writers(&tmp, |_| true)
     }
 
     /// Remove the temporaries of writers that are gone (a running writer's stay), stale locks, and
@@ -335,6 +322,50 @@ fn write_synced(path: &Path, bytes: &[u8]) -> Result<()> {
 
 /// A name unique to this process and moment (for temporary directories and files only; never
 /// hashed).
+/// Remove the items of `dir` whose name passes `ours` and ends in a [`unique`] suffix (optionally
+/// followed by `.tmp`) of a process that no longer runs; a live writer's stay. Returns how many
+/// went. Nothing is removed where process ids cannot be checked (no `/proc`).
+pub(super) fn remove_dead_writers(dir: &Path, ours: impl Fn(&str) -> bool) -> Result<usize> {
+    if !Path::new("/proc/self").exists() {
+        return Ok(0);
+    }
+    let mut removed = 0;
+    for e in fs::read_dir(dir).at(dir)? {
+        let p = e.at(dir)?.path();
+        let name = p.file_name().and_then(|n| n.to_str()).unwrap_or_default();
+        if !ours(name) {
+            continue;
+        }
+        // unique() ends names with "-{pid}-{nanos}-{counter}".
+        let stem = name.strip_suffix(".tmp").unwrap_or(name);
+        let Some(pid) = stem.rsplit('-').nth(2).and_then(|s| s.parse::<u32>().ok()) else {
+            continue;
+        };
+        if Path::new(&format!("/proc/{pid}")).exists() {
+            continue;
+        }
+        match if p.is_dir() {
+            fs::remove_dir_all(&p)
+        } else {
+            fs::remove_file(&p)
+        } {
+            Ok(()) => removed += 1,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => return Err(e).at(&p),
+        }
+    }
+    Ok(removed)
+}
+
+/// Remove what writers that are gone left in an export folder (`figures/<study>/`,
+/// `paper/<study>/`): hidden `.tmp` files only, never an output.
+pub fn remove_dead_export_temporaries(dir: &Path) -> Result<usize> {
+    if !dir.is_dir() {
+        return Ok(0);
+    }
+    remove_dead_writers(dir, |n| n.starts_with('.') && n.ends_with(".tmp"))
+}
+
 pub(super) fn unique() -> String {
     use std::sync::atomic::{AtomicU64, Ordering};
     static COUNTER: AtomicU64 = AtomicU64::new(0);
@@ -348,4 +379,28 @@ pub(super) fn unique() -> String {
         nanos,
         COUNTER.fetch_add(1, Ordering::Relaxed)
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A held lock makes the next taker say what it waits for (once) before it blocks; a free
+    /// lock is taken silently.
+    #[test]
+    fn a_taker_of_a_held_lock_is_told_what_it_waits_for() {
+        let dir = tempfile::tempdir().unwrap();
+        let cache = Cache::new(dir.path());
+        let held = cache.lock("k", |_| panic!("a free lock waits")).unwrap();
+        let mut told = Vec::new();
+        let mut held = Some(held);
+        // The callback runs before blocking: releasing the holder there lets the taker proceed.
+        let _taken = cache
+            .lock("k", |path| {
+                told.push(path.to_path_buf());
+                drop(held.take());
+            })
+            .unwrap();
+        assert_eq!(told, [dir.path().join("locks/k.lock")]);
+    }
 }

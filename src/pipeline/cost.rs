@@ -40,13 +40,8 @@ pub fn modelled_work(study: &Study, at: &Instance) -> Option<f64> {
     let s = &study.specimen;
     let ucs_balls = balls(s.ucs_width * s.ucs_height);
     let braz_balls = balls(0.25 * PI * s.brazilian_diameter.powi(2));
-    let emod: f64 = study
-        .minerals
-        .iter()
-        .map(|m| m.area_fraction * m.fj_emod)
-        .sum();
     let l = &study.loading;
-    let dt = l.timestep_safety * p.radius_min * (p.density / emod).sqrt();
+    let dt = l.timestep_safety * p.radius_min * (p.density / stiffest_modulus(study)).sqrt();
     let steps = |length: f64, velocity: f64, ramp: u64| {
         ramp as f64 + l.max_axial_strain * length / (2.0 * velocity * dt)
     };
@@ -64,6 +59,152 @@ pub fn modelled_work(study: &Study, at: &Instance) -> Option<f64> {
         StageKind::Ucs | StageKind::Biaxial => Some(ucs),
         _ => None,
     }
+}
+
+/// The stiffest contact kind's modulus times (1 + 1/κ) [Pa]: the critical time step goes as
+/// 1/√Σ(k_n + k_s) over a ball's contacts (`solver::timestep`) with k_s = k_n/κ, and the stiffest
+/// ball sets it. A flat joint's stiffness grows with its radius multiplier λ (k_n = E·2λr/L); a
+/// grain boundary takes α_emod × the mean of its minerals' moduli (`contact::assignment`).
+fn stiffest_modulus(study: &Study) -> f64 {
+    let spring = |emod: f64, kratio: f64| emod * (1.0 + 1.0 / kratio);
+    let minerals = &study.minerals;
+    let grains = minerals
+        .iter()
+        .map(|m| spring(m.fj_emod, m.fj_kratio) * m.fj_radius_multiplier);
+    let g = &study.grain_boundary;
+    let boundaries = study.boundary_pairs().into_iter().map(|(a, b)| {
+        let (ma, mb) = (&minerals[a], &minerals[b]);
+        let kratio = g
+            .kratio
+            .unwrap_or(g.alpha_kratio * 0.5 * (ma.fj_kratio + mb.fj_kratio));
+        spring(g.alpha_emod * 0.5 * (ma.fj_emod + mb.fj_emod), kratio)
+    });
+    grains.chain(boundaries).fold(0.0, f64::max)
+}
+
+/// Modelled ball-steps per core-second assumed by [`guard`] [1/s]. The model counts every test to
+/// its strain limit, most stop at their post-peak drop well before: the cold quick study models
+/// 1.7 core-hours at 1e7 ball-steps/s and took ≈ 0.33 (10 min on 2 cores of an EPYC VM,
+/// 2026-12-22), so 5e7 — independent of the host, so the guard decides the same everywhere.
+pub const REFERENCE_BALL_STEPS_PER_CORE_SECOND: f64 = 5e7;
+
+/// Predicted core-hours above which a run is refused without `--allow-cost` [h].
+pub const COST_LIMIT_CORE_HOURS: f64 = 2000.0;
+
+/// Study fields the modelled work depends on, each with how to put the embedded quick study's
+/// value in its place: the driver of an excessive cost is the one whose own value multiplies the
+/// work most.
+type Substitute = fn(&mut Study, &Study);
+const COST_FIELDS: &[(&str, Substitute)] = &[
+    ("loading.platen_velocity_m_s", |s, q| {
+        s.loading.platen_velocity = q.loading.platen_velocity
+    }),
+    ("particles.radius_min_mm", |s, q| {
+        s.particles.radius_min = q.particles.radius_min
+    }),
+    ("particles.radius_ratio", |s, q| {
+        s.particles.radius_ratio = q.particles.radius_ratio
+    }),
+    ("particles.density_kg_m3", |s, q| {
+        s.particles.density = q.particles.density
+    }),
+    ("loading.timestep_safety", |s, q| {
+        s.loading.timestep_safety = q.loading.timestep_safety
+    }),
+    ("loading.max_axial_strain", |s, q| {
+        s.loading.max_axial_strain = q.loading.max_axial_strain
+    }),
+    ("loading.ramp_steps", |s, q| {
+        s.loading.ramp_steps = q.loading.ramp_steps
+    }),
+    ("calibration.max_iterations", |s, q| {
+        s.calibration.max_iterations = q.calibration.max_iterations
+    }),
+    ("minerals[*].fj_emod_gpa", |s, q| {
+        let e = q.minerals.iter().map(|m| m.fj_emod).fold(0.0, f64::max);
+        s.minerals
+            .iter_mut()
+            .for_each(|m| m.fj_emod = m.fj_emod.min(e));
+    }),
+    ("minerals[*].fj_kratio", |s, q| {
+        let k = q
+            .minerals
+            .iter()
+            .map(|m| m.fj_kratio)
+            .fold(f64::MAX, f64::min);
+        s.minerals
+            .iter_mut()
+            .for_each(|m| m.fj_kratio = m.fj_kratio.max(k));
+    }),
+    ("minerals[*].fj_radius_multiplier", |s, _| {
+        s.minerals
+            .iter_mut()
+            .for_each(|m| m.fj_radius_multiplier = m.fj_radius_multiplier.min(1.0));
+    }),
+    ("grain_boundary.alpha_emod", |s, q| {
+        s.grain_boundary.alpha_emod = q.grain_boundary.alpha_emod
+    }),
+    ("grain_boundary.kratio", |s, q| {
+        s.grain_boundary.kratio = q.grain_boundary.kratio;
+        s.grain_boundary.alpha_kratio = q.grain_boundary.alpha_kratio;
+    }),
+    ("specimen.ucs_height_mm", |s, q| {
+        s.specimen.ucs_width = q.specimen.ucs_width;
+        s.specimen.ucs_height = q.specimen.ucs_height;
+        s.specimen.brazilian_diameter = q.specimen.brazilian_diameter;
+    }),
+    ("replicas", |s, q| s.replicas = q.replicas),
+    ("sweep.orientations_deg", |s, q| s.sweep = q.sweep.clone()),
+];
+
+/// Modelled ball-steps of every engine instance of a study, missing or not [-].
+fn planned_work(study: &Study) -> f64 {
+    super::Plan::new(study)
+        .instances
+        .iter()
+        .filter_map(|i| modelled_work(study, i))
+        .sum()
+}
+
+/// Refuse, before anything runs, a study whose missing instances would take more than
+/// `limit_core_hours` at [`REFERENCE_BALL_STEPS_PER_CORE_SECOND`], naming the field whose value
+/// multiplies the work most (against the quick study's). The modelled work and a fixed rate, not
+/// this host's record, so the same study is accepted or refused on every machine.
+pub fn guard(study: &Study, cache: &super::Cache, limit_core_hours: f64) -> Result<()> {
+    let (plan, statuses, _) = super::executor::resolve(study, cache)?;
+    let work: f64 = plan
+        .instances
+        .iter()
+        .zip(&statuses)
+        .filter(|(_, (_, st))| !matches!(st, super::Status::Hit { .. }))
+        .filter_map(|(inst, _)| modelled_work(study, inst))
+        .sum();
+    let core_hours = work / REFERENCE_BALL_STEPS_PER_CORE_SECOND / 3600.0;
+    if core_hours <= limit_core_hours {
+        return Ok(());
+    }
+    let quick = Study::quick();
+    let total = planned_work(study);
+    let (field, factor) = COST_FIELDS
+        .iter()
+        .map(|(field, substitute)| {
+            let mut s = study.clone();
+            substitute(&mut s, &quick);
+            (*field, total / planned_work(&s))
+        })
+        .fold(("particles.radius_min_mm", 0.0), |best, x| {
+            if x.1 > best.1 { x } else { best }
+        });
+    Err(crate::Error::config(
+        &study.name,
+        field,
+        None,
+        format!(
+            "the missing instances would take about {core_hours:.3e} core-hours (this field's \
+             value multiplies the work {factor:.3e}-fold against the quick study's); the limit is \
+             {limit_core_hours} core-hours: change the field, or pass --allow-cost to run it anyway"
+        ),
+    ))
 }
 
 /// What one stage did in the recorded runs of a host.
@@ -386,6 +527,61 @@ mod tests {
         fine.particles.radius_min *= 0.5;
         let ratio = work_of(&fine, StageKind::Ucs) / work_of(&coarse, StageKind::Ucs);
         assert!((ratio - 8.0).abs() < 1e-9, "{ratio}");
+    }
+
+    fn core_hours(study: &Study) -> f64 {
+        planned_work(study) / REFERENCE_BALL_STEPS_PER_CORE_SECOND / 3600.0
+    }
+
+    /// The time step follows the stiffest contact: a boundary 1e3× stiffer than its grains, or a
+    /// κ of 0.01, costs √ of that in steps, which the mineral-mean modulus alone did not see.
+    #[test]
+    fn the_modelled_work_follows_every_stiffness_that_sets_the_time_step() {
+        let quick = Study::quick();
+        let base = work_of(&quick, StageKind::Ucs);
+        let mut stiff = quick.clone();
+        stiff.grain_boundary.alpha_emod = 1e3;
+        assert!(work_of(&stiff, StageKind::Ucs) > 10.0 * base);
+        let mut soft_shear = quick.clone();
+        soft_shear.minerals[0].fj_kratio = 0.01;
+        assert!(work_of(&soft_shear, StageKind::Ucs) > 3.0 * base);
+        let mut wide = quick.clone();
+        wide.minerals[1].fj_radius_multiplier = 2.0;
+        assert!(work_of(&wide, StageKind::Ucs) > base);
+    }
+
+    /// The shipped studies pass the guard (the paper's full design at 0.15 mm, a Slurm study, is
+    /// ≈ 600 core-hours); design35 slowed 1000-fold is refused naming the velocity.
+    #[test]
+    fn the_cost_guard_passes_the_shipped_studies_and_names_the_driving_field() {
+        let dir = tempfile::tempdir().unwrap();
+        let cache = crate::pipeline::Cache::new(dir.path());
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("pipeline");
+        for name in ["quick", "design", "design35", "paper"] {
+            let s = Study::load(&root.join(format!("{name}.toml"))).unwrap();
+            assert!(
+                core_hours(&s) < 0.5 * COST_LIMIT_CORE_HOURS,
+                "{name}: {}",
+                core_hours(&s)
+            );
+            guard(&s, &cache, COST_LIMIT_CORE_HOURS).unwrap();
+        }
+        let mut slow = Study::load(&root.join("design35.toml")).unwrap();
+        slow.loading.platen_velocity = 3e-6;
+        let err = guard(&slow, &cache, COST_LIMIT_CORE_HOURS)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("loading.platen_velocity_m_s: the missing instances would take about"),
+            "{err}"
+        );
+        assert!(err.contains("--allow-cost"), "{err}");
+        let mut fine = Study::quick();
+        fine.particles.radius_min *= 0.05;
+        let err = guard(&fine, &cache, COST_LIMIT_CORE_HOURS)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("particles.radius_min_mm:"), "{err}");
     }
 
     #[test]

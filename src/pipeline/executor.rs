@@ -27,6 +27,9 @@ pub struct Options {
     pub force: Vec<StageKind>,
     /// No progress bars.
     pub quiet: bool,
+    /// Refuse a run whose missing instances are predicted to take more core-hours than this
+    /// ([`super::cost::guard`]); `None` runs whatever it costs (`--allow-cost`).
+    pub cost_limit_core_hours: Option<f64>,
 }
 
 /// What a run did.
@@ -152,11 +155,12 @@ pub fn resolve(
 pub fn run(study: &Study, opts: &Options) -> Result<RunReport> {
     super::footprint::preflight(study)?;
     let plan = Plan::new(study);
-    // Found now, not after the whole study has computed.
-    for folder in EXPORTS.map(|e| e.1) {
-        writable(&opts.out_root.join(folder).join(&study.name))?;
-    }
     let cache = Cache::new(&opts.cache_dir);
+    if let Some(limit) = opts.cost_limit_core_hours {
+        super::cost::guard(study, &cache, limit)?;
+    }
+    // Found now, not after the whole study has computed.
+    check_output_folders(study, &opts.out_root)?;
     cache.remove_orphans()?;
     let recorder = Recorder::start();
     let n = plan.instances.len();
@@ -253,7 +257,15 @@ fn run_one(
         cache.set_last_record(&study.name, &rec)?;
         return Ok((Status::Hit { key }, Some(e), damaged));
     }
-    let _lock = cache.lock(&key)?;
+    let _lock = cache.lock(&key, |path| {
+        progress.suspend(|| {
+            eprintln!(
+                "{}: waiting for another gbm2d process computing the same entry (holds {})",
+                inst.id,
+                path.display()
+            )
+        })
+    })?;
     if !forced && let Some(e) = check(cache)? {
         cache.set_last_record(&study.name, &rec)?;
         return Ok((Status::Hit { key }, Some(e), damaged));
@@ -356,9 +368,18 @@ const EXPORTS: [(StageKind, &str); 2] = [
     (StageKind::Report, "paper"),
 ];
 
+/// Make sure `figures/<study>/` and `paper/<study>/` under `out_root` exist and take new files (a
+/// usage error naming the folder if not).
+pub fn check_output_folders(study: &Study, out_root: &Path) -> Result<()> {
+    for folder in EXPORTS.map(|e| e.1) {
+        writable(&out_root.join(folder).join(&study.name))?;
+    }
+    Ok(())
+}
+
 /// Make sure `dest` exists and takes a new file (a usage error naming it if not).
 fn writable(dest: &Path) -> Result<()> {
-    let probe = dest.join(format!(".probe.{}.tmp", super::cache::unique()));
+    let probe = dest.join(format!(".probe-{}.tmp", super::cache::unique()));
     std::fs::create_dir_all(dest)
         .and_then(|()| std::fs::write(&probe, b""))
         .and_then(|()| std::fs::remove_file(&probe))
@@ -376,6 +397,8 @@ fn export(
     removed: &mut Vec<PathBuf>,
 ) -> Result<()> {
     std::fs::create_dir_all(dest).at(dest)?;
+    // What a killed or failed export left (a full disk, a file-size limit).
+    super::cache::remove_dead_export_temporaries(dest)?;
     let manifest: super::cache::Manifest =
         serde_json::from_slice(&std::fs::read(entry.join(super::cache::MANIFEST)).at(entry)?)
             .map_err(|e| Error::CorruptEntry {
@@ -388,7 +411,7 @@ fn export(
         if std::fs::read(&target).ok().as_deref() != Some(bytes.as_slice()) {
             // A temporary name of this process alone: runs sharing an out-dir never write or
             // rename one another's temporaries.
-            let tmp = dest.join(format!(".{name}.{}.tmp", super::cache::unique()));
+            let tmp = dest.join(format!(".{name}-{}.tmp", super::cache::unique()));
             std::fs::write(&tmp, &bytes).at(&tmp)?;
             std::fs::rename(&tmp, &target).at(&target)?;
             written.push(target);
@@ -492,7 +515,7 @@ pub fn run_instance(study: &Study, opts: &Options, id: &str) -> Result<Status> {
     for &d in &plan.instances[i].deps {
         let dir = dirs[d].as_ref().ok_or_else(|| Error::Usage {
             what: format!(
-                "{id}: upstream {} is not cached ({:?})",
+                "{id}: upstream {} is not cached ({})",
                 plan.instances[d].id, statuses[d].1
             ),
         })?;

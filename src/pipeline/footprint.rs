@@ -27,6 +27,9 @@ pub struct Footprint {
     pub balls: f64,
     /// Mineral seeds (Voronoi cells) of one tessellation [-].
     pub seeds: f64,
+    /// The tessellation domain is more margin than specimen: the margin, not the seed size,
+    /// is what to change when the seeds do not fit.
+    pub margin_dominates: bool,
 }
 
 impl Footprint {
@@ -50,6 +53,7 @@ impl Footprint {
         Footprint {
             balls: (1.0 - p.porosity) * vessel / mean_ball_area,
             seeds,
+            margin_dominates: study.domain_margin > hy - study.domain_margin,
         }
     }
 
@@ -75,7 +79,11 @@ impl Footprint {
                 )
             } else {
                 (
-                    "minerals[*].seed_diameter_min_mm",
+                    if self.margin_dominates {
+                        "tessellation.domain_margin_mm"
+                    } else {
+                        "minerals[*].seed_diameter_min_mm"
+                    },
                     format!("{:.3e} mineral seeds per tessellation", self.seeds),
                 )
             };

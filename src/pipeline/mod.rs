@@ -50,6 +50,7 @@
 pub mod cache;
 pub mod cost;
 pub mod executor;
+pub mod finite;
 pub mod footprint;
 pub mod instance;
 pub mod key;
@@ -60,8 +61,8 @@ pub mod stages;
 
 pub use cache::Cache;
 pub use executor::{
-    Options, RunReport, cached_json, compute_in_memory, resolve, run, run_instance,
-    run_with_upstream, status,
+    Options, RunReport, cached_json, check_output_folders, compute_in_memory, resolve, run,
+    run_instance, run_with_upstream, status,
 };
 pub use instance::{Case, Instance, SpecimenKind};
 pub use plan::Plan;

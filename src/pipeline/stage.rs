@@ -169,11 +169,34 @@ fn from_params<P: DeserializeOwned>(ctx: &Context) -> Result<P> {
     })
 }
 
-/// Serialize a value as a JSON output (deterministic bytes).
-pub fn json<T: serde::Serialize>(v: &T) -> Vec<u8> {
+/// The study field most likely behind a non-finite output value at `path`.
+fn likely_cause(path: &str) -> String {
+    let leaf = path.rsplit('.').next().unwrap_or(path);
+    match leaf {
+        "young_modulus" | "poisson_ratio" => "the test ended before its elastic range could be \
+            measured: loading.max_axial_strain or loading.stop_fraction is probably too small"
+            .into(),
+        _ => "a study value probably leaves the test nothing to measure: check the loading and \
+            material fields it depends on"
+            .into(),
+    }
+}
+
+/// A JSON output named `file` (deterministic bytes), refused if any number in it is not finite
+/// (see [`super::finite`]).
+pub fn json<T: serde::Serialize>(file: &str, v: &T) -> Result<(String, Vec<u8>)> {
+    if let Some((path, value)) = super::finite::first_non_finite(v) {
+        let likely = likely_cause(&path);
+        return Err(Error::NonFinite {
+            file: file.to_string(),
+            path,
+            value,
+            likely,
+        });
+    }
     let mut b = serde_json::to_vec(v).expect("outputs serialize");
     b.push(b'\n');
-    b
+    Ok((file.to_string(), b))
 }
 
 macro_rules! stages {
@@ -278,6 +301,22 @@ pub enum Status {
     },
 }
 
+impl std::fmt::Display for Status {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Status::Hit { .. } => f.write_str("hit"),
+            Status::Miss { reasons, .. } => write!(f, "miss: {}", reasons.join("; ")),
+            Status::Pending { upstream } => {
+                write!(
+                    f,
+                    "pending: {upstream} runs first (may still hit after early cutoff)"
+                )
+            }
+            Status::Computed { seconds, .. } => write!(f, "computed in {seconds:.2} s"),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use crate::rng::uniform;
@@ -292,12 +331,20 @@ mod tests {
                 uniform(&mut rng, 0.0, 1.0) * 10f64.powf(uniform(&mut rng, -12.0, 12.0).floor())
             })
             .collect();
-        let back: Vec<f64> = serde_json::from_slice(&super::json(&v)).unwrap();
+        let back: Vec<f64> = serde_json::from_slice(&super::json("v.json", &v).unwrap().1).unwrap();
         let same = v
             .iter()
             .zip(&back)
             .filter(|(a, b)| a.to_bits() == b.to_bits())
             .count();
         assert_eq!(same, v.len());
+        // A NaN is refused by its path, not written as `null`.
+        let err = super::json("v.json", &[1.0, f64::NAN])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.starts_with("v.json: [1] = NaN is not a finite number"),
+            "{err}"
+        );
     }
 }

@@ -30,6 +30,7 @@ pub fn scratch() -> Scratch {
         out_root: dir.path().to_path_buf(),
         force: vec![],
         quiet: true,
+        cost_limit_core_hours: None,
     };
     let cache = gbm2d::pipeline::cache::Cache::new(&opts.cache_dir);
     Scratch {

@@ -1,5 +1,6 @@
 //! The one integration-test binary: pipeline and cache behaviour through the CLI, bad input,
-//! exported file formats read back, and physics checks of the engine.
+//! exported file formats read back, physics checks of the engine, and the reliability cases with
+//! the study-file fuzzer.
 
 mod common;
 mod contract;
@@ -8,3 +9,4 @@ mod geometry;
 mod lab;
 mod physics;
 mod pipeline;
+mod reliability;

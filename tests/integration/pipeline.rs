@@ -178,6 +178,32 @@ fn a_run_removes_temporaries_of_dead_writers_and_keeps_those_of_live_ones() {
         !dead.exists() && live.exists(),
         "gc: dead {dead:?}, live {live:?}"
     );
+    // An export killed between writing its temporary and the rename (or stopped by a full disk)
+    // leaves `.<file>-<pid>-<nanos>-<n>.tmp` in figures/ or paper/: the next run and gc remove it.
+    for folder in ["figures/tiny", "paper/tiny"] {
+        let dir = d.path().join(folder);
+        let dead = dir.join(".fig09_rose.svg-999999999-1700000000000000000-0.tmp");
+        let live = dir.join(format!(
+            ".report.md-{}-1700000000000000000-0.tmp",
+            std::process::id()
+        ));
+        for f in [&dead, &live] {
+            std::fs::write(f, "partial").unwrap();
+        }
+        ok(d.path(), &["--quiet", "run", "tiny.toml"]);
+        assert!(!dead.exists() && live.exists(), "run, {folder}");
+        std::fs::write(&dead, "partial").unwrap();
+        ok(d.path(), &["gc"]);
+        assert!(!dead.exists() && live.exists(), "gc, {folder}");
+        std::fs::remove_file(&live).unwrap();
+    }
+    // These folders hold the study's outputs only: a file put there is removed, and the run says so.
+    std::fs::write(d.path().join("figures/tiny/notes.txt"), "mine").unwrap();
+    let out = ok(d.path(), &["--quiet", "run", "tiny.toml"]);
+    assert!(
+        out.contains("figures/tiny/notes.txt (not an output of this study)"),
+        "{out}"
+    );
 }
 
 #[test]
@@ -422,11 +448,11 @@ fn every_class_of_bad_study_file_gets_exit_2_and_names_the_field() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("unknown stage \"nosuchstage\""));
     let o = gbm2d(d.path(), &["run", "missing.toml"]);
     assert_eq!(o.status.code(), Some(2));
-    // Valid but larger than this machine can hold (~1e9 balls): refused before anything runs,
+    // Valid but larger than this machine can hold (~2e8 balls): refused before anything runs,
     // naming the field and the estimate.
     std::fs::write(
         d.path().join("huge.toml"),
-        TINY.replacen("radius_min_mm = 0.8", "radius_min_mm = 0.0008", 1),
+        TINY.replacen("radius_min_mm = 0.8", "radius_min_mm = 0.002", 1),
     )
     .unwrap();
     let o = gbm2d(d.path(), &["run", "huge.toml"]);

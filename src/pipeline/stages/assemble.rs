@@ -65,12 +65,12 @@ impl Stage for Assemble {
             &mut rng,
         )?;
         Ok(Outputs::from([
-            ("stats.json".to_string(), json(&s.stats)),
+            json("stats.json", &s.stats)?,
             (
                 "specimen.vtp".to_string(),
                 vtk::specimen(&s, &ctx.case_meta()).into_bytes(),
             ),
-            ("specimen.json".to_string(), json(&s)),
+            json("specimen.json", &s)?,
         ]))
     }
 }

@@ -54,7 +54,7 @@ impl Stage for Biaxial {
         let width = crate::protocol::uniaxial::spec_width(&spec);
         let (csv, pq) = history_tables(&run.samples, &run.cracks, width, "biaxial history")?;
         Ok(Outputs::from([
-            ("biaxial.json".to_string(), json(&summary)),
+            json("biaxial.json", &summary)?,
             ("history.csv".to_string(), csv),
             ("history.parquet".to_string(), pq),
         ]))

@@ -155,7 +155,7 @@ impl Stage for Calibrate {
             "calibration brazilian history",
         )?;
         Ok(Outputs::from([
-            ("calibrated.json".to_string(), json(&out)),
+            json("calibrated.json", &out)?,
             ("trace.csv".to_string(), trace_csv.into_bytes()),
             ("sensitivity.csv".to_string(), sens_csv.into_bytes()),
             ("ucs_history.csv".to_string(), ucs_csv),

@@ -51,9 +51,6 @@ impl Stage for Classify {
             p.ucs_height_m,
             p.rose_bin_width_deg,
         );
-        Ok(Outputs::from([(
-            "classification.json".to_string(),
-            json(&c),
-        )]))
+        Ok(Outputs::from([json("classification.json", &c)?]))
     }
 }

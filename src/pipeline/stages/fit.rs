@@ -41,7 +41,7 @@ impl Stage for Fit {
         let result = fit(cases, biaxial);
         let (csv, pq) = sweep_table(&result.cases)?;
         Ok(Outputs::from([
-            ("fit.json".to_string(), json(&result)),
+            json("fit.json", &result)?,
             ("sweep.csv".to_string(), csv),
             ("sweep.parquet".to_string(), pq),
         ]))

@@ -54,8 +54,8 @@ impl Stage for Pack {
         let mut rng = crate::rng::stream(p.seed, Self::NAME, p.specimen.label(), p.replica);
         let packing = pack(p.vessel_width_m, p.vessel_height_m, &p.size_law, &mut rng)?;
         Ok(Outputs::from([
-            ("stats.json".to_string(), json(&packing.stats)),
-            ("packing.json".to_string(), json(&packing)),
+            json("stats.json", &packing.stats)?,
+            json("packing.json", &packing)?,
         ]))
     }
 }

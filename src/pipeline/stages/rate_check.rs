@@ -40,6 +40,6 @@ impl Stage for RateCheck {
             relative_change: change,
             quasi_static: change.abs() < QUASI_STATIC,
         };
-        Ok(Outputs::from([("rate_check.json".to_string(), json(&r))]))
+        Ok(Outputs::from([json("rate_check.json", &r)?]))
     }
 }

@@ -118,8 +118,8 @@ impl Stage for Tessellate {
             cells,
         };
         Ok(Outputs::from([
-            ("tessellation.json".to_string(), json(&t)),
-            ("stats.json".to_string(), json(&stats)),
+            json("tessellation.json", &t)?,
+            json("stats.json", &stats)?,
         ]))
     }
 }

@@ -109,8 +109,8 @@ impl Stage for Transform {
             ucs_grains: ucs.len(),
         };
         Ok(Outputs::from([
-            ("grains.json".to_string(), json(&grains)),
-            ("stats.json".to_string(), json(&stats)),
+            json("grains.json", &grains)?,
+            json("stats.json", &stats)?,
         ]))
     }
 }

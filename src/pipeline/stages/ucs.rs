@@ -115,13 +115,14 @@ impl Stage for Ucs {
                     cracks: state.cracks,
                 })
                 .collect();
-            out.insert("series.json".to_string(), json(&frames));
+            let (name, bytes) = json("series.json", &frames)?;
+            out.insert(name, bytes);
         }
         out.extend([
-            ("summary.json".to_string(), json(&summary)),
+            json("summary.json", &summary)?,
             ("history.csv".to_string(), csv),
             ("history.parquet".to_string(), pq),
-            ("cracks.json".to_string(), json(&run.cracks)),
+            json("cracks.json", &run.cracks)?,
             (
                 "peak.vtp".to_string(),
                 vtk::snapshot(&spec, &run.at_peak, &run.cracks, &meta).into_bytes(),
