@@ -30,6 +30,7 @@
 //! * [`plot`], [`export`], [`report`]: figures (SVG), VTK, DXF and polygon files, the report.
 
 pub mod analysis;
+pub mod app;
 pub mod bench;
 pub mod calibration;
 pub mod config;

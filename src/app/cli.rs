@@ -1,4 +1,4 @@
-//! Command-line interface (clap derive). Raw arguments become validated options here.
+//! Command-line interface (clap derive): the raw arguments. [`super::execute`] validates and runs them.
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -109,42 +109,46 @@ pub enum Command {
         instance: String,
     },
     /// Benchmark the engine on a bonded GBM specimen in uniaxial compression.
-    Bench {
-        /// Approximate number of balls of the synthetic specimen (kept in the cache under
-        /// `bench/`: packing 40k balls takes minutes, so later runs skip it).
-        #[arg(long, default_value_t = 10_000, value_parser = clap::value_parser!(u64).range(100..=1_000_000))]
-        balls: u64,
-        /// Timed steps.
-        #[arg(long, default_value_t = 20_000, value_parser = clap::value_parser!(u64).range(1..=100_000_000))]
-        steps: u64,
-        /// Untimed warm-up steps (the platen velocity ramps up over them).
-        #[arg(long, default_value_t = 2_000)]
-        warmup: u64,
-        /// Axial strain at the end of the timed steps, in (0, 0.5]; sets the platen velocity [-].
-        #[arg(long, default_value_t = 0.015, value_parser = final_strain)]
-        final_strain: f64,
-        /// Print one JSON object instead of the one-line summary.
-        #[arg(long)]
-        json: bool,
-        /// Bench the assembled specimen of this study's calibration case (computed through the
-        /// cache if missing) instead of a synthetic one of --balls balls.
-        #[arg(long)]
-        study: Option<PathBuf>,
-        /// Time one whole UCS test of the --study specimen at the study's own loading (platen
-        /// velocity, ramp, damping, stop rule; uncalibrated materials) instead of the timed
-        /// window: what a UCS instance of that study costs. --steps, --warmup and
-        /// --final-strain do not apply.
-        #[arg(long)]
-        ucs: bool,
-        /// With --ucs: a faster first phase, the platens moving at this speed [m/s] until the
-        /// axial stress reaches --approach-until-mpa, then slowing to the study's platen velocity
-        /// over its ramp steps (an experiment on where the loading rate matters).
-        #[arg(long, requires = "approach_until_mpa")]
-        approach_velocity: Option<f64>,
-        /// With --approach-velocity: the axial stress that ends the fast phase [MPa].
-        #[arg(long, requires = "approach_velocity")]
-        approach_until_mpa: Option<f64>,
-    },
+    Bench(BenchArgs),
+}
+
+/// `gbm2d bench` arguments.
+#[derive(Debug, clap::Args)]
+pub struct BenchArgs {
+    /// Approximate number of balls of the synthetic specimen (kept in the cache under
+    /// `bench/`: packing 40k balls takes minutes, so later runs skip it).
+    #[arg(long, default_value_t = 10_000, value_parser = clap::value_parser!(u64).range(100..=1_000_000))]
+    pub balls: u64,
+    /// Timed steps.
+    #[arg(long, default_value_t = 20_000, value_parser = clap::value_parser!(u64).range(1..=100_000_000))]
+    pub steps: u64,
+    /// Untimed warm-up steps (the platen velocity ramps up over them).
+    #[arg(long, default_value_t = 2_000)]
+    pub warmup: u64,
+    /// Axial strain at the end of the timed steps, in (0, 0.5]; sets the platen velocity [-].
+    #[arg(long, default_value_t = 0.015, value_parser = final_strain)]
+    pub final_strain: f64,
+    /// Print one JSON object instead of the one-line summary.
+    #[arg(long)]
+    pub json: bool,
+    /// Bench the assembled specimen of this study's calibration case (computed through the
+    /// cache if missing) instead of a synthetic one of --balls balls.
+    #[arg(long)]
+    pub study: Option<PathBuf>,
+    /// Time one whole UCS test of the --study specimen at the study's own loading (platen
+    /// velocity, ramp, damping, stop rule; uncalibrated materials) instead of the timed
+    /// window: what a UCS instance of that study costs. --steps, --warmup and
+    /// --final-strain do not apply.
+    #[arg(long)]
+    pub ucs: bool,
+    /// With --ucs: a faster first phase, the platens moving at this speed [m/s] until the
+    /// axial stress reaches --approach-until-mpa, then slowing to the study's platen velocity
+    /// over its ramp steps (an experiment on where the loading rate matters).
+    #[arg(long, requires = "approach_until_mpa")]
+    pub approach_velocity: Option<f64>,
+    /// With --approach-velocity: the axial stress that ends the fast phase [MPa].
+    #[arg(long, requires = "approach_velocity")]
+    pub approach_until_mpa: Option<f64>,
 }
 
 /// A Slurm partition list: a newline or a `#` would write a line of its own into the job script.
