@@ -118,7 +118,7 @@ fn specimen(
 ) -> anyhow::Result<AssembledSpecimen> {
     let dir = run_with_upstream(study, opts, &format!("assemble/{kind}-R1.00-th000/r{r}"))?;
     Ok(serde_json::from_slice(&std::fs::read(
-        dir.join("specimen.json"),
+        dir.join(gbm2d::pipeline::artifact::SPECIMEN.file),
     )?)?)
 }
 
@@ -242,8 +242,9 @@ fn run(args: &[String]) -> anyhow::Result<()> {
         Err(_) => base.clone(),
     };
     let cal_dir = run_with_upstream(&start, &opts, "calibrate")?;
-    let calibrated: Calibrated =
-        serde_json::from_slice(&std::fs::read(cal_dir.join("calibrated.json"))?)?;
+    let calibrated: Calibrated = serde_json::from_slice(&std::fs::read(
+        cal_dir.join(gbm2d::pipeline::artifact::CALIBRATED.file),
+    )?)?;
     for cell in &cells {
         for r in 0..replicas {
             let done = std::fs::read_to_string(&out).unwrap_or_default();

@@ -41,8 +41,9 @@ fn main() -> anyhow::Result<()> {
         })?;
         Ok(std::fs::read(dir.join(name))?)
     };
-    let calibrated: Calibrated = serde_json::from_slice(&read(cal, "calibrated.json")?)?;
-    let specimen = serde_json::from_slice(&read(spec, "specimen.json")?)?;
+    let calibrated: Calibrated =
+        serde_json::from_slice(&read(cal, gbm2d::pipeline::artifact::CALIBRATED.file)?)?;
+    let specimen = serde_json::from_slice(&read(spec, gbm2d::pipeline::artifact::SPECIMEN.file)?)?;
     println!("platen velocity (m/s),UCS (MPa),peak strain (%),steps,wall (s)");
     for k in 0..rungs {
         let mut loading = study.loading;

@@ -174,7 +174,7 @@ fn specimen_record(study: &Study, balls: usize) -> KeyRecord {
 /// fraction of that): a verified hit is read back bit for bit, a miss is built and published. A
 /// damaged entry is discarded (with a warning, as a study run gives one) and rebuilt.
 pub fn specimen_cached(study: &Study, balls: usize, cache: &Cache) -> Result<Bench> {
-    const FILE: &str = "specimen.json";
+    let file = crate::pipeline::artifact::SPECIMEN.file;
     let record = specimen_record(study, balls);
     let key = record.key();
     let _lock = cache.lock(&key, |path| {
@@ -186,18 +186,17 @@ pub fn specimen_cached(study: &Study, balls: usize, cache: &Cache) -> Result<Ben
     let mut damaged = None;
     let spec = match cache.lookup_or_discard(BENCH_STAGE, &key, &mut damaged)? {
         Some(entry) => {
-            let file = entry.dir.join(FILE);
-            let bytes = std::fs::read(&file).at(&file)?;
+            let path = entry.dir.join(file);
+            let bytes = std::fs::read(&path).at(&path)?;
             serde_json::from_slice(&bytes).map_err(|e| Error::CorruptEntry {
                 path: entry.dir.clone(),
-                why: format!("{FILE} is not an assembled specimen: {e}"),
+                why: format!("{file} is not an assembled specimen: {e}"),
             })?
         }
         None => {
             let t0 = Instant::now();
             let spec = assembled(study, balls)?;
-            let bytes = serde_json::to_vec(&spec).expect("specimens serialize");
-            let outputs = BTreeMap::from([(FILE.to_string(), bytes)]);
+            let outputs = BTreeMap::from([crate::pipeline::artifact::SPECIMEN.output(&spec)?]);
             cache.publish(&record, &outputs, t0.elapsed().as_secs_f64())?;
             spec
         }

@@ -78,7 +78,7 @@ fn calibration_specimen(g: &Globals, path: &Path) -> Result<(Study, AssembledSpe
     let study = Study::load(path)?;
     let id = "assemble/ucs-R1.00-th000/r0";
     let dir = pipeline::run_with_upstream(&study, &g.upstream_options(), id)?;
-    let file = dir.join("specimen.json");
+    let file = dir.join(pipeline::artifact::SPECIMEN.file);
     let spec = serde_json::from_slice(&std::fs::read(&file).at(&file)?).map_err(|e| {
         Error::CorruptEntry {
             path: file.clone(),

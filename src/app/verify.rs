@@ -1,20 +1,17 @@
 //! `gbm2d verify`: the trend table; a failure when a required trend is not reproduced.
 
 use super::{Globals, Outcome, load};
-use crate::analysis::sweep::FitResult;
 use crate::analysis::trends::{Evidence, Verdict, evaluate};
-use crate::calibration::Calibrated;
 use crate::error::Result;
-use crate::pipeline::{self, Cache, StageKind};
+use crate::pipeline::{self, Cache, StageKind, artifact};
 use std::path::Path;
 
 /// One block per trend T1–T14 from the cached fit and calibration.
 pub fn verify(g: &Globals, study: Option<&Path>) -> Result<Outcome> {
     let study = load(study)?;
     let cache = Cache::new(&g.cache_dir);
-    let fit: FitResult = pipeline::cached_json(&study, &cache, StageKind::Fit, "fit.json")?;
-    let cal: Calibrated =
-        pipeline::cached_json(&study, &cache, StageKind::Calibrate, "calibrated.json")?;
+    let fit = pipeline::cached(&study, &cache, StageKind::Fit, &artifact::FIT)?;
+    let cal = pipeline::cached(&study, &cache, StageKind::Calibrate, &artifact::CALIBRATED)?;
     let mut out = Outcome::default();
     let mut failed = Vec::new();
     for r in &evaluate(&fit, &Evidence::of(&cal)) {

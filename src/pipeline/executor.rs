@@ -442,13 +442,13 @@ fn export(
     Ok(())
 }
 
-/// A JSON output of the study's single instance of `stage`, from the cache (a usage error naming
+/// An artifact of the study's single instance of `stage`, from the cache (a usage error naming
 /// the instance if it is not cached yet).
-pub fn cached_json<T: serde::de::DeserializeOwned>(
+pub fn cached<T: serde::de::DeserializeOwned>(
     study: &Study,
     cache: &Cache,
     stage: StageKind,
-    file: &str,
+    artifact: &super::artifact::Artifact<T>,
 ) -> Result<T> {
     let (plan, _, dirs) = resolve(study, cache)?;
     let i = plan.single(stage)?;
@@ -458,7 +458,7 @@ pub fn cached_json<T: serde::de::DeserializeOwned>(
             plan.instances[i].id
         ),
     })?;
-    let path = dir.join(file);
+    let path = dir.join(artifact.file);
     serde_json::from_slice(&std::fs::read(&path).at(&path)?).map_err(|e| Error::CorruptEntry {
         path,
         why: e.to_string(),

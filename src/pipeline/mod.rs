@@ -47,6 +47,7 @@
 //! sizes, installation gap) and the `VERSION`s of the pack, tessellate, transform and assemble
 //! stages whose code it runs; no study reads them, so `gbm2d gc --keep` removes them.
 
+pub mod artifact;
 pub mod cache;
 pub mod cost;
 pub mod executor;
@@ -61,7 +62,7 @@ pub mod stages;
 
 pub use cache::Cache;
 pub use executor::{
-    Options, RunReport, cached_json, check_output_folders, compute_in_memory, resolve, run,
+    Options, RunReport, cached, check_output_folders, compute_in_memory, resolve, run,
     run_instance, run_with_upstream, status,
 };
 pub use instance::{Case, Instance, SpecimenKind};

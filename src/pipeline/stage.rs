@@ -5,6 +5,7 @@
 //! same JSON value) together with its upstream inputs. A stage therefore cannot read a field its
 //! key does not hold.
 
+use super::artifact::{self, Artifact};
 use super::cache::Outputs;
 use super::instance::{Case, Instance, SpecimenKind};
 use crate::calibration::Calibrated;
@@ -117,22 +118,22 @@ impl Context<'_> {
 
     /// The assembled calibration specimen (isotropic case, replica 0) of one kind.
     pub fn calibration_specimen(&self, kind: SpecimenKind) -> Result<AssembledSpecimen> {
-        self.read_json(
+        self.load(
             self.require(
                 StageKind::Assemble,
                 Some(Case::ISOTROPIC),
                 Some(kind),
                 Some(0),
             )?,
-            "specimen.json",
+            &artifact::SPECIMEN,
         )
     }
 
     /// The specimen a platen test loads (its single upstream assembly) and the calibration it uses.
     pub fn tested_specimen(&self) -> Result<(AssembledSpecimen, Calibrated)> {
         Ok((
-            self.read_json(self.input(StageKind::Assemble)?, "specimen.json")?,
-            self.read_json(self.input(StageKind::Calibrate)?, "calibrated.json")?,
+            self.load(self.input(StageKind::Assemble)?, &artifact::SPECIMEN)?,
+            self.load(self.input(StageKind::Calibrate)?, &artifact::CALIBRATED)?,
         ))
     }
 
@@ -145,8 +146,9 @@ impl Context<'_> {
         })
     }
 
-    /// Read and parse a JSON upstream output.
-    pub fn read_json<T: DeserializeOwned>(&self, input: &Input, file: &str) -> Result<T> {
+    /// Read and parse an upstream artifact.
+    pub fn load<T: DeserializeOwned>(&self, input: &Input, artifact: &Artifact<T>) -> Result<T> {
+        let file = artifact.file;
         let bytes = self.read(input, file)?;
         serde_json::from_slice(&bytes).map_err(|e| Error::Upstream {
             stage: self.instance.stage.name(),

@@ -130,8 +130,10 @@ fn the_quick_study_calibration_meets_modulus_and_tensile_strength_and_names_what
     let study = Study::quick();
     let crate::common::Scratch { opts, .. } = &crate::common::scratch();
     let dir = run_with_upstream(&study, opts, "calibrate").unwrap();
-    let c: Calibrated =
-        serde_json::from_slice(&std::fs::read(dir.join("calibrated.json")).unwrap()).unwrap();
+    let c: Calibrated = serde_json::from_slice(
+        &std::fs::read(dir.join(gbm2d::pipeline::artifact::CALIBRATED.file)).unwrap(),
+    )
+    .unwrap();
     let t = &study.calibration;
     let chosen = &c.trace[c.chosen as usize].measured;
     let d = deviations(chosen, t);

@@ -707,7 +707,7 @@ fn bench_study_loads_the_calibration_specimen_the_pipeline_assembles() {
     let entries = tree(&d.path().join("pipeline/.cache/assemble"));
     let (_, bytes) = entries
         .iter()
-        .find(|(p, _)| p.ends_with("specimen.json"))
+        .find(|(p, _)| p.ends_with(gbm2d::pipeline::artifact::SPECIMEN.file))
         .expect("an assembled specimen in the cache");
     let spec: serde_json::Value = serde_json::from_slice(bytes).unwrap();
     let balls = spec["centres"].as_array().unwrap().len();
@@ -749,7 +749,7 @@ fn bench_reuses_its_cached_synthetic_specimen_bit_for_bit() {
     let store = d.path().join("pipeline/.cache/bench");
     let specimens: Vec<_> = tree(&store)
         .into_iter()
-        .filter(|(p, _)| p.ends_with("specimen.json"))
+        .filter(|(p, _)| p.ends_with(gbm2d::pipeline::artifact::SPECIMEN.file))
         .collect();
     assert_eq!(specimens.len(), 1, "one cached specimen");
     let file = &store.join(&specimens[0].0);

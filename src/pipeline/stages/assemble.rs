@@ -6,8 +6,9 @@ use crate::export::vtk;
 use crate::geometry::mtm::Grain;
 use crate::packing::Packing;
 use crate::packing::assemble::{Outline, assemble};
+use crate::pipeline::artifact::{ASSEMBLY_STATS, GRAINS, PACKING, SPECIMEN};
 use crate::pipeline::cache::Outputs;
-use crate::pipeline::stage::{Context, Stage, StageKind, json};
+use crate::pipeline::stage::{Context, Stage, StageKind};
 use crate::pipeline::{Instance, SpecimenKind};
 use serde::{Deserialize, Serialize};
 
@@ -54,8 +55,8 @@ impl Stage for Assemble {
     }
 
     fn run(p: &Params, ctx: &Context) -> Result<Outputs> {
-        let grains: Vec<Grain> = ctx.read_json(ctx.input(StageKind::Transform)?, "grains.json")?;
-        let packing: Packing = ctx.read_json(ctx.input(StageKind::Pack)?, "packing.json")?;
+        let grains: Vec<Grain> = ctx.load(ctx.input(StageKind::Transform)?, &GRAINS)?;
+        let packing: Packing = ctx.load(ctx.input(StageKind::Pack)?, &PACKING)?;
         let mut rng = crate::rng::stream(p.seed, Self::NAME, &p.stream, p.replica);
         let s = assemble(
             &grains,
@@ -65,12 +66,12 @@ impl Stage for Assemble {
             &mut rng,
         )?;
         Ok(Outputs::from([
-            json("stats.json", &s.stats)?,
+            ASSEMBLY_STATS.output(&s.stats)?,
             (
                 "specimen.vtp".to_string(),
                 vtk::specimen(&s, &ctx.case_meta()).into_bytes(),
             ),
-            json("specimen.json", &s)?,
+            SPECIMEN.output(&s)?,
         ]))
     }
 }

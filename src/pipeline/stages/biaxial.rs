@@ -4,8 +4,9 @@
 use crate::config::Study;
 use crate::error::Result;
 use crate::pipeline::Instance;
+use crate::pipeline::artifact::BIAXIAL;
 use crate::pipeline::cache::Outputs;
-use crate::pipeline::stage::{Context, Stage, json};
+use crate::pipeline::stage::{Context, Stage};
 use crate::protocol::biaxial;
 use crate::protocol::history_tables;
 use serde::{Deserialize, Serialize};
@@ -54,7 +55,7 @@ impl Stage for Biaxial {
         let width = crate::protocol::uniaxial::spec_width(&spec);
         let (csv, pq) = history_tables(&run.samples, &run.cracks, width, "biaxial history")?;
         Ok(Outputs::from([
-            json("biaxial.json", &summary)?,
+            BIAXIAL.output(&summary)?,
             ("history.csv".to_string(), csv),
             ("history.parquet".to_string(), pq),
         ]))

@@ -7,8 +7,9 @@ use crate::calibration::{self, Calibrated, Measured, Outcome, Role, unmet, withi
 use crate::config::{Calibration, Loading, Study};
 use crate::contact::assignment::{MaterialTable, Materials, Multipliers};
 use crate::error::Result;
+use crate::pipeline::artifact::CALIBRATED;
 use crate::pipeline::cache::Outputs;
-use crate::pipeline::stage::{Context, Stage, json};
+use crate::pipeline::stage::{Context, Stage};
 use crate::pipeline::{Instance, SpecimenKind};
 use crate::protocol::brazilian::{self, BrazilianSummary};
 use crate::protocol::uniaxial::{self, UcsSummary};
@@ -155,7 +156,7 @@ impl Stage for Calibrate {
             "calibration brazilian history",
         )?;
         Ok(Outputs::from([
-            json("calibrated.json", &out)?,
+            CALIBRATED.output(&out)?,
             ("trace.csv".to_string(), trace_csv.into_bytes()),
             ("sensitivity.csv".to_string(), sens_csv.into_bytes()),
             ("ucs_history.csv".to_string(), ucs_csv),

@@ -6,8 +6,9 @@ use crate::analysis::classify::classify;
 use crate::config::Study;
 use crate::error::Result;
 use crate::pipeline::Instance;
+use crate::pipeline::artifact::{CLASSIFICATION, CRACKS, UCS_SUMMARY};
 use crate::pipeline::cache::Outputs;
-use crate::pipeline::stage::{Context, Stage, StageKind, json};
+use crate::pipeline::stage::{Context, Stage, StageKind};
 use crate::protocol::uniaxial::UcsSummary;
 use crate::record::BreakEvent;
 use serde::{Deserialize, Serialize};
@@ -42,8 +43,8 @@ impl Stage for Classify {
 
     fn run(p: &Params, ctx: &Context) -> Result<Outputs> {
         let ucs = ctx.input(StageKind::Ucs)?;
-        let cracks: Vec<BreakEvent> = ctx.read_json(ucs, "cracks.json")?;
-        let summary: UcsSummary = ctx.read_json(ucs, "summary.json")?;
+        let cracks: Vec<BreakEvent> = ctx.load(ucs, &CRACKS)?;
+        let summary: UcsSummary = ctx.load(ucs, &UCS_SUMMARY)?;
         let c = classify(
             &cracks,
             summary.cracks_at_peak,
@@ -51,6 +52,6 @@ impl Stage for Classify {
             p.ucs_height_m,
             p.rose_bin_width_deg,
         );
-        Ok(Outputs::from([json("classification.json", &c)?]))
+        Ok(Outputs::from([CLASSIFICATION.output(&c)?]))
     }
 }

@@ -8,8 +8,12 @@
 use crate::error::Result;
 use crate::export::grains::{ExportGrain, GrainExport};
 use crate::export::{dxf, polygon_text};
-use crate::geometry::mtm::{Grain, TransformStats, clip_all};
+use crate::geometry::mtm::{Grain, clip_all};
 use crate::geometry::polygon::rectangle;
+use crate::pipeline::artifact::{
+    CALIBRATED, CRACKS, FIT, GRAINS, PACKING, RATE_CHECK, SERIES, SPECIMEN, TESSELLATION,
+    TRANSFORM_STATS,
+};
 use crate::pipeline::cache::Outputs;
 use crate::pipeline::instance::confining_label;
 use crate::pipeline::stage::{Context, Stage, StageKind};
@@ -60,8 +64,8 @@ fn inputs(p: &Params, ctx: &Context, out: &mut Outputs) -> Result<Inputs> {
                         out.insert(name, ctx.read(u, file)?);
                     }
                     // Its time series, when the study asked for one: every state and a .pvd.
-                    if u.dir.join("series.json").is_file() {
-                        let frames: Vec<SeriesFrame> = ctx.read_json(u, "series.json")?;
+                    if u.dir.join(SERIES.file).is_file() {
+                        let frames: Vec<SeriesFrame> = ctx.load(u, &SERIES)?;
                         let mut pvd = Vec::new();
                         for f in &frames {
                             let name = format!("ucs_{label}_{}", f.file);
@@ -77,7 +81,7 @@ fn inputs(p: &Params, ctx: &Context, out: &mut Outputs) -> Result<Inputs> {
                     }
                     Some(UcsData {
                         history: parse_history(&ctx.read(u, "history.csv")?),
-                        cracks: ctx.read_json(u, "cracks.json")?,
+                        cracks: ctx.load(u, &CRACKS)?,
                     })
                 }
                 None => None,
@@ -85,9 +89,9 @@ fn inputs(p: &Params, ctx: &Context, out: &mut Outputs) -> Result<Inputs> {
             let case = CaseData {
                 aspect_ratio: r,
                 orientation_deg: t,
-                grains: ctx.read_json(tr, "grains.json")?,
-                stats: ctx.read_json::<TransformStats>(tr, "stats.json")?,
-                specimen: ctx.read_json(asm, "specimen.json")?,
+                grains: ctx.load(tr, &GRAINS)?,
+                stats: ctx.load(tr, &TRANSFORM_STATS)?,
+                specimen: ctx.load(asm, &SPECIMEN)?,
                 ucs,
             };
             let (text, dxf) = grain_files(p, &case.grains, &case.specimen.grain);
@@ -98,21 +102,21 @@ fn inputs(p: &Params, ctx: &Context, out: &mut Outputs) -> Result<Inputs> {
     }
     Ok(Inputs {
         params: p.clone(),
-        tessellation: ctx.read_json(ctx.input(StageKind::Tessellate)?, "tessellation.json")?,
-        isotropic_grains: ctx.read_json(
+        tessellation: ctx.load(ctx.input(StageKind::Tessellate)?, &TESSELLATION)?,
+        isotropic_grains: ctx.load(
             ctx.require(StageKind::Transform, Some(Case::ISOTROPIC), None, Some(0))?,
-            "grains.json",
+            &GRAINS,
         )?,
-        packing: ctx.read_json(
+        packing: ctx.load(
             ctx.require(StageKind::Pack, None, Some(SpecimenKind::Ucs), Some(0))?,
-            "packing.json",
+            &PACKING,
         )?,
         calibration_ucs: ctx.calibration_specimen(SpecimenKind::Ucs)?,
         calibration_brazilian: ctx.calibration_specimen(SpecimenKind::Brazilian)?,
-        calibrated: ctx.read_json(cal, "calibrated.json")?,
+        calibrated: ctx.load(cal, &CALIBRATED)?,
         calibration_history: parse_history(&ctx.read(cal, "ucs_history.csv")?),
-        rate_check: ctx.read_json(ctx.input(StageKind::RateCheck)?, "rate_check.json")?,
-        fit: ctx.read_json(ctx.input(StageKind::Fit)?, "fit.json")?,
+        rate_check: ctx.load(ctx.input(StageKind::RateCheck)?, &RATE_CHECK)?,
+        fit: ctx.load(ctx.input(StageKind::Fit)?, &FIT)?,
         cases,
     })
 }

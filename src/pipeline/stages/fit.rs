@@ -5,8 +5,9 @@ use crate::analysis::sweep::{CaseRow, fit, sweep_table};
 use crate::config::Study;
 use crate::error::Result;
 use crate::pipeline::Instance;
+use crate::pipeline::artifact::{BIAXIAL, CLASSIFICATION, FIT, UCS_SUMMARY};
 use crate::pipeline::cache::Outputs;
-use crate::pipeline::stage::{Context, Stage, StageKind, json};
+use crate::pipeline::stage::{Context, Stage, StageKind};
 
 /// The stage.
 pub struct Fit;
@@ -30,18 +31,18 @@ impl Stage for Fit {
                 aspect_ratio: case.aspect_ratio,
                 orientation_deg: case.orientation_deg,
                 replica: at.replica.unwrap_or(0),
-                ucs: ctx.read_json(u, "summary.json")?,
-                classification: ctx.read_json(cl, "classification.json")?,
+                ucs: ctx.load(u, &UCS_SUMMARY)?,
+                classification: ctx.load(cl, &CLASSIFICATION)?,
             });
         }
         let mut biaxial = Vec::new();
         for b in ctx.inputs_of(StageKind::Biaxial) {
-            biaxial.push(ctx.read_json(b, "biaxial.json")?);
+            biaxial.push(ctx.load(b, &BIAXIAL)?);
         }
         let result = fit(cases, biaxial);
         let (csv, pq) = sweep_table(&result.cases)?;
         Ok(Outputs::from([
-            json("fit.json", &result)?,
+            FIT.output(&result)?,
             ("sweep.csv".to_string(), csv),
             ("sweep.parquet".to_string(), pq),
         ]))

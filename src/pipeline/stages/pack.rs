@@ -3,8 +3,9 @@
 use crate::config::Study;
 use crate::error::Result;
 use crate::packing::pack::{SizeLaw, pack};
+use crate::pipeline::artifact::{PACK_STATS, PACKING};
 use crate::pipeline::cache::Outputs;
-use crate::pipeline::stage::{Context, Stage, json};
+use crate::pipeline::stage::{Context, Stage};
 use crate::pipeline::{Instance, SpecimenKind};
 use serde::{Deserialize, Serialize};
 
@@ -54,8 +55,8 @@ impl Stage for Pack {
         let mut rng = crate::rng::stream(p.seed, Self::NAME, p.specimen.label(), p.replica);
         let packing = pack(p.vessel_width_m, p.vessel_height_m, &p.size_law, &mut rng)?;
         Ok(Outputs::from([
-            json("stats.json", &packing.stats)?,
-            json("packing.json", &packing)?,
+            PACK_STATS.output(&packing.stats)?,
+            PACKING.output(&packing)?,
         ]))
     }
 }

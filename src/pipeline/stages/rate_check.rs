@@ -5,8 +5,9 @@ use super::ucs::Params;
 use crate::config::Study;
 use crate::error::Result;
 use crate::pipeline::Instance;
+use crate::pipeline::artifact::RATE_CHECK;
 use crate::pipeline::cache::Outputs;
-use crate::pipeline::stage::{Context, Stage, json};
+use crate::pipeline::stage::{Context, Stage};
 use crate::protocol::uniaxial::{self, QUASI_STATIC, RateCheckResult};
 
 /// The stage.
@@ -40,6 +41,6 @@ impl Stage for RateCheck {
             relative_change: change,
             quasi_static: change.abs() < QUASI_STATIC,
         };
-        Ok(Outputs::from([json("rate_check.json", &r)?]))
+        Ok(Outputs::from([RATE_CHECK.output(&r)?]))
     }
 }

@@ -10,7 +10,8 @@ use crate::config::Study;
 use crate::error::Result;
 use crate::geometry::balance::BALANCE_TOLERANCE;
 use crate::geometry::mtm::TransformStats;
-use crate::pipeline::cache::{MANIFEST, Manifest, Outputs};
+use crate::pipeline::artifact::{CALIBRATED, FIT, MANIFEST, RATE_CHECK, TRANSFORM_STATS};
+use crate::pipeline::cache::{Manifest, Outputs};
 use crate::pipeline::key::hex_digest;
 use crate::pipeline::stage::{Context, Stage, StageKind};
 use crate::pipeline::{Instance, SpecimenKind};
@@ -196,12 +197,11 @@ impl Stage for Report {
 
     fn run(p: &Params, ctx: &Context) -> Result<Outputs> {
         let s = &p.study;
-        let cal: Calibrated = ctx.read_json(ctx.input(StageKind::Calibrate)?, "calibrated.json")?;
-        let rate: RateCheckResult =
-            ctx.read_json(ctx.input(StageKind::RateCheck)?, "rate_check.json")?;
-        let fit: FitResult = ctx.read_json(ctx.input(StageKind::Fit)?, "fit.json")?;
+        let cal: Calibrated = ctx.load(ctx.input(StageKind::Calibrate)?, &CALIBRATED)?;
+        let rate: RateCheckResult = ctx.load(ctx.input(StageKind::RateCheck)?, &RATE_CHECK)?;
+        let fit: FitResult = ctx.load(ctx.input(StageKind::Fit)?, &FIT)?;
         let figures = ctx.input(StageKind::Figures)?;
-        let fig_manifest: Manifest = ctx.read_json(figures, MANIFEST)?;
+        let fig_manifest: Manifest = ctx.load(figures, &MANIFEST)?;
         let rel = format!("../../figures/{}", s.name);
         let mut fig_paths = BTreeMap::new();
         let mut svgs = BTreeMap::new();
@@ -226,7 +226,7 @@ impl Stage for Report {
         let mut per_stage: BTreeMap<StageKind, (usize, f64)> = BTreeMap::new();
         let mut revisions = std::collections::BTreeSet::new();
         for i in &ctx.inputs {
-            let m: Manifest = ctx.read_json(i, MANIFEST)?;
+            let m: Manifest = ctx.load(i, &MANIFEST)?;
             instances.push(json!({"id": i.instance.id, "key": m.key}));
             let t = per_stage.entry(i.instance.stage).or_default();
             *t = (t.0 + 1, t.1 + m.wall_seconds);
@@ -266,7 +266,7 @@ impl Stage for Report {
         };
         let (mut relabelled, mut before, mut after) = (0usize, 0.0f64, 0.0f64);
         for i in ctx.inputs_of(StageKind::Transform) {
-            let st: TransformStats = ctx.read_json(i, "stats.json")?;
+            let st: TransformStats = ctx.load(i, &TRANSFORM_STATS)?;
             relabelled = relabelled.max(st.relabelled_grains);
             before = st
                 .unbalanced_fractions

@@ -6,9 +6,10 @@ use crate::geometry::polygon::area;
 use crate::geometry::voronoi::{Tessellation, TessellationStats};
 use crate::geometry::{seeds, voronoi};
 use crate::pipeline::Instance;
+use crate::pipeline::artifact::{TESSELLATION, TESSELLATION_STATS};
 use crate::pipeline::cache::Outputs;
 use crate::pipeline::plan::tessellation_domain;
-use crate::pipeline::stage::{Context, Stage, json};
+use crate::pipeline::stage::{Context, Stage};
 use serde::{Deserialize, Serialize};
 
 /// The stage.
@@ -118,8 +119,8 @@ impl Stage for Tessellate {
             cells,
         };
         Ok(Outputs::from([
-            json("tessellation.json", &t)?,
-            json("stats.json", &stats)?,
+            TESSELLATION.output(&t)?,
+            TESSELLATION_STATS.output(&stats)?,
         ]))
     }
 }

@@ -9,8 +9,9 @@ use crate::geometry::mtm::{Grain, Mtm, TransformStats, clip_all, transform_cells
 use crate::geometry::polygon::{area, disc, rectangle};
 use crate::geometry::stats::summarize;
 use crate::geometry::voronoi::Tessellation;
+use crate::pipeline::artifact::{GRAINS, TESSELLATION, TRANSFORM_STATS};
 use crate::pipeline::cache::Outputs;
-use crate::pipeline::stage::{Context, Stage, StageKind, json};
+use crate::pipeline::stage::{Context, Stage, StageKind};
 use crate::pipeline::{Case, Instance};
 use serde::{Deserialize, Serialize};
 
@@ -59,8 +60,7 @@ impl Stage for Transform {
 
     fn run(p: &Params, ctx: &Context) -> Result<Outputs> {
         let case = p.case;
-        let t: Tessellation =
-            ctx.read_json(ctx.input(StageKind::Tessellate)?, "tessellation.json")?;
+        let t: Tessellation = ctx.load(ctx.input(StageKind::Tessellate)?, &TESSELLATION)?;
         let map = Mtm::new(case.aspect_ratio, case.orientation_deg.to_radians());
         let mut minerals: Vec<u8> = t.seeds.iter().map(|s| s.mineral).collect();
         let mut grains = transform_cells(&t.cells, &minerals, &map);
@@ -109,8 +109,8 @@ impl Stage for Transform {
             ucs_grains: ucs.len(),
         };
         Ok(Outputs::from([
-            json("grains.json", &grains)?,
-            json("stats.json", &stats)?,
+            GRAINS.output(&grains)?,
+            TRANSFORM_STATS.output(&stats)?,
         ]))
     }
 }

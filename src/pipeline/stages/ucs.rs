@@ -8,8 +8,9 @@ use crate::config::{Loading, Study};
 use crate::error::Result;
 use crate::export::vtk;
 use crate::pipeline::Instance;
+use crate::pipeline::artifact::{CRACKS, SERIES, UCS_SUMMARY};
 use crate::pipeline::cache::Outputs;
-use crate::pipeline::stage::{Context, Stage, json};
+use crate::pipeline::stage::{Context, Stage};
 use crate::protocol::history_tables;
 use crate::protocol::uniaxial;
 use serde::{Deserialize, Serialize};
@@ -115,14 +116,14 @@ impl Stage for Ucs {
                     cracks: state.cracks,
                 })
                 .collect();
-            let (name, bytes) = json("series.json", &frames)?;
+            let (name, bytes) = SERIES.output(&frames)?;
             out.insert(name, bytes);
         }
         out.extend([
-            json("summary.json", &summary)?,
+            UCS_SUMMARY.output(&summary)?,
             ("history.csv".to_string(), csv),
             ("history.parquet".to_string(), pq),
-            json("cracks.json", &run.cracks)?,
+            CRACKS.output(&run.cracks)?,
             (
                 "peak.vtp".to_string(),
                 vtk::snapshot(&spec, &run.at_peak, &run.cracks, &meta).into_bytes(),
