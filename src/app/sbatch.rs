@@ -21,7 +21,8 @@ pub fn sbatch(
     };
     let study = loaded;
     if let Some(limit) = g.cost_limit() {
-        pipeline::cost::guard(&study, &Cache::new(&g.cache_dir), limit)?;
+        let (plan, statuses, _) = pipeline::resolve(&study, &Cache::new(&g.cache_dir))?;
+        pipeline::cost::guard(&study, &plan, &statuses, limit)?;
     }
     // Found now, not by the gather job after the whole study has computed.
     pipeline::check_output_folders(&study, &opts.out_dir)?;

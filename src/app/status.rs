@@ -12,7 +12,9 @@ pub fn status(g: &Globals, study: Option<&Path>, json: bool, cost: bool) -> Resu
     let mut out = Outcome::default();
     if cost {
         let threads = rayon::current_num_threads();
-        let (estimates, rates) = pipeline::cost::missing(&study, &cache, threads)?;
+        let rates = pipeline::cost::Rates::load(cache.root());
+        let (plan, statuses, _) = pipeline::resolve(&study, &cache)?;
+        let estimates = pipeline::cost::missing(&study, &plan, &statuses, &rates, threads);
         out.line(if json {
             serde_json::to_string_pretty(&estimates).expect("estimates serialize")
         } else {

@@ -4,10 +4,10 @@
 //! a reader cannot pick another type for the same bytes.
 
 use super::cache::Manifest;
-use super::stages::ucs::SeriesFrame;
 use crate::analysis::classify::Classification;
 use crate::analysis::sweep::FitResult;
 use crate::calibration::Calibrated;
+use crate::error::Error;
 use crate::error::Result;
 use crate::geometry::mtm::{Grain, TransformStats};
 use crate::geometry::voronoi::{Tessellation, TessellationStats};
@@ -17,6 +17,7 @@ use crate::packing::{AssembledSpecimen, Packing};
 use crate::protocol::biaxial::BiaxialSummary;
 use crate::protocol::uniaxial::{RateCheckResult, UcsSummary};
 use crate::record::BreakEvent;
+use serde::{Deserialize, Serialize};
 use std::marker::PhantomData;
 
 /// A stage output file holding a `T` as JSON.
@@ -38,8 +39,51 @@ impl<T> Artifact<T> {
 impl<T: serde::Serialize> Artifact<T> {
     /// The output entry (name, bytes) of `value`; refused if it holds a non-finite number.
     pub fn output(&self, value: &T) -> Result<(String, Vec<u8>)> {
-        super::stage::json(self.file, value)
+        json(self.file, value)
     }
+}
+
+/// One frame of a UCS test's time series (`series.json`), in step order.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SeriesFrame {
+    /// The output file holding the state (`series_NN.vtp`, `peak.vtp` or `stop.vtp`).
+    pub file: String,
+    /// Step.
+    pub step: u64,
+    /// Model time [s].
+    pub time_s: f64,
+    /// Cracks at that state.
+    pub cracks: usize,
+}
+
+/// The study field most likely behind a non-finite output value at `path`.
+fn likely_cause(path: &str) -> String {
+    let leaf = path.rsplit('.').next().unwrap_or(path);
+    match leaf {
+        "young_modulus" | "poisson_ratio" => "the test ended before its elastic range could be \
+            measured: loading.max_axial_strain or loading.stop_fraction is probably too small"
+            .into(),
+        _ => "a study value probably leaves the test nothing to measure: check the loading and \
+            material fields it depends on"
+            .into(),
+    }
+}
+
+/// A JSON output named `file` (deterministic bytes), refused if any number in it is not finite
+/// (see [`super::finite`]).
+pub fn json<T: serde::Serialize>(file: &str, v: &T) -> Result<(String, Vec<u8>)> {
+    if let Some((path, value)) = super::finite::first_non_finite(v) {
+        let likely = likely_cause(&path);
+        return Err(Error::NonFinite {
+            file: file.to_string(),
+            path,
+            value,
+            likely,
+        });
+    }
+    let mut b = serde_json::to_vec(v).expect("outputs serialize");
+    b.push(b'\n');
+    Ok((file.to_string(), b))
 }
 
 /// tessellate: the Voronoi cells of the mineral seeds.
@@ -76,3 +120,35 @@ pub const CLASSIFICATION: Artifact<Classification> = Artifact::new("classificati
 pub const FIT: Artifact<FitResult> = Artifact::new("fit.json");
 /// Every entry: its outputs and their digests.
 pub const MANIFEST: Artifact<Manifest> = Artifact::new(super::cache::MANIFEST);
+
+#[cfg(test)]
+mod tests {
+    use crate::rng::uniform;
+
+    #[test]
+    fn floats_come_back_from_a_json_output_with_the_same_bits() {
+        // Stages read their inputs from these files, so a lossy parse would make a cached run
+        // differ from an in-memory one (serde_json's default parser is off by one ulp for ~10 %).
+        let mut rng = crate::rng::stream(1, "test", "json", 0);
+        let v: Vec<f64> = (0..10_000)
+            .map(|_| {
+                uniform(&mut rng, 0.0, 1.0) * 10f64.powf(uniform(&mut rng, -12.0, 12.0).floor())
+            })
+            .collect();
+        let back: Vec<f64> = serde_json::from_slice(&super::json("v.json", &v).unwrap().1).unwrap();
+        let same = v
+            .iter()
+            .zip(&back)
+            .filter(|(a, b)| a.to_bits() == b.to_bits())
+            .count();
+        assert_eq!(same, v.len());
+        // A NaN is refused by its path, not written as `null`.
+        let err = super::json("v.json", &[1.0, f64::NAN])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.starts_with("v.json: [1] = NaN is not a finite number"),
+            "{err}"
+        );
+    }
+}

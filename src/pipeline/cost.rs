@@ -170,12 +170,18 @@ fn planned_work(study: &Study) -> f64 {
 /// `limit_core_hours` at [`REFERENCE_BALL_STEPS_PER_CORE_SECOND`], naming the field whose value
 /// multiplies the work most (against the quick study's). The modelled work and a fixed rate, not
 /// this host's record, so the same study is accepted or refused on every machine.
-pub fn guard(study: &Study, cache: &super::Cache, limit_core_hours: f64) -> Result<()> {
-    let (plan, statuses, _) = super::executor::resolve(study, cache)?;
+///
+/// `statuses` are the plan's, in plan order, as [`super::resolve`] gives them.
+pub fn guard(
+    study: &Study,
+    plan: &super::Plan,
+    statuses: &[(String, super::Status)],
+    limit_core_hours: f64,
+) -> Result<()> {
     let work: f64 = plan
         .instances
         .iter()
-        .zip(&statuses)
+        .zip(statuses)
         .filter(|(_, (_, st))| !matches!(st, super::Status::Hit { .. }))
         .filter_map(|(inst, _)| modelled_work(study, inst))
         .sum();
@@ -410,20 +416,19 @@ pub struct Estimate {
     pub borrowed: bool,
 }
 
-/// The predicted cost of every instance of `study` that is not in the cache, on `threads` threads
-/// of this host, with the rates used.
+/// The predicted cost of every instance of the plan that is not cached (`statuses` in plan order,
+/// as [`super::resolve`] gives them), on `threads` threads of the host whose `rates` these are.
 pub fn missing(
     study: &Study,
-    cache: &super::Cache,
+    plan: &super::Plan,
+    statuses: &[(String, super::Status)],
+    rates: &Rates,
     threads: usize,
-) -> Result<(Vec<Estimate>, Rates)> {
-    let rates = Rates::load(cache.root());
-    let (plan, statuses, _) = super::executor::resolve(study, cache)?;
+) -> Vec<Estimate> {
     let eff = rates.efficiency();
-    let estimates = plan
-        .instances
+    plan.instances
         .iter()
-        .zip(&statuses)
+        .zip(statuses)
         .filter(|(_, (_, st))| !matches!(st, super::Status::Hit { .. }))
         .map(|(inst, _)| {
             let work = modelled_work(study, inst);
@@ -436,8 +441,7 @@ pub fn missing(
                 borrowed: p.is_some_and(|p| p.borrowed),
             }
         })
-        .collect();
-    Ok((estimates, rates))
+        .collect()
 }
 
 /// The estimates as a table for people.
@@ -564,13 +568,18 @@ mod tests {
                 "{name}: {}",
                 core_hours(&s)
             );
-            guard(&s, &cache, COST_LIMIT_CORE_HOURS).unwrap();
+            let (plan, statuses, _) = crate::pipeline::resolve(&s, &cache).unwrap();
+            guard(&s, &plan, &statuses, COST_LIMIT_CORE_HOURS).unwrap();
         }
         let mut slow = Study::load(&root.join("design35.toml")).unwrap();
         slow.loading.platen_velocity = 3e-6;
-        let err = guard(&slow, &cache, COST_LIMIT_CORE_HOURS)
-            .unwrap_err()
-            .to_string();
+        let refused = |s: &Study| {
+            let (plan, statuses, _) = crate::pipeline::resolve(s, &cache).unwrap();
+            guard(s, &plan, &statuses, COST_LIMIT_CORE_HOURS)
+                .unwrap_err()
+                .to_string()
+        };
+        let err = refused(&slow);
         assert!(
             err.contains("loading.platen_velocity_m_s: the missing instances would take about"),
             "{err}"
@@ -578,9 +587,7 @@ mod tests {
         assert!(err.contains("--allow-cost"), "{err}");
         let mut fine = Study::quick();
         fine.particles.radius_min *= 0.05;
-        let err = guard(&fine, &cache, COST_LIMIT_CORE_HOURS)
-            .unwrap_err()
-            .to_string();
+        let err = refused(&fine);
         assert!(err.contains("particles.radius_min_mm:"), "{err}");
     }
 

@@ -157,7 +157,8 @@ pub fn run(study: &Study, opts: &Options) -> Result<RunReport> {
     let plan = Plan::new(study);
     let cache = Cache::new(&opts.cache_dir);
     if let Some(limit) = opts.cost_limit_core_hours {
-        super::cost::guard(study, &cache, limit)?;
+        let (plan, statuses, _) = resolve(study, &cache)?;
+        super::cost::guard(study, &plan, &statuses, limit)?;
     }
     // Found now, not after the whole study has computed.
     check_output_folders(study, &opts.out_root)?;

@@ -171,36 +171,6 @@ fn from_params<P: DeserializeOwned>(ctx: &Context) -> Result<P> {
     })
 }
 
-/// The study field most likely behind a non-finite output value at `path`.
-fn likely_cause(path: &str) -> String {
-    let leaf = path.rsplit('.').next().unwrap_or(path);
-    match leaf {
-        "young_modulus" | "poisson_ratio" => "the test ended before its elastic range could be \
-            measured: loading.max_axial_strain or loading.stop_fraction is probably too small"
-            .into(),
-        _ => "a study value probably leaves the test nothing to measure: check the loading and \
-            material fields it depends on"
-            .into(),
-    }
-}
-
-/// A JSON output named `file` (deterministic bytes), refused if any number in it is not finite
-/// (see [`super::finite`]).
-pub fn json<T: serde::Serialize>(file: &str, v: &T) -> Result<(String, Vec<u8>)> {
-    if let Some((path, value)) = super::finite::first_non_finite(v) {
-        let likely = likely_cause(&path);
-        return Err(Error::NonFinite {
-            file: file.to_string(),
-            path,
-            value,
-            likely,
-        });
-    }
-    let mut b = serde_json::to_vec(v).expect("outputs serialize");
-    b.push(b'\n');
-    Ok((file.to_string(), b))
-}
-
 macro_rules! stages {
     ($($kind:ident => $ty:path;)*) => {
         /// The closed set of stages, in pipeline order.
@@ -316,37 +286,5 @@ impl std::fmt::Display for Status {
             }
             Status::Computed { seconds, .. } => write!(f, "computed in {seconds:.2} s"),
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use crate::rng::uniform;
-
-    #[test]
-    fn floats_come_back_from_a_json_output_with_the_same_bits() {
-        // Stages read their inputs from these files, so a lossy parse would make a cached run
-        // differ from an in-memory one (serde_json's default parser is off by one ulp for ~10 %).
-        let mut rng = crate::rng::stream(1, "test", "json", 0);
-        let v: Vec<f64> = (0..10_000)
-            .map(|_| {
-                uniform(&mut rng, 0.0, 1.0) * 10f64.powf(uniform(&mut rng, -12.0, 12.0).floor())
-            })
-            .collect();
-        let back: Vec<f64> = serde_json::from_slice(&super::json("v.json", &v).unwrap().1).unwrap();
-        let same = v
-            .iter()
-            .zip(&back)
-            .filter(|(a, b)| a.to_bits() == b.to_bits())
-            .count();
-        assert_eq!(same, v.len());
-        // A NaN is refused by its path, not written as `null`.
-        let err = super::json("v.json", &[1.0, f64::NAN])
-            .unwrap_err()
-            .to_string();
-        assert!(
-            err.starts_with("v.json: [1] = NaN is not a finite number"),
-            "{err}"
-        );
     }
 }

@@ -11,13 +11,12 @@ use crate::export::{dxf, polygon_text};
 use crate::geometry::mtm::{Grain, clip_all};
 use crate::geometry::polygon::rectangle;
 use crate::pipeline::artifact::{
-    CALIBRATED, CRACKS, FIT, GRAINS, PACKING, RATE_CHECK, SERIES, SPECIMEN, TESSELLATION,
-    TRANSFORM_STATS,
+    CALIBRATED, CRACKS, FIT, GRAINS, PACKING, RATE_CHECK, SERIES, SPECIMEN, SeriesFrame,
+    TESSELLATION, TRANSFORM_STATS,
 };
 use crate::pipeline::cache::Outputs;
 use crate::pipeline::instance::confining_label;
 use crate::pipeline::stage::{Context, Stage, StageKind};
-use crate::pipeline::stages::ucs::SeriesFrame;
 use crate::pipeline::{Case, Instance, SpecimenKind};
 use crate::plot::figures::{CaseData, Inputs, MineralName, UcsData, draw};
 use crate::protocol::parse_history;

@@ -8,7 +8,7 @@ use crate::config::{Loading, Study};
 use crate::error::Result;
 use crate::export::vtk;
 use crate::pipeline::Instance;
-use crate::pipeline::artifact::{CRACKS, SERIES, UCS_SUMMARY};
+use crate::pipeline::artifact::{CRACKS, SERIES, SeriesFrame, UCS_SUMMARY};
 use crate::pipeline::cache::Outputs;
 use crate::pipeline::stage::{Context, Stage};
 use crate::protocol::history_tables;
@@ -44,19 +44,6 @@ impl Params {
             series_states: 0,
         }
     }
-}
-
-/// One frame of a UCS test's time series (`series.json`), in step order.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct SeriesFrame {
-    /// The output file holding the state (`series_NN.vtp`, `peak.vtp` or `stop.vtp`).
-    pub file: String,
-    /// Step.
-    pub step: u64,
-    /// Model time [s].
-    pub time_s: f64,
-    /// Cracks at that state.
-    pub cracks: usize,
 }
 
 impl Stage for Ucs {
