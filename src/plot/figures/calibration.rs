@@ -208,9 +208,12 @@ pub fn table2_macro_properties(inp: &Inputs, out: &mut Files) -> Result<()> {
             "Table 2: macro properties, experiment vs calibrated model (iteration {})",
             cal.chosen
         ),
+        // The experiment's value and its ± in columns of their own: a reader of the CSV gets
+        // numbers, not "69.0 ± 5.8".
         header: Table::header(&[
             "property",
             "experiment (paper)",
+            "± (paper)",
             "PFC model (paper)",
             "gbm2d",
             "verdict",
@@ -220,11 +223,8 @@ pub fn table2_macro_properties(inp: &Inputs, out: &mut Files) -> Result<()> {
             .map(|r| {
                 vec![
                     r.name.to_string(),
-                    format!(
-                        "{} ± {}",
-                        fmt(r.target, r.digits.0),
-                        fmt(r.tolerance, r.digits.1)
-                    ),
+                    fmt(r.target, r.digits.0),
+                    fmt(r.tolerance, r.digits.1),
                     r.paper.to_string(),
                     fmt(r.ours, r.our_digits),
                     if (r.ours - r.target).abs() <= r.tolerance {

@@ -279,7 +279,8 @@ pub fn table_geometry(inp: &Inputs, out: &mut Files) -> Result<()> {
             c.aspect_ratio,
             c.orientation_deg,
             st.shape.aspect_ratio,
-            st.shape.orientation_deg,
+            // [-90°, 90°), so that θ = 0 reads -0.06°, not 179.94°.
+            crate::geometry::stats::axial_difference_deg(st.shape.orientation_deg, 0.0),
             st.shape.mean_cell_aspect_ratio,
             st.shape.cells,
             st.max_area_change
