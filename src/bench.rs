@@ -64,6 +64,10 @@ pub struct BenchResult {
     pub peak_step: i64,
     /// The peak lies inside the timed window and the stress has dropped below 90 % of it by the end.
     pub through_peak: bool,
+    /// Bytes the force phase moves per contact-step ([`crate::solver::FORCE_BYTES_PER_CONTACT`]).
+    pub force_bytes_per_contact_step: usize,
+    /// Those bytes × contact-steps / the force phase's wall time [B/s].
+    pub force_bytes_per_s: f64,
 }
 
 /// How the benchmark loads the specimen.
@@ -318,7 +322,36 @@ pub fn run(b: &mut Bench, loading: &Loading) -> Result<BenchResult> {
         final_stress_mpa: last * 1e-6,
         peak_step: track.peak_step,
         through_peak: track.peak_step >= 0 && last < 0.9 * track.peak,
+        force_bytes_per_contact_step: crate::solver::FORCE_BYTES_PER_CONTACT,
+        force_bytes_per_s: (crate::solver::FORCE_BYTES_PER_CONTACT as f64
+            * track.contact_steps as f64)
+            / s.times.forces.as_secs_f64(),
     })
+}
+
+/// This machine's memory bandwidth on the current rayon threads [B/s]: the best of five STREAM
+/// triads a = b + 3c over three 128 MiB arrays (far beyond any cache), counted as STREAM counts
+/// it, 24 bytes per element.
+pub fn triad_bandwidth() -> f64 {
+    use rayon::prelude::*;
+    const N: usize = 1 << 24;
+    const CHUNK: usize = 1 << 16;
+    let (b, c) = (vec![1.0f64; N], vec![2.0f64; N]);
+    let mut a = vec![0.0f64; N];
+    let mut best = f64::INFINITY;
+    for _ in 0..5 {
+        let t0 = Instant::now();
+        a.par_chunks_mut(CHUNK)
+            .zip(b.par_chunks(CHUNK).zip(c.par_chunks(CHUNK)))
+            .for_each(|(a, (b, c))| {
+                for ((a, b), c) in a.iter_mut().zip(b).zip(c) {
+                    *a = b + 3.0 * c;
+                }
+            });
+        best = best.min(t0.elapsed().as_secs_f64());
+        std::hint::black_box(&a);
+    }
+    24.0 * N as f64 / best
 }
 
 /// Share of the cycle's wall time per phase [-].

@@ -46,8 +46,13 @@ pub fn bench(g: &Globals, a: BenchArgs) -> Result<Outcome> {
         );
     }
     let mut out = Outcome::default();
+    let bandwidth = a.bandwidth.then(bench::triad_bandwidth);
     if a.json {
-        out.line(serde_json::to_string(&r).expect("bench results serialize"));
+        let mut v = serde_json::to_value(&r).expect("bench results serialize");
+        if let Some(bw) = bandwidth {
+            v["memory_bytes_per_s"] = bw.into();
+        }
+        out.line(v);
         return Ok(out);
     }
     let shares: Vec<String> = r
@@ -70,6 +75,16 @@ pub fn bench(g: &Globals, a: BenchArgs) -> Result<Outcome> {
         r.rebuilds,
         shares.join(", ")
     ));
+    if let Some(bw) = bandwidth {
+        out.line(format!(
+            "memory bandwidth (STREAM triad, {} threads) {:.1} GB/s; the force phase moves {} B per contact-step, {:.1} GB/s: {:.0} % of it",
+            r.threads,
+            bw * 1e-9,
+            r.force_bytes_per_contact_step,
+            r.force_bytes_per_s * 1e-9,
+            100.0 * r.force_bytes_per_s / bw
+        ));
+    }
     Ok(out)
 }
 

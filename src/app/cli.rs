@@ -131,6 +131,10 @@ pub struct BenchArgs {
     /// Print one JSON object instead of the one-line summary.
     #[arg(long)]
     pub json: bool,
+    /// Also measure the machine's memory bandwidth (a STREAM triad on the same threads) and
+    /// print the force phase's bytes per second as a share of it.
+    #[arg(long)]
+    pub bandwidth: bool,
     /// Bench the assembled specimen of this study's calibration case (computed through the
     /// cache if missing) instead of a synthetic one of --balls balls.
     #[arg(long)]

@@ -20,7 +20,7 @@ use crate::contact::{Law, Linear};
 use crate::model::{Balls, Wall};
 use crate::record::BreakEvent;
 
-pub use step::PhaseTimes;
+pub use step::{FORCE_BYTES_PER_CONTACT, PhaseTimes};
 
 /// Smallest number of items a rayon task handles: large enough that task overhead is small, and
 /// irrelevant to the results (every item writes only its own slot).

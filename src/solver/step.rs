@@ -38,6 +38,14 @@ pub(super) struct ContactOut {
     m2: f64,
 }
 
+/// Bytes the force phase moves per contact and step, counted as STREAM counts a triad: the
+/// contact read and its state written back, its output written, the two bodies' packed states
+/// read. A lower bound on traffic (whole cache lines move, a body is shared by its contacts and
+/// may be cached), for comparing the force phase's rate with the machine's memory bandwidth.
+pub const FORCE_BYTES_PER_CONTACT: usize = 2 * std::mem::size_of::<Contact>()
+    + std::mem::size_of::<ContactOut>()
+    + 2 * std::mem::size_of::<crate::contact::Body>();
+
 /// Which elements of a contact broke this step, and which of them in shear (bit e = element e);
 /// written only for contacts that have a break, which keeps [`ContactOut`] at 32 bytes.
 #[derive(Debug, Clone, Copy, Default)]
