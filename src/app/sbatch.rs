@@ -20,7 +20,9 @@ pub fn sbatch(
         None => crate::config::QUICK_STUDY.to_string(),
     };
     let study = loaded;
-    if let Some(limit) = g.cost_limit() {
+    if let Some(limit) = g.cost_limit()
+        && pipeline::cost::may_exceed(&study, limit)
+    {
         let (plan, statuses, _) = pipeline::resolve(&study, &Cache::new(&g.cache_dir))?;
         pipeline::cost::guard(&study, &plan, &statuses, limit)?;
     }

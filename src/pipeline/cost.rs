@@ -166,6 +166,12 @@ fn planned_work(study: &Study) -> f64 {
         .sum()
 }
 
+/// Whether the whole plan, cached or not, models more than `limit_core_hours`: a study below it
+/// cannot fail [`guard`], so the callers skip resolving the cache (which hashes every entry).
+pub fn may_exceed(study: &Study, limit_core_hours: f64) -> bool {
+    planned_work(study) / REFERENCE_BALL_STEPS_PER_CORE_SECOND / 3600.0 > limit_core_hours
+}
+
 /// Refuse, before anything runs, a study whose missing instances would take more than
 /// `limit_core_hours` at [`REFERENCE_BALL_STEPS_PER_CORE_SECOND`], naming the field whose value
 /// multiplies the work most (against the quick study's). The modelled work and a fixed rate, not
@@ -571,8 +577,10 @@ mod tests {
             let (plan, statuses, _) = crate::pipeline::resolve(&s, &cache).unwrap();
             guard(&s, &plan, &statuses, COST_LIMIT_CORE_HOURS).unwrap();
         }
+        assert!(!may_exceed(&Study::quick(), COST_LIMIT_CORE_HOURS));
         let mut slow = Study::load(&root.join("design35.toml")).unwrap();
         slow.loading.platen_velocity = 3e-6;
+        assert!(may_exceed(&slow, COST_LIMIT_CORE_HOURS));
         let refused = |s: &Study| {
             let (plan, statuses, _) = crate::pipeline::resolve(s, &cache).unwrap();
             guard(s, &plan, &statuses, COST_LIMIT_CORE_HOURS)

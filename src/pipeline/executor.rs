@@ -156,7 +156,9 @@ pub fn run(study: &Study, opts: &Options) -> Result<RunReport> {
     super::footprint::preflight(study)?;
     let plan = Plan::new(study);
     let cache = Cache::new(&opts.cache_dir);
-    if let Some(limit) = opts.cost_limit_core_hours {
+    if let Some(limit) = opts.cost_limit_core_hours
+        && super::cost::may_exceed(study, limit)
+    {
         let (plan, statuses, _) = resolve(study, &cache)?;
         super::cost::guard(study, &plan, &statuses, limit)?;
     }
