@@ -13,6 +13,7 @@
 //! ```text
 //! cargo run --release --example factorial -- run CACHE_DIR STUDY OUT.csv REPLICAS BUDGET CELL ...
 //! cargo run --release --example factorial -- summarize OUT_DIR TITLE IN.csv ...
+//! cargo run --release --example factorial -- pairs CACHE_DIR STUDY FACTORIAL.csv OUT.csv CELL
 //! ```
 //!
 //! `run` needs nothing in the cache beforehand: it computes the study's calibrate entry (the
@@ -22,6 +23,11 @@
 //! file already holds (so several processes, one per core, can share the cells and an
 //! interrupted run resumes). `summarize` reads such files and writes `factorial.csv`,
 //! `factorial.md` (means ± sample sd over replicas) and `factorial.svg` into OUT_DIR.
+//!
+//! `pairs` is the paired rate rule (physics.md, Decisions) on a cell's recalibrated replicas: each
+//! replica's specimen, with the multipliers its `run` line in FACTORIAL.csv reached, loaded at the
+//! study's platen velocity v and at v/2; one CSV line per replica to OUT.csv (peak, E, ν and the
+//! cracks at the stop at both velocities), resumable like `run`.
 
 use anyhow::Context as _;
 use gbm2d::calibration::variant::{VariantOutcome, calibrate_modulus_and_tensile, start_jacobian};
@@ -216,6 +222,50 @@ fn run_cell(
     ))
 }
 
+/// Quiet options over `cache_dir` and the starting calibration: `base`'s, or another study's (a
+/// coarser one whose calibrate entry is at hand) named by GBM2D_FACTORIAL_START.
+fn setup(cache_dir: &Path, base: &Study) -> anyhow::Result<(Options, Calibrated)> {
+    let opts = Options {
+        cache_dir: cache_dir.to_path_buf(),
+        out_root: cache_dir.join("factorial-out"),
+        force: vec![],
+        quiet: true,
+        cost_limit_core_hours: None,
+    };
+    let start = match std::env::var("GBM2D_FACTORIAL_START") {
+        Ok(path) => Study::load(Path::new(&path))?,
+        Err(_) => base.clone(),
+    };
+    let cal_dir = run_with_upstream(&start, &opts, "calibrate")?;
+    let calibrated = serde_json::from_slice(&std::fs::read(
+        cal_dir.join(gbm2d::pipeline::artifact::CALIBRATED.file),
+    )?)?;
+    Ok((opts, calibrated))
+}
+
+/// Whether `out` already holds the line of (cell, replica): runs resume and share cells.
+fn done(out: &Path, cell: &Cell, replica: u32) -> bool {
+    let prefix = format!("{},{replica},", cell.name());
+    std::fs::read_to_string(out)
+        .unwrap_or_default()
+        .lines()
+        .any(|l| l.starts_with(&prefix))
+}
+
+/// Print `line` and append it to `out`, writing `header` first into a new file.
+fn append(out: &Path, header: &str, line: &str) -> anyhow::Result<()> {
+    print!("{line}");
+    let mut f = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(out)?;
+    if f.metadata()?.len() == 0 {
+        writeln!(f, "{header}")?;
+    }
+    f.write_all(line.as_bytes())?;
+    Ok(())
+}
+
 fn run(args: &[String]) -> anyhow::Result<()> {
     let usage = "usage: factorial run CACHE_DIR STUDY OUT.csv REPLICAS BUDGET CELL ...";
     anyhow::ensure!(args.len() >= 6, "{usage}");
@@ -228,40 +278,17 @@ fn run(args: &[String]) -> anyhow::Result<()> {
         .iter()
         .map(|a| Cell::parse(a))
         .collect::<anyhow::Result<_>>()?;
-    let opts = Options {
-        cache_dir: cache_dir.clone(),
-        out_root: cache_dir.join("factorial-out"),
-        force: vec![],
-        quiet: true,
-        cost_limit_core_hours: None,
-    };
-    // The starting multipliers: this study's calibration, or another study's (a coarser one
-    // whose calibrate entry is at hand) named by GBM2D_FACTORIAL_START.
-    let start = match std::env::var("GBM2D_FACTORIAL_START") {
-        Ok(path) => Study::load(Path::new(&path))?,
-        Err(_) => base.clone(),
-    };
-    let cal_dir = run_with_upstream(&start, &opts, "calibrate")?;
-    let calibrated: Calibrated = serde_json::from_slice(&std::fs::read(
-        cal_dir.join(gbm2d::pipeline::artifact::CALIBRATED.file),
-    )?)?;
+    let (opts, calibrated) = setup(&cache_dir, &base)?;
     for cell in &cells {
         for r in 0..replicas {
-            let done = std::fs::read_to_string(&out).unwrap_or_default();
-            let prefix = format!("{},{r},", cell.name());
-            if done.lines().any(|l| l.starts_with(&prefix)) {
+            if done(&out, cell, r) {
                 continue;
             }
-            let line = run_cell(cell, r, &base, &opts, &calibrated, budget)?;
-            print!("{line}");
-            let mut f = std::fs::OpenOptions::new()
-                .create(true)
-                .append(true)
-                .open(&out)?;
-            if f.metadata()?.len() == 0 {
-                writeln!(f, "{HEADER}")?;
-            }
-            f.write_all(line.as_bytes())?;
+            append(
+                &out,
+                HEADER,
+                &run_cell(cell, r, &base, &opts, &calibrated, budget)?,
+            )?;
         }
     }
     Ok(())
@@ -450,11 +477,76 @@ fn summarize(args: &[String]) -> anyhow::Result<()> {
     Ok(())
 }
 
+const PAIRS_HEADER: &str = "cell,replica,velocity_m_s,ucs_mpa,ucs_half_mpa,relative_change,young_gpa,young_half_gpa,poisson,poisson_half,cracks_at_stop,cracks_at_stop_half,steps,steps_half,wall_s";
+
+fn pairs(args: &[String]) -> anyhow::Result<()> {
+    let usage = "usage: factorial pairs CACHE_DIR STUDY FACTORIAL.csv OUT.csv CELL";
+    anyhow::ensure!(args.len() == 5, "{usage}");
+    let cache_dir = PathBuf::from(&args[0]);
+    let base = Study::load(Path::new(&args[1]))?;
+    let factorial =
+        std::fs::read_to_string(&args[2]).with_context(|| format!("cannot read {}", args[2]))?;
+    let out = PathBuf::from(&args[3]);
+    let cell = Cell::parse(&args[4])?;
+    let (opts, calibrated) = setup(&cache_dir, &base)?;
+    let column = |name: &str| HEADER.split(',').position(|c| c == name).unwrap();
+    let rows: Vec<Vec<&str>> = factorial
+        .lines()
+        .map(|l| l.split(',').collect::<Vec<_>>())
+        .filter(|f| f[0] == cell.name())
+        .collect();
+    anyhow::ensure!(
+        !rows.is_empty(),
+        "{} has no line of {}",
+        args[2],
+        cell.name()
+    );
+    for f in rows {
+        let replica: u32 = f[1].parse()?;
+        if done(&out, &cell, replica) {
+            continue;
+        }
+        let mut m = calibrated.multipliers;
+        m.modulus = f[column("modulus_multiplier")].parse()?;
+        m.tensile = f[column("tensile_multiplier")].parse()?;
+        let s = cell.study(&base, replica + 1);
+        let spec = specimen(&s, &opts, "ucs", replica)?;
+        let table = MaterialTable::new(&Materials::of(&s), &m);
+        let bar = indicatif::ProgressBar::hidden();
+        let t = std::time::Instant::now();
+        let (_, at_v, _) = uniaxial::run(&spec, &table, &s.loading, s.particles.density, 0, &bar)?;
+        let mut half = s.loading;
+        half.platen_velocity *= 0.5;
+        half.ramp_steps *= 2;
+        let (_, at_half, _) = uniaxial::run(&spec, &table, &half, s.particles.density, 0, &bar)?;
+        let line = format!(
+            "{},{replica},{},{:.3},{:.3},{:.5},{:.2},{:.2},{:.4},{:.4},{},{},{},{},{:.0}\n",
+            cell.name(),
+            s.loading.platen_velocity,
+            at_v.peak_stress * 1e-6,
+            at_half.peak_stress * 1e-6,
+            at_v.peak_stress / at_half.peak_stress - 1.0,
+            at_v.young_modulus * 1e-9,
+            at_half.young_modulus * 1e-9,
+            at_v.poisson_ratio,
+            at_half.poisson_ratio,
+            at_v.cracks_at_stop,
+            at_half.cracks_at_stop,
+            at_v.steps,
+            at_half.steps,
+            t.elapsed().as_secs_f64()
+        );
+        append(&out, PAIRS_HEADER, &line)?;
+    }
+    Ok(())
+}
+
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match args.first().map(String::as_str) {
         Some("run") => run(&args[1..]),
         Some("summarize") => summarize(&args[1..]),
+        Some("pairs") => pairs(&args[1..]),
         _ => anyhow::bail!("usage: factorial run … | factorial summarize … (see the file's doc)"),
     }
 }

@@ -1,37 +1,35 @@
-//! Loading-rate ladder: the calibrated isotropic UCS test of a study rerun at its platen velocity
-//! divided by 1, 2, 4, … (the README's rate table). Needs the study's calibrate and assemble entries
-//! in the cache, so run `gbm2d run` first:
+//! Loading-rate ladder by the paired rule ([`gbm2d::protocol::rate`]): for each candidate
+//! platen velocity v (at the study's local damping, or at the one given), the calibrated
+//! isotropic specimens of replicas 0, 1, … loaded at v and at v/2 — three pairs, more while the
+//! standard error exceeds 1.5 % — exactly as the study's rate_check stage does for the study's
+//! own velocity. The cheapest candidate that passes is the study's velocity. Needs the study's
+//! calibrate entry and its rate-check specimens in the cache, so run `gbm2d run` first:
 //!
-//! `cargo run --release --example rate_ladder -- CACHE_DIR [STUDY_FILE] [RUNGS]`
+//! `cargo run --release --example rate_ladder -- CACHE_DIR STUDY_FILE DAMPING VELOCITY_M_S ...`
+//!
+//! Prints one line per pair and one verdict per velocity (CSV).
 
 use anyhow::Context as _;
 use gbm2d::calibration::Calibrated;
 use gbm2d::config::Study;
-use gbm2d::pipeline::SpecimenKind;
+use gbm2d::pipeline::artifact::{CALIBRATED, SPECIMEN};
 use gbm2d::pipeline::{Cache, StageKind, resolve};
+use gbm2d::protocol::rate::{RateCheckResult, RatePair, needs_another};
+use gbm2d::protocol::uniaxial;
 
 fn main() -> anyhow::Result<()> {
+    let usage = "usage: rate_ladder CACHE_DIR STUDY_FILE DAMPING VELOCITY_M_S ...";
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let cache = Cache::new(
-        args.first()
-            .context("usage: rate_ladder CACHE_DIR [STUDY] [RUNGS]")?,
-    );
-    let study = match args.get(1) {
-        Some(p) => Study::load(std::path::Path::new(p))?,
-        None => Study::quick(),
-    };
-    let rungs: u32 = args.get(2).map(|r| r.parse()).transpose()?.unwrap_or(5);
+    anyhow::ensure!(args.len() >= 4, "{usage}");
+    let cache = Cache::new(&args[0]);
+    let study = Study::load(std::path::Path::new(&args[1]))?;
+    let damping: f64 = args[2].parse().context(usage)?;
+    let velocities: Vec<f64> = args[3..]
+        .iter()
+        .map(|v| v.parse().context(usage))
+        .collect::<anyhow::Result<_>>()?;
     let (plan, _, dirs) = resolve(&study, &cache)?;
-    let cal = plan
-        .instances
-        .iter()
-        .position(|i| i.stage == StageKind::Calibrate)
-        .context("the study has no calibrate instance")?;
-    let spec = *plan.instances[cal]
-        .deps
-        .iter()
-        .find(|&&d| plan.instances[d].specimen == Some(SpecimenKind::Ucs))
-        .context("calibrate has no UCS specimen")?;
+    let rate = plan.single(StageKind::RateCheck)?;
     let read = |i: usize, name: &str| -> anyhow::Result<Vec<u8>> {
         let dir = dirs[i].as_ref().with_context(|| {
             format!(
@@ -41,32 +39,67 @@ fn main() -> anyhow::Result<()> {
         })?;
         Ok(std::fs::read(dir.join(name))?)
     };
-    let calibrated: Calibrated =
-        serde_json::from_slice(&read(cal, gbm2d::pipeline::artifact::CALIBRATED.file)?)?;
-    let specimen = serde_json::from_slice(&read(spec, gbm2d::pipeline::artifact::SPECIMEN.file)?)?;
-    println!("platen velocity (m/s),UCS (MPa),peak strain (%),steps,wall (s)");
-    for k in 0..rungs {
+    let cal = plan.single(StageKind::Calibrate)?;
+    let calibrated: Calibrated = serde_json::from_slice(&read(cal, CALIBRATED.file)?)?;
+    let mut specimens: Vec<usize> = plan.instances[rate]
+        .deps
+        .iter()
+        .copied()
+        .filter(|&d| plan.instances[d].stage == StageKind::Assemble)
+        .collect();
+    specimens.sort_by_key(|&d| plan.instances[d].replica);
+    let bar = indicatif::ProgressBar::hidden();
+    println!(
+        "damping,velocity_m_s,replica,ucs_mpa,ucs_half_mpa,change_percent,steps,steps_half,wall_s"
+    );
+    for v in velocities {
         let mut loading = study.loading;
-        loading.platen_velocity /= f64::from(1u32 << k);
-        // Same platen travel during the ramp at every rung.
-        loading.ramp_steps <<= k;
-        let t = std::time::Instant::now();
-        let (_, s, _) = gbm2d::protocol::uniaxial::run(
-            &specimen,
-            &calibrated.table,
-            &loading,
-            study.particles.density,
-            0,
-            &indicatif::ProgressBar::hidden(),
-        )?;
-        println!(
-            "{},{:.1},{:.3},{},{:.0}",
-            loading.platen_velocity,
-            s.peak_stress * 1e-6,
-            100.0 * s.peak_strain,
-            s.steps,
-            t.elapsed().as_secs_f64()
-        );
+        loading.local_damping = damping;
+        let scale = study.loading.platen_velocity / v;
+        loading.platen_velocity = v;
+        // Same platen travel during the ramp at every velocity.
+        loading.ramp_steps = (loading.ramp_steps as f64 * scale).round() as u64;
+        let mut half = loading;
+        half.platen_velocity *= 0.5;
+        half.ramp_steps *= 2;
+        let mut pairs = Vec::new();
+        for &d in &specimens {
+            if !needs_another(&pairs) {
+                break;
+            }
+            let spec = serde_json::from_slice(&read(d, SPECIMEN.file)?)?;
+            let t = std::time::Instant::now();
+            let run = |l| {
+                uniaxial::run(
+                    &spec,
+                    &calibrated.table,
+                    l,
+                    study.particles.density,
+                    0,
+                    &bar,
+                )
+                .map(|(_, s, _)| s)
+            };
+            let (at_v, at_half) = rayon::join(|| run(&loading), || run(&half));
+            let p = RatePair {
+                replica: plan.instances[d].replica.unwrap_or(0),
+                at_velocity: at_v?,
+                at_half: at_half?,
+            };
+            println!(
+                "{damping},{v},{},{:.2},{:.2},{:+.2},{},{},{:.0}",
+                p.replica,
+                p.at_velocity.peak_stress * 1e-6,
+                p.at_half.peak_stress * 1e-6,
+                100.0 * p.relative_change(),
+                p.at_velocity.steps,
+                p.at_half.steps,
+                t.elapsed().as_secs_f64()
+            );
+            pairs.push(p);
+        }
+        let r = RateCheckResult::of(v, pairs);
+        println!("# damping {damping}, {v} m/s: {r}");
     }
     Ok(())
 }

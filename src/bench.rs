@@ -92,10 +92,8 @@ pub fn specimen(study: &Study, balls: usize) -> Result<Bench> {
 /// bonded from the study's `bench` streams.
 fn assembled(study: &Study, balls: usize) -> Result<AssembledSpecimen> {
     let p = &study.particles;
-    let (a, b) = (p.radius_min, p.radius_max());
-    let mean_area = std::f64::consts::PI * (a * a + a * b + b * b) / 3.0;
     // A 1:2 specimen holding about `balls` balls.
-    let area = balls as f64 * mean_area / (1.0 - p.porosity);
+    let area = balls as f64 * p.mean_ball_area() / (1.0 - p.porosity);
     let w = (area / 2.0).sqrt();
     let h = 2.0 * w;
     let mut rng = crate::rng::stream(study.seed, "bench", "pack", 0);

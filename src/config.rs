@@ -831,6 +831,17 @@ impl Particles {
     pub fn radius_max(&self) -> f64 {
         self.radius_min * self.radius_ratio
     }
+
+    /// Mean ball area with radii uniform on [a, b] = [R_min, R_max]: π(a² + ab + b²)/3 [m²].
+    pub fn mean_ball_area(&self) -> f64 {
+        let (a, b) = (self.radius_min, self.radius_max());
+        std::f64::consts::PI * (a * a + a * b + b * b) / 3.0
+    }
+
+    /// Expected balls in `area` [m²]: (1 − porosity) × area / mean ball area [-].
+    pub fn balls_in(&self, area: f64) -> f64 {
+        (1.0 - self.porosity) * area / self.mean_ball_area()
+    }
 }
 
 /// One mineral: grain geometry and flat-joint micro-parameters.

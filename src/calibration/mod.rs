@@ -109,7 +109,7 @@ impl Parameter {
             Parameter::Tensile => "FJ tensile ×",
             Parameter::Cohesion => "cohesion ×",
             Parameter::Slit => "slit fraction +",
-            Parameter::BoundaryStrength => "α_ten, α_coh ×",
+            Parameter::BoundaryStrength => "boundary strength ×",
         }
     }
 

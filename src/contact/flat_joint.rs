@@ -39,7 +39,7 @@
 //!
 //! **References.** Potyondy (2012, 2015) flat-joint model; PFC 6/7 `cmflatjoint`; physics.md §2.
 
-use super::{ContactLaw, Kinematics, Mode, Response, Stiffness};
+use super::{ContactLaw, Kinematics, Mode, Response, Stiffness, coulomb};
 use crate::units::THICKNESS;
 
 /// Largest number of elements per interface.
@@ -275,12 +275,7 @@ impl ContactLaw for FlatJoint {
                     // A tension break leaves no shear force.
                     0.0
                 } else {
-                    let cap = p.friction * (-fne).max(0.0);
-                    if trial.abs() > cap {
-                        cap.copysign(trial)
-                    } else {
-                        trial
-                    }
+                    coulomb(trial, p.friction * (-fne).max(0.0))
                 };
                 self.shear[e] = fs;
                 fn_sum += fne;

@@ -19,7 +19,7 @@
 //!
 //! **References.** PFC 7 linear model (`def_linear_property`), physics.md §1.
 
-use super::{ContactLaw, Kinematics, Response, Stiffness};
+use super::{ContactLaw, Kinematics, Response, Stiffness, coulomb};
 use crate::units::THICKNESS;
 
 /// Linear contact: parameters and state.
@@ -80,12 +80,7 @@ impl ContactLaw for Linear {
         }
         let fn_ = self.kn * gap;
         let trial = self.shear_force - self.ks * k.shear_increment();
-        let limit = -self.friction * fn_;
-        let fs = if trial.abs() > limit {
-            limit.copysign(trial)
-        } else {
-            trial
-        };
+        let fs = coulomb(trial, -self.friction * fn_);
         self.shear_force = fs;
         self.normal_force = fn_;
         Response {

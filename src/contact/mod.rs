@@ -190,6 +190,17 @@ pub(crate) fn dot(a: Point, b: Point) -> f64 {
     a[0] * b[0] + a[1] * b[1]
 }
 
+/// The Coulomb slider of every law: a trial shear force beyond `limit` (μ × the compressive
+/// normal force, ≥ 0) [N] slides at ±`limit`, keeping the trial's sign.
+#[inline]
+pub(crate) fn coulomb(trial: f64, limit: f64) -> f64 {
+    if trial.abs() > limit {
+        limit.copysign(trial)
+    } else {
+        trial
+    }
+}
+
 /// 2D cross product a×b (a scalar).
 #[inline]
 pub fn cross(a: Point, b: Point) -> f64 {

@@ -3,9 +3,9 @@
 //! Points are the balls (then, in test states, the two ends of each crack segment); cells are one
 //! vertex per ball, then one line per joint contact, then one line per crack. Every array name
 //! ends in its unit where it has one (`radius_m`, `displacement_m`, `velocity_m_s`,
-//! `orientation_deg`, `length_m`); integer arrays hold the codes of [`CODES_JSON`] (written beside
-//! the exported files as `vtk_codes.json`, and repeated in an XML comment of each file), −1 where
-//! an array does not apply to a cell or point. FieldData carries the case (`aspect_ratio`,
+//! `orientation_deg`, `length_m`); integer arrays (`law`, `grain_boundary`, `mode`, …) hold the
+//! codes of [`CODES_JSON`] (written beside the exported files as `vtk_codes.json`, and repeated in
+//! an XML comment of each file), −1 where an array does not apply to a cell or point. FieldData carries the case (`aspect_ratio`,
 //! `orientation_deg`, `replica`) and, for test states, `step`, `time_s` and `cracks`.
 
 use crate::contact::{LawKind, Mode};
@@ -19,7 +19,8 @@ use std::fmt::Write;
 /// The integer codes of every .vtp file (a JSON object: array name → code → meaning).
 pub const CODES_JSON: &str = r#"{
   "cell": {"0": "ball (vertex)", "1": "joint contact (line between ball centres)", "2": "crack (line segment)"},
-  "law": {"0": "flat joint: intra-granular", "1": "smooth joint: inter-granular"},
+  "law": {"0": "flat joint", "1": "smooth joint"},
+  "grain_boundary": {"0": "inside a grain (intra-granular)", "1": "on a grain boundary (inter-granular): the two balls' grains differ"},
   "mode": {"0": "tension", "1": "shear"},
   "mineral": "index into the study's [[minerals]] list",
   "grain": "grain id, as in the grains_<case>.txt and .dxf files",
@@ -135,6 +136,12 @@ fn law_code(l: LawKind) -> i64 {
     }
 }
 
+/// 1 where balls `i` and `j` lie in different grains (a grain-boundary contact, whatever its
+/// law: boundaries may be flat joints), 0 inside a grain.
+fn boundary_code(s: &AssembledSpecimen, i: u32, j: u32) -> i64 {
+    i64::from(s.grain[i as usize] != s.grain[j as usize])
+}
+
 fn mode_code(m: Mode) -> i64 {
     match m {
         Mode::Tension => 0,
@@ -193,6 +200,14 @@ pub fn specimen(s: &AssembledSpecimen, case: &CaseMeta) -> String {
                 Values::Int(
                     std::iter::repeat_n(-1, n)
                         .chain(s.bonds.iter().map(law))
+                        .collect(),
+                ),
+            ),
+            (
+                "grain_boundary",
+                Values::Int(
+                    std::iter::repeat_n(-1, n)
+                        .chain(s.bonds.iter().map(|b| boundary_code(s, b.i, b.j)))
                         .collect(),
                 ),
             ),
@@ -295,6 +310,12 @@ pub fn snapshot(
         cell_data: vec![
             ("cell", ints(0, &|_| 1, &|_| 2)),
             ("law", ints(-1, &|j| law_code(j.law), &|c| law_code(c.law))),
+            (
+                "grain_boundary",
+                ints(-1, &|j| boundary_code(spec, j.i, j.j), &|c| {
+                    i64::from(c.inter_granular())
+                }),
+            ),
             (
                 "bonded_elements",
                 ints(-1, &|j| j.bonded_elements as i64, &|_| -1),

@@ -15,7 +15,8 @@ use crate::packing::assemble::AssemblyStats;
 use crate::packing::pack::PackStats;
 use crate::packing::{AssembledSpecimen, Packing};
 use crate::protocol::biaxial::BiaxialSummary;
-use crate::protocol::uniaxial::{RateCheckResult, UcsSummary};
+use crate::protocol::rate::RateCheckResult;
+use crate::protocol::uniaxial::UcsSummary;
 use crate::record::BreakEvent;
 use serde::{Deserialize, Serialize};
 use std::marker::PhantomData;
@@ -104,7 +105,7 @@ pub const SPECIMEN: Artifact<AssembledSpecimen> = Artifact::new("specimen.json")
 pub const ASSEMBLY_STATS: Artifact<AssemblyStats> = Artifact::new("stats.json");
 /// calibrate: the calibrated materials and the chosen evaluation.
 pub const CALIBRATED: Artifact<Calibrated> = Artifact::new("calibrated.json");
-/// rate_check: the calibrated test at half the velocity.
+/// rate_check: the paired rate rule on the calibrated isotropic specimens.
 pub const RATE_CHECK: Artifact<RateCheckResult> = Artifact::new("rate_check.json");
 /// ucs: peak, moduli, stop.
 pub const UCS_SUMMARY: Artifact<UcsSummary> = Artifact::new("summary.json");

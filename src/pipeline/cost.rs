@@ -26,6 +26,7 @@ use super::instance::{Instance, SpecimenKind};
 use super::stage::StageKind;
 use crate::config::Study;
 use crate::error::{IoContext, Result};
+use crate::protocol::rate::MAX_PAIRS;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
@@ -34,9 +35,7 @@ use std::path::{Path, PathBuf};
 /// Modelled ball-steps of one instance, `None` for stages that do not run the engine.
 pub fn modelled_work(study: &Study, at: &Instance) -> Option<f64> {
     let p = &study.particles;
-    let (a, b) = (p.radius_min, p.radius_max());
-    let mean_ball_area = PI * (a * a + a * b + b * b) / 3.0;
-    let balls = |area: f64| (1.0 - p.porosity) * area / mean_ball_area;
+    let balls = |area: f64| p.balls_in(area);
     let s = &study.specimen;
     let ucs_balls = balls(s.ucs_width * s.ucs_height);
     let braz_balls = balls(0.25 * PI * s.brazilian_diameter.powi(2));
@@ -53,9 +52,13 @@ pub fn modelled_work(study: &Study, at: &Instance) -> Option<f64> {
             _ => ucs_balls * s.ucs_height / p.radius_min,
         }),
         StageKind::Calibrate => Some(study.calibration.max_iterations as f64 * (ucs + brazilian)),
-        StageKind::RateCheck => {
-            Some(ucs_balls * steps(s.ucs_height, 0.5 * l.platen_velocity, 2 * l.ramp_steps))
-        }
+        // At most MAX_PAIRS tests at v/2 and all but one (replica 0's is the calibrated run) at v.
+        StageKind::RateCheck => Some(
+            MAX_PAIRS as f64
+                * ucs_balls
+                * steps(s.ucs_height, 0.5 * l.platen_velocity, 2 * l.ramp_steps)
+                + (MAX_PAIRS - 1) as f64 * ucs,
+        ),
         StageKind::Ucs | StageKind::Biaxial => Some(ucs),
         _ => None,
     }

@@ -35,9 +35,6 @@ pub struct Footprint {
 impl Footprint {
     /// Estimate from the study alone.
     pub fn of(study: &Study) -> Footprint {
-        let p = &study.particles;
-        let (a, b) = (p.radius_min, p.radius_max());
-        let mean_ball_area = PI * (a * a + a * b + b * b) / 3.0;
         let s = &study.specimen;
         let vessel = (s.ucs_width * s.ucs_height).max(s.brazilian_diameter.powi(2));
         let (hx, hy) = tessellation_domain(study);
@@ -51,7 +48,7 @@ impl Footprint {
             })
             .sum();
         Footprint {
-            balls: (1.0 - p.porosity) * vessel / mean_ball_area,
+            balls: study.particles.balls_in(vessel),
             seeds,
             margin_dominates: study.domain_margin > hy - study.domain_margin,
         }

@@ -4,6 +4,7 @@
 use super::instance::{Case, Instance, SpecimenKind, confining_label};
 use super::stage::StageKind;
 use crate::config::Study;
+use crate::protocol::rate::MAX_PAIRS;
 use serde::Serialize;
 
 /// All instances of a study.
@@ -50,7 +51,11 @@ impl Plan {
         let mut figure_deps = Vec::new();
         let mut assembled_iso = Vec::new();
         let mut assembled_cases = Vec::new();
-        for r in 0..study.replicas {
+        let mut rate_specimens = Vec::new();
+        // Replicas past the study's own exist only for the rate check's pairs: their isotropic
+        // UCS specimen and its chain.
+        for r in 0..study.replicas.max(MAX_PAIRS as u32) {
+            let rate_only = r >= study.replicas;
             let at = At {
                 replica: Some(r),
                 ..At::default()
@@ -62,7 +67,12 @@ impl Plan {
                 vec![],
             );
             let mut packs = Vec::new();
-            for kind in [SpecimenKind::Ucs, SpecimenKind::Brazilian] {
+            let specimens: &[SpecimenKind] = if rate_only {
+                &[SpecimenKind::Ucs]
+            } else {
+                &[SpecimenKind::Ucs, SpecimenKind::Brazilian]
+            };
+            for &kind in specimens {
                 packs.push(b.add(
                     StageKind::Pack,
                     format!("pack/{}/r{r}", kind.label()),
@@ -74,7 +84,9 @@ impl Plan {
                 ));
             }
             let mut all_cases = vec![Case::ISOTROPIC];
-            all_cases.extend(cases.iter().copied().filter(|c| *c != Case::ISOTROPIC));
+            if !rate_only {
+                all_cases.extend(cases.iter().copied().filter(|c| *c != Case::ISOTROPIC));
+            }
             for case in all_cases {
                 let at = At {
                     case: Some(case),
@@ -86,8 +98,8 @@ impl Plan {
                     at,
                     vec![tess],
                 );
-                let kinds: &[SpecimenKind] = if case == Case::ISOTROPIC {
-                    &[SpecimenKind::Ucs, SpecimenKind::Brazilian]
+                let kinds = if case == Case::ISOTROPIC {
+                    specimens
                 } else {
                     &[SpecimenKind::Ucs]
                 };
@@ -105,7 +117,10 @@ impl Plan {
                     if case == Case::ISOTROPIC && r == 0 {
                         assembled_iso.push(a);
                     }
-                    if cases.contains(&case) && kind == SpecimenKind::Ucs {
+                    if case == Case::ISOTROPIC && kind == SpecimenKind::Ucs {
+                        rate_specimens.push(a);
+                    }
+                    if cases.contains(&case) && kind == SpecimenKind::Ucs && !rate_only {
                         assembled_cases.push((case, r, a));
                     }
                     if r == 0 {
@@ -131,7 +146,7 @@ impl Plan {
             StageKind::RateCheck,
             "rate_check".into(),
             At::default(),
-            vec![assembled_iso[0], calibrate],
+            [vec![calibrate], rate_specimens].concat(),
         );
         figure_deps.extend([calibrate, rate]);
         let mut biaxials = Vec::new();
@@ -239,5 +254,55 @@ impl Builder<'_> {
         inst.params = stage.params(self.study, &inst);
         self.instances.push(inst);
         self.instances.len() - 1
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The rate check reads the calibrated run and the isotropic UCS specimens of replicas
+    /// 0 … MAX_PAIRS − 1, also past the study's own replicas; those extra replicas get no
+    /// Brazilian disc, no sweep case and no test of their own.
+    #[test]
+    fn the_rate_check_has_its_pairs_specimens_and_extra_replicas_nothing_else() {
+        let study = Study::quick();
+        assert!((study.replicas as usize) < MAX_PAIRS);
+        let plan = Plan::new(&study);
+        let rate = plan.single(StageKind::RateCheck).unwrap();
+        let deps = &plan.instances[rate].deps;
+        let replicas: Vec<Option<u32>> = deps
+            .iter()
+            .filter(|&&d| plan.instances[d].stage == StageKind::Assemble)
+            .map(|&d| {
+                let i = &plan.instances[d];
+                assert_eq!(
+                    (i.specimen, i.case),
+                    (Some(SpecimenKind::Ucs), Some(Case::ISOTROPIC))
+                );
+                i.replica
+            })
+            .collect();
+        assert_eq!(
+            replicas,
+            (0..MAX_PAIRS as u32).map(Some).collect::<Vec<_>>()
+        );
+        assert!(deps.contains(&plan.single(StageKind::Calibrate).unwrap()));
+        for i in &plan.instances {
+            if i.replica.is_some_and(|r| r >= study.replicas) {
+                assert!(
+                    matches!(
+                        i.stage,
+                        StageKind::Tessellate
+                            | StageKind::Pack
+                            | StageKind::Transform
+                            | StageKind::Assemble
+                    ) && i.specimen != Some(SpecimenKind::Brazilian)
+                        && i.case.is_none_or(|c| c == Case::ISOTROPIC),
+                    "{}",
+                    i.id
+                );
+            }
+        }
     }
 }

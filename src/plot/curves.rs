@@ -196,6 +196,24 @@ fn legend_corner(c: &Chart, x: (f64, f64), y: (f64, f64), plot: (u32, u32)) -> L
     }
 }
 
+/// Characters of a legend label that fit a plot `plot_width` pixels wide: plotters lays the
+/// legend box out from its widest label, and a box wider than the plot is clamped to the plot's
+/// left edge, where every swatch lands on its text. Same estimate as [`legend_corner`].
+fn legend_chars(plot_width: u32) -> usize {
+    (plot_width.saturating_sub(50) / 7).max(8) as usize
+}
+
+/// `label`, cut to `chars` characters with an ellipsis when it is longer.
+fn fitted(label: &str, chars: usize) -> String {
+    if label.chars().count() <= chars {
+        label.to_string()
+    } else {
+        let mut s: String = label.chars().take(chars - 1).collect();
+        s.push('…');
+        s
+    }
+}
+
 /// Where a chart's legend goes.
 struct Legend {
     /// The corner.
@@ -396,7 +414,7 @@ fn draw(area: &DrawingArea<SVGBackend, Shift>, c: &Chart) -> Result<()> {
                 RGBColor(220, 220, 220).mix(0.6).filled(),
             )))
             .map_err(err)?
-            .label(label.clone())
+            .label(fitted(label, legend_chars(plot_px.0)))
             .legend(|(x, y)| {
                 Rectangle::new(
                     [(x, y - 5), (x + 15, y + 5)],
@@ -425,24 +443,32 @@ fn draw(area: &DrawingArea<SVGBackend, Shift>, c: &Chart) -> Result<()> {
             // One legend entry per labelled series, on its first run.
             if k == 0 && !s.label.is_empty() {
                 let (dashed, markers) = (s.dashed, s.markers);
-                drawn.label(s.label.clone()).legend(move |(x, y)| {
-                    // A solid line is two touching pieces, a dashed one two apart.
-                    let gap = if dashed { 4 } else { 0 };
-                    let mark = if markers {
-                        marker_shape(shape)
-                    } else {
-                        vec![(0, 0)]
-                    };
-                    EmptyElement::at((x, y))
-                        + PathElement::new(vec![(0, 0), (8 - gap / 2, 0)], colour.stroke_width(2))
-                        + PathElement::new(vec![(8 + gap / 2, 0), (16, 0)], colour.stroke_width(2))
-                        + Polygon::new(
-                            mark.into_iter()
-                                .map(|(a, b)| (a + 8, b))
-                                .collect::<Vec<_>>(),
-                            colour.filled(),
-                        )
-                });
+                drawn
+                    .label(fitted(&s.label, legend_chars(plot_px.0)))
+                    .legend(move |(x, y)| {
+                        // A solid line is two touching pieces, a dashed one two apart.
+                        let gap = if dashed { 4 } else { 0 };
+                        let mark = if markers {
+                            marker_shape(shape)
+                        } else {
+                            vec![(0, 0)]
+                        };
+                        EmptyElement::at((x, y))
+                            + PathElement::new(
+                                vec![(0, 0), (8 - gap / 2, 0)],
+                                colour.stroke_width(2),
+                            )
+                            + PathElement::new(
+                                vec![(8 + gap / 2, 0), (16, 0)],
+                                colour.stroke_width(2),
+                            )
+                            + Polygon::new(
+                                mark.into_iter()
+                                    .map(|(a, b)| (a + 8, b))
+                                    .collect::<Vec<_>>(),
+                                colour.filled(),
+                            )
+                    });
             }
         }
         if let Some(errors) = &s.errors {
@@ -498,6 +524,39 @@ pub fn figure(title: &str, charts: &[Chart], cols: usize, w: u32, h: u32) -> Res
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A label far wider than its plot is cut so that the legend box fits: its text starts to
+    /// the right of the swatch column (plotters clamps a too-wide box to the plot's left edge,
+    /// text and swatches together, when it does not fit).
+    #[test]
+    fn a_legend_wider_than_its_plot_is_cut_and_keeps_its_swatches_off_the_text() {
+        let long = "a very long legend label ".repeat(8);
+        let chart = Chart {
+            series: vec![Series::marked(
+                &long,
+                vec![(0.0, 0.0), (1.0, 1.0)],
+                palette(0),
+            )],
+            ..Chart::default()
+        };
+        let svg = figure("", &[chart], 1, 640, 440).unwrap();
+        let attr = |line: &str, name: &str| -> f64 {
+            let at = line.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
+            line[at..].split('"').next().unwrap().parse().unwrap()
+        };
+        let lines: Vec<&str> = svg.lines().collect();
+        let boxed = lines
+            .iter()
+            .find(|l| l.starts_with("<rect") && l.contains("opacity=\"0.85\""))
+            .unwrap();
+        let k = lines
+            .iter()
+            .position(|l| l.starts_with("a very long"))
+            .unwrap();
+        let (box_x, text_x) = (attr(boxed, "x"), attr(lines[k - 1], "x"));
+        assert!(text_x >= box_x + 30.0, "text at {text_x}, box at {box_x}");
+        assert!(lines[k].ends_with('…') && lines[k].chars().count() < long.len());
+    }
 
     #[test]
     fn requested_ticks_get_the_largest_round_step_that_divides_them() {

@@ -156,24 +156,6 @@ pub fn spec_width(spec: &AssembledSpecimen) -> f64 {
     }
 }
 
-/// Largest relative change of the peak stress accepted as quasi-static [-].
-pub const QUASI_STATIC: f64 = 0.02;
-
-/// The rate check: the calibrated isotropic UCS test rerun at half the platen velocity.
-#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
-pub struct RateCheckResult {
-    /// The study's platen velocity [m/s].
-    pub velocity: f64,
-    /// UCS test at that velocity (the calibrated run).
-    pub at_velocity: UcsSummary,
-    /// UCS test at half of it.
-    pub at_half: UcsSummary,
-    /// (peak at v − peak at v/2) / peak at v/2 [-].
-    pub relative_change: f64,
-    /// |relative change| < 2 %.
-    pub quasi_static: bool,
-}
-
 #[cfg(test)]
 mod far_pair_tests {
     use super::*;

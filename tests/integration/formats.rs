@@ -173,6 +173,25 @@ pub fn check_exports(root: &Path, label: &str) {
     .map(|c| row[col(c)])
     .sum();
     assert_eq!(cracks as f64, classified);
+    // Cracks flagged on a grain boundary are the inter-granular ones of the table, and every
+    // joint's flag says whether its two balls' grains differ.
+    let boundary = stop.ints("CellData", "grain_boundary");
+    let on_boundary = cell
+        .iter()
+        .zip(&boundary)
+        .filter(|&(&c, &b)| c == 2 && b == 1)
+        .count();
+    assert_eq!(
+        on_boundary as f64,
+        row[col("inter_tension_at_stop")] + row[col("inter_shear_at_stop")]
+    );
+    let grain = stop.ints("PointData", "grain");
+    let ends = stop.ints("Lines", "connectivity");
+    let joints = cell.iter().filter(|&&c| c == 1).count();
+    for (k, pair) in ends.chunks(2).take(joints).enumerate() {
+        let differ = grain[pair[0] as usize] != grain[pair[1] as usize];
+        assert_eq!(boundary[stop.verts + k], i64::from(differ), "joint {k}");
+    }
     // Ball grain ids, text ids and DXF ids are one set.
     let balls: BTreeSet<i64> = stop
         .ints("PointData", "grain")

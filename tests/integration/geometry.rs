@@ -115,7 +115,13 @@ fn mineral_fractions_inside_every_specimen_of_the_quick_study_are_within_3_perce
         assert!(st.relabelled_grains * 10 < st.ucs_grains, "{st:?}");
         cases += 1;
     }
-    // The sweep plus the isotropic calibration case.
+    // The sweep plus the isotropic calibration case of every replica, and the isotropic case of
+    // each further replica the rate check's pairs need.
     let sw = &study.sweep;
-    assert_eq!(cases, sw.aspect_ratios.len() * sw.orientations.len() + 1);
+    let replicas = study.replicas as usize;
+    assert_eq!(
+        cases,
+        (sw.aspect_ratios.len() * sw.orientations.len() + 1) * replicas
+            + gbm2d::protocol::rate::MAX_PAIRS.saturating_sub(replicas)
+    );
 }

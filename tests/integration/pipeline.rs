@@ -549,11 +549,10 @@ fn status_after_a_run_is_all_hits_and_force_recomputes_one_stage() {
         );
     }
     let forced = ok(d.path(), &["run", "tiny.toml", "--force", "pack"]);
-    assert_eq!(
-        computed(&forced),
-        vec!["pack/brazilian/r0", "pack/ucs/r0"],
-        "{forced}"
-    );
+    // Replica 0's two packings and the UCS packing of each further rate-check replica.
+    let mut packs = vec!["pack/brazilian/r0".to_string()];
+    packs.extend((0..gbm2d::protocol::rate::MAX_PAIRS).map(|r| format!("pack/ucs/r{r}")));
+    assert_eq!(computed(&forced), packs, "{forced}");
 }
 
 #[test]
@@ -621,14 +620,24 @@ fn sbatch_writes_one_array_per_level_of_cache_misses_and_none_once_cached() {
     assert!(out.contains("array job(s)"), "{out}");
     let dir = d.path().join("pipeline/slurm/tiny");
     let wave0 = std::fs::read_to_string(dir.join("wave0.sbatch")).unwrap();
-    assert!(wave0.contains("#SBATCH --array=0-2%3"), "{wave0}");
+    // Replica 0's tessellation and two packings, and for each further replica the rate check's
+    // pairs need (the tiny study has one of its own) a tessellation and a UCS packing.
+    let extra = gbm2d::protocol::rate::MAX_PAIRS - 1;
+    assert!(
+        wave0.contains(&format!("#SBATCH --array=0-{}%3", 2 + 2 * extra)),
+        "{wave0}"
+    );
     assert!(
         wave0.contains("#SBATCH --cpus-per-task=2")
             && wave0.contains("RAYON_NUM_THREADS=\"${SLURM_CPUS_PER_TASK:-1}\"")
     );
     assert!(wave0.contains("run-one") && wave0.contains("--instance \"$id\""));
     let list = std::fs::read_to_string(dir.join("wave0.txt")).unwrap();
-    assert_eq!(list, "tessellate/r0\npack/ucs/r0\npack/brazilian/r0\n");
+    let mut expected = String::from("tessellate/r0\npack/ucs/r0\npack/brazilian/r0\n");
+    for r in 1..=extra {
+        expected.push_str(&format!("tessellate/r{r}\npack/ucs/r{r}\n"));
+    }
+    assert_eq!(list, expected);
     assert!(
         std::fs::read_to_string(dir.join("gather.sbatch"))
             .unwrap()

@@ -26,7 +26,7 @@ pub struct Params {
 
 impl Stage for Biaxial {
     const NAME: &'static str = "biaxial";
-    const VERSION: u32 = 4;
+    const VERSION: u32 = 5;
 
     type Params = Params;
 
@@ -53,7 +53,13 @@ impl Stage for Biaxial {
         )?;
         bar.finish_and_clear();
         let width = crate::protocol::uniaxial::spec_width(&spec);
-        let (csv, pq) = history_tables(&run.samples, &run.cracks, width, "biaxial history")?;
+        let (csv, pq) = history_tables(
+            &run.samples,
+            &run.cracks,
+            width,
+            Some(p.confining_stress_pa),
+            "biaxial history",
+        )?;
         Ok(Outputs::from([
             BIAXIAL.output(&summary)?,
             ("history.csv".to_string(), csv),

@@ -147,12 +147,14 @@ impl Stage for Calibrate {
             &ucs_run.samples,
             &ucs_run.cracks,
             width,
+            None,
             "calibration ucs history",
         )?;
         let (braz_csv, braz_pq) = history_tables(
             &braz_run.samples,
             &braz_run.cracks,
             uniaxial::spec_width(&braz_spec),
+            None,
             "calibration brazilian history",
         )?;
         Ok(Outputs::from([

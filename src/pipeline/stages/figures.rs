@@ -143,7 +143,7 @@ fn grain_files(p: &Params, grains: &[Grain], ball_grains: &[u32]) -> (Vec<u8>, V
 
 impl Stage for Figures {
     const NAME: &'static str = "figures";
-    const VERSION: u32 = 22;
+    const VERSION: u32 = 23;
 
     type Params = Params;
 

@@ -1,21 +1,23 @@
-//! rate_check: the calibrated isotropic UCS test rerun at half the platen velocity; the relative
-//! change of the peak stress says whether the study's loading is quasi-static (target: < 2 %).
+//! rate_check: the paired rate rule ([`crate::protocol::rate`]) on the calibrated isotropic UCS
+//! specimens of replicas 0, 1, …: each loaded at the study's platen velocity and at half of it,
+//! three pairs at least, more while the standard error of the mean change exceeds 1.5 %.
 
 use super::ucs::Params;
 use crate::config::Study;
 use crate::error::Result;
 use crate::pipeline::Instance;
-use crate::pipeline::artifact::RATE_CHECK;
+use crate::pipeline::artifact::{CALIBRATED, RATE_CHECK, SPECIMEN};
 use crate::pipeline::cache::Outputs;
-use crate::pipeline::stage::{Context, Stage};
-use crate::protocol::uniaxial::{self, QUASI_STATIC, RateCheckResult};
+use crate::pipeline::stage::{Context, Stage, StageKind};
+use crate::protocol::rate::{RateCheckResult, RatePair, needs_another};
+use crate::protocol::uniaxial;
 
 /// The stage.
 pub struct RateCheck;
 
 impl Stage for RateCheck {
     const NAME: &'static str = "rate_check";
-    const VERSION: u32 = 3;
+    const VERSION: u32 = 4;
 
     type Params = Params;
 
@@ -24,23 +26,44 @@ impl Stage for RateCheck {
     }
 
     fn run(p: &Params, ctx: &Context) -> Result<Outputs> {
-        let (spec, cal) = ctx.tested_specimen()?;
-        let mut loading = p.loading;
-        loading.platen_velocity *= 0.5;
+        let cal = ctx.load(ctx.input(StageKind::Calibrate)?, &CALIBRATED)?;
+        let mut specimens: Vec<_> = ctx.inputs_of(StageKind::Assemble).collect();
+        specimens.sort_by_key(|i| i.instance.replica);
+        let mut half = p.loading;
+        half.platen_velocity *= 0.5;
         // Same platen travel during the ramp: twice the steps at half the speed.
-        loading.ramp_steps *= 2;
-        let bar = ctx.progress.add(indicatif::ProgressBar::new_spinner());
-        bar.set_prefix("rate check");
-        let (_, half, _) = uniaxial::run(&spec, &cal.table, &loading, p.density_kg_m3, 0, &bar)?;
-        bar.finish_and_clear();
-        let change = cal.ucs.peak_stress / half.peak_stress - 1.0;
-        let r = RateCheckResult {
-            velocity: p.loading.platen_velocity,
-            at_velocity: cal.ucs,
-            at_half: half,
-            relative_change: change,
-            quasi_static: change.abs() < QUASI_STATIC,
+        half.ramp_steps *= 2;
+        let bar = |label: String| {
+            let b = ctx.progress.add(indicatif::ProgressBar::new_spinner());
+            b.set_prefix(label);
+            b
         };
+        let mut pairs = Vec::new();
+        for input in specimens {
+            if !needs_another(&pairs) {
+                break;
+            }
+            let replica = input.instance.replica.unwrap_or(0);
+            let spec = ctx.load(input, &SPECIMEN)?;
+            let run = |loading, label| -> Result<uniaxial::UcsSummary> {
+                let b = bar(format!("rate check r{replica} {label}"));
+                let (_, s, _) = uniaxial::run(&spec, &cal.table, loading, p.density_kg_m3, 0, &b)?;
+                b.finish_and_clear();
+                Ok(s)
+            };
+            // Replica 0's test at v is the calibrated run itself.
+            let (at_velocity, at_half) = if replica == 0 {
+                (Ok(cal.ucs), run(&half, "v/2"))
+            } else {
+                rayon::join(|| run(&p.loading, "v"), || run(&half, "v/2"))
+            };
+            pairs.push(RatePair {
+                replica,
+                at_velocity: at_velocity?,
+                at_half: at_half?,
+            });
+        }
+        let r = RateCheckResult::of(p.loading.platen_velocity, pairs);
         Ok(Outputs::from([RATE_CHECK.output(&r)?]))
     }
 }

@@ -15,7 +15,7 @@ use crate::pipeline::cache::{Manifest, Outputs};
 use crate::pipeline::key::hex_digest;
 use crate::pipeline::stage::{Context, Stage, StageKind};
 use crate::pipeline::{Instance, SpecimenKind};
-use crate::protocol::uniaxial::RateCheckResult;
+use crate::protocol::rate::RateCheckResult;
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 use std::collections::BTreeMap;
@@ -183,7 +183,7 @@ pub struct Params {
 
 impl Stage for Report {
     const NAME: &'static str = "report";
-    const VERSION: u32 = 13;
+    const VERSION: u32 = 14;
 
     type Params = Params;
 
@@ -320,12 +320,15 @@ impl Stage for Report {
                 "table2": table2_rows(&s.calibration, &cal),
             },
             "rate": {
-                "velocity": rate.velocity, "damping": s.loading.local_damping, "change_percent": f(100.0 * rate.relative_change, 1),
+                "velocity": rate.velocity, "damping": s.loading.local_damping, "n": rate.pairs.len(),
+                "mean_percent": format!("{:+.1}", 100.0 * rate.mean_change),
+                "se_percent": f(100.0 * rate.standard_error, 1),
                 "verdict": if rate.quasi_static { "quasi-static: below 2 %" } else { "not quasi-static: 2 % or more" },
-                "caveat": match (rate.quasi_static, rate.relative_change > 0.0) {
-                    (true, _) => "",
-                    (false, true) => " The faster test was the stronger one, so the strengths below include a loading-rate effect: they exceed the quasi-static strengths of this model and compare only with tests run at the same velocity and resolution.",
-                    (false, false) => " The slower test was the stronger one, so the study's velocity does not overstate the strengths below; one specimen cannot tell a rate effect of this size from run-to-run scatter, so compare them only with tests run at the same velocity and resolution.",
+                "caveat": match (rate.quasi_static, rate.decided, rate.mean_change > 0.0) {
+                    (true, true, _) => "",
+                    (true, false, _) => " The standard error is still above 1.5 % after the last pair, so the rule cannot decide: compare the strengths below only with tests run at the same velocity and resolution.",
+                    (false, _, true) => " The faster tests were the stronger ones on average, so the strengths below include a loading-rate effect: they exceed the quasi-static strengths of this model and compare only with tests run at the same velocity and resolution.",
+                    (false, _, false) => " The slower tests were the stronger ones on average, so the study's velocity does not overstate the strengths below; compare them only with tests run at the same velocity and resolution.",
                 },
             },
             "results": {

@@ -48,7 +48,7 @@ impl Params {
 
 impl Stage for Ucs {
     const NAME: &'static str = "ucs";
-    const VERSION: u32 = 4;
+    const VERSION: u32 = 5;
 
     type Params = Params;
 
@@ -74,7 +74,7 @@ impl Stage for Ucs {
         bar.finish_and_clear();
         let width = uniaxial::spec_width(&spec);
         let meta = ctx.case_meta();
-        let (csv, pq) = history_tables(&run.samples, &run.cracks, width, "ucs history")?;
+        let (csv, pq) = history_tables(&run.samples, &run.cracks, width, None, "ucs history")?;
         let mut out = Outputs::new();
         if p.series_states > 0 {
             let mut frames = Vec::new();

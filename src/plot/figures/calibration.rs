@@ -292,7 +292,7 @@ pub fn table3_micro_parameters(inp: &Inputs, out: &mut Files) -> Result<()> {
     let m = cal.multipliers;
     let table3 = Table {
         title: format!(
-            "Table 3: micro-parameters used (Table 3 × modulus {:.3}, kratio {:.3}, tensile {:.3}, cohesion {:.3}; slit {:+.3}; α_ten, α_coh × {:.3})",
+            "Table 3: micro-parameters used (Table 3 × modulus {:.3}, kratio {:.3}, tensile {:.3}, cohesion {:.3}; slit {:+.3}; boundary strength factors × {:.3})",
             m.modulus, m.kratio, m.tensile, m.cohesion, m.slit, m.boundary_strength
         ),
         header: Table::header(&[
@@ -313,43 +313,100 @@ pub fn table3_micro_parameters(inp: &Inputs, out: &mut Files) -> Result<()> {
     Ok(())
 }
 
-/// The loading-rate check as a table.
+/// The loading-rate check: each pair's peaks, moduli and change (a single pair decides nothing).
 pub fn table_rate_check(inp: &Inputs, out: &mut Files) -> Result<()> {
-    // Loading-rate check.
     let rc = &inp.rate_check;
-    let row = |v: f64, s: &crate::protocol::uniaxial::UcsSummary| {
-        vec![
-            format!("{v}"),
-            fmt(to_mpa(s.peak_stress), 1),
-            fmt(to_gpa(s.young_modulus), 2),
-            fmt(s.poisson_ratio, 3),
-            fmt(100.0 * s.peak_strain, 3),
-            s.steps.to_string(),
-        ]
-    };
     let rate = Table {
         title: format!(
-            "Loading-rate check (calibrated R = 1 model): peak at the study's velocity vs at half of it {:+.1} % — {}",
-            100.0 * rc.relative_change,
-            if rc.quasi_static {
-                "quasi-static (< 2 %)"
-            } else {
-                "NOT quasi-static (≥ 2 %)"
-            }
+            "Loading-rate check, paired rule (calibrated R = 1 specimens at {} and {} m/s): {}",
+            rc.velocity,
+            0.5 * rc.velocity,
+            rc
         ),
         header: Table::header(&[
-            "platen velocity (m/s)",
-            "UCS (MPa)",
-            "E (GPa)",
-            "ν (-)",
-            "peak strain (%)",
-            "steps",
+            "replica",
+            "UCS at v (MPa)",
+            "UCS at v/2 (MPa)",
+            "change (%)",
+            "E at v (GPa)",
+            "E at v/2 (GPa)",
+            "ν at v (-)",
+            "ν at v/2 (-)",
+            "steps at v",
+            "steps at v/2",
         ]),
-        rows: vec![
-            row(rc.velocity, &rc.at_velocity),
-            row(0.5 * rc.velocity, &rc.at_half),
-        ],
+        rows: rc
+            .pairs
+            .iter()
+            .map(|p| {
+                let (v, h) = (&p.at_velocity, &p.at_half);
+                vec![
+                    p.replica.to_string(),
+                    fmt(to_mpa(v.peak_stress), 1),
+                    fmt(to_mpa(h.peak_stress), 1),
+                    format!("{:+.1}", 100.0 * p.relative_change()),
+                    fmt(to_gpa(v.young_modulus), 2),
+                    fmt(to_gpa(h.young_modulus), 2),
+                    fmt(v.poisson_ratio, 3),
+                    fmt(h.poisson_ratio, 3),
+                    v.steps.to_string(),
+                    h.steps.to_string(),
+                ]
+            })
+            .collect(),
     };
     rate.insert_into(out, "table_rate_check");
+    Ok(())
+}
+
+/// The paired rate check as a figure: each specimen's change and their mean ± standard error
+/// against the ±2 % limit.
+pub fn fig_rate_check(inp: &Inputs, out: &mut Files) -> Result<()> {
+    let rc = &inp.rate_check;
+    // Markers without joining lines: a non-finite point between two ends a line's run.
+    let singles: Vec<(f64, f64)> = rc
+        .pairs
+        .iter()
+        .flat_map(|p| {
+            [
+                (f64::from(p.replica), 100.0 * p.relative_change()),
+                (f64::NAN, f64::NAN),
+            ]
+        })
+        .collect();
+    let n = rc.pairs.len() as f64;
+    let mut mean = Series::marked(
+        "mean ± standard error (decides)",
+        vec![(n, 100.0 * rc.mean_change)],
+        palette(1),
+    );
+    mean.errors = Some(vec![100.0 * rc.standard_error]);
+    let chart = Chart {
+        title: rc.to_string(),
+        x_label: format!("replica (mean at {n})"),
+        y_label: "(UCS at v − UCS at v/2) / UCS at v/2 (%)".into(),
+        series: vec![
+            Series::marked("one specimen (decides nothing)", singles, palette(0)),
+            mean,
+        ],
+        band: Some((-2.0, 2.0, "quasi-static: |mean| < 2 %".into())),
+        x_ticks: Some((0..=rc.pairs.len()).map(|k| k as f64).collect()),
+        ..Chart::default()
+    };
+    out.insert(
+        "fig_rate_check.svg".into(),
+        figure(
+            &format!(
+                "Loading-rate check: the same specimen at {} and {} m/s",
+                rc.velocity,
+                0.5 * rc.velocity
+            ),
+            &[chart],
+            1,
+            1000,
+            420,
+        )?
+        .into_bytes(),
+    );
     Ok(())
 }

@@ -26,7 +26,7 @@ use crate::geometry::mtm::{Grain, TransformStats, clip_all};
 use crate::geometry::polygon::rectangle;
 use crate::geometry::voronoi::Tessellation;
 use crate::packing::{AssembledSpecimen, Packing};
-use crate::protocol::uniaxial::RateCheckResult;
+use crate::protocol::rate::RateCheckResult;
 use crate::record::BreakEvent;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -115,7 +115,7 @@ pub struct Inputs {
 pub type Figure = fn(&Inputs, &mut Files) -> Result<()>;
 
 /// Every figure and table, in the paper's order.
-pub const FIGURES: [Figure; 25] = [
+pub const FIGURES: [Figure; 26] = [
     grains::fig04_voronoi_generation,
     grains::fig05_mtm_transform,
     grains::fig06_gbm_generation,
@@ -141,6 +141,7 @@ pub const FIGURES: [Figure; 25] = [
     calibration::table2_macro_properties,
     calibration::table3_micro_parameters,
     calibration::table_rate_check,
+    calibration::fig_rate_check,
 ];
 
 /// Draw every figure and table.

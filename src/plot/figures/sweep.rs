@@ -147,14 +147,10 @@ pub fn fig14_ucs_0_to_30_deg(inp: &Inputs, out: &mut Files) -> Result<()> {
             );
             let first = p.orientations_deg.first() == Some(&t_min);
             let last = p.orientations_deg.last() == Some(&t_min);
-            let edge = if first || last {
-                ", at the end of the sampled range"
-            } else {
-                ""
-            };
+            let edge = if first || last { ", range end" } else { "" };
             series.push(Series::dashed(
                 format!(
-                    "R = {}: quadratic minimum {c:.1}° (sampled minimum θ = {t_min}°{edge})",
+                    "R = {}: quadratic minimum {c:.1}° (data minimum θ = {t_min}°{edge})",
                     p.aspect_ratio
                 ),
                 vec![(c, lo), (c, hi)],
