@@ -183,7 +183,7 @@ pub struct Params {
 
 impl Stage for Report {
     const NAME: &'static str = "report";
-    const VERSION: u32 = 14;
+    const VERSION: u32 = 15;
 
     type Params = Params;
 
@@ -265,7 +265,11 @@ impl Stage for Report {
                 .fold(0.0, f64::max)
         };
         let (mut relabelled, mut before, mut after) = (0usize, 0.0f64, 0.0f64);
-        for i in ctx.inputs_of(StageKind::Transform) {
+        // The study's own specimens: replicas past them exist only for the rate check's pairs.
+        let own = ctx
+            .inputs_of(StageKind::Transform)
+            .filter(|i| i.instance.replica.is_none_or(|r| r < s.replicas));
+        for i in own {
             let st: TransformStats = ctx.load(i, &TRANSFORM_STATS)?;
             relabelled = relabelled.max(st.relabelled_grains);
             before = st
