@@ -9,13 +9,12 @@
 //!
 //! Prints one line per pair and one verdict per velocity (CSV).
 
+mod common;
+
 use anyhow::Context as _;
-use gbm2d::calibration::Calibrated;
 use gbm2d::config::Study;
-use gbm2d::pipeline::artifact::{CALIBRATED, SPECIMEN};
-use gbm2d::pipeline::{Cache, StageKind, resolve};
+use gbm2d::pipeline::Cache;
 use gbm2d::protocol::rate::{RateCheckResult, RatePair, needs_another};
-use gbm2d::protocol::uniaxial;
 
 fn main() -> anyhow::Result<()> {
     let usage = "usage: rate_ladder CACHE_DIR STUDY_FILE DAMPING VELOCITY_M_S ...";
@@ -28,27 +27,8 @@ fn main() -> anyhow::Result<()> {
         .iter()
         .map(|v| v.parse().context(usage))
         .collect::<anyhow::Result<_>>()?;
-    let (plan, _, dirs) = resolve(&study, &cache)?;
-    let rate = plan.single(StageKind::RateCheck)?;
-    let read = |i: usize, name: &str| -> anyhow::Result<Vec<u8>> {
-        let dir = dirs[i].as_ref().with_context(|| {
-            format!(
-                "{} is not cached: run `gbm2d run` first",
-                plan.instances[i].id
-            )
-        })?;
-        Ok(std::fs::read(dir.join(name))?)
-    };
-    let cal = plan.single(StageKind::Calibrate)?;
-    let calibrated: Calibrated = serde_json::from_slice(&read(cal, CALIBRATED.file)?)?;
-    let mut specimens: Vec<usize> = plan.instances[rate]
-        .deps
-        .iter()
-        .copied()
-        .filter(|&d| plan.instances[d].stage == StageKind::Assemble)
-        .collect();
-    specimens.sort_by_key(|&d| plan.instances[d].replica);
-    let bar = indicatif::ProgressBar::hidden();
+    let inputs = common::RateInputs::of(&study, &cache)?;
+    let calibrated = &inputs.calibrated;
     println!(
         "damping,velocity_m_s,replica,ucs_mpa,ucs_half_mpa,change_percent,steps,steps_half,wall_s"
     );
@@ -63,28 +43,16 @@ fn main() -> anyhow::Result<()> {
         half.platen_velocity *= 0.5;
         half.ramp_steps *= 2;
         let mut pairs = Vec::new();
-        for &d in &specimens {
+        for (replica, file) in &inputs.specimens {
             if !needs_another(&pairs) {
                 break;
             }
-            let spec = serde_json::from_slice(&read(d, SPECIMEN.file)?)?;
             let t = std::time::Instant::now();
-            let run = |l| {
-                uniaxial::run(
-                    &spec,
-                    &calibrated.table,
-                    l,
-                    study.particles.density,
-                    0,
-                    &bar,
-                )
-                .map(|(_, s, _)| s)
-            };
-            let (at_v, at_half) = rayon::join(|| run(&loading), || run(&half));
+            let (at_v, at_half) = common::two_tests(&study, calibrated, file, &loading, &half)?;
             let p = RatePair {
-                replica: plan.instances[d].replica.unwrap_or(0),
-                at_velocity: at_v?,
-                at_half: at_half?,
+                replica: *replica,
+                at_velocity: at_v,
+                at_half,
             };
             println!(
                 "{damping},{v},{},{:.2},{:.2},{:+.2},{},{},{:.0}",

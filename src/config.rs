@@ -594,6 +594,39 @@ struct RawLoading {
     timestep_safety: f64,
     stop_fraction: f64,
     max_axial_strain: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    fast_phase: Option<RawFastPhase>,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawFastPhase {
+    velocity_factor: f64,
+    until_crack_fraction: f64,
+}
+
+/// Fast-phase velocity factors allowed: above 1 (1 is no fast phase), at most 16 (beyond, the
+/// ramp down from it is itself a jolt).
+const FAST_FACTOR_RANGE: (f64, f64) = (1.0, 16.0);
+
+impl RawFastPhase {
+    fn validate(&self, c: &Checker) -> Result<FastPhase> {
+        let f = self.velocity_factor;
+        if !(f.is_finite() && f > FAST_FACTOR_RANGE.0 && f <= FAST_FACTOR_RANGE.1) {
+            return Err(c.fail(
+                "loading.fast_phase.velocity_factor",
+                f,
+                "must be in (1, 16]",
+            ));
+        }
+        Ok(FastPhase {
+            velocity_factor: f,
+            until_crack_fraction: c.fraction(
+                "loading.fast_phase.until_crack_fraction",
+                self.until_crack_fraction,
+            )?,
+        })
+    }
 }
 
 impl RawLoading {
@@ -621,6 +654,7 @@ impl RawLoading {
             timestep_safety: c.unit_right("loading.timestep_safety", l.timestep_safety)?,
             stop_fraction: c.open_unit("loading.stop_fraction", l.stop_fraction)?,
             max_axial_strain: c.open_unit("loading.max_axial_strain", l.max_axial_strain)?,
+            fast_phase: l.fast_phase.as_ref().map(|f| f.validate(c)).transpose()?,
             approach: None,
         };
         if loading.platen_velocity > VELOCITY_RANGE.1 {
@@ -1020,10 +1054,28 @@ pub struct Loading {
     pub stop_fraction: f64,
     /// Hard axial-strain limit [-].
     pub max_axial_strain: f64,
+    /// A faster first phase while the specimen is intact (`[loading.fast_phase]`); absent, left
+    /// out of serialisations, so the cache keys of studies without it do not change.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fast_phase: Option<FastPhase>,
     /// A faster first phase of the loading: set only by `gbm2d bench --ucs --approach-*`
     /// experiments, never by a study file; absent, it is left out of serialisations (cache keys).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub approach: Option<Approach>,
+}
+
+/// Loading controlled by the specimen's activity (issue 32): the platens move at
+/// `velocity_factor` × the platen velocity while the specimen is intact and slow down to the
+/// platen velocity over the loading's ramp steps as soon as its cracks (broken bond elements)
+/// first reach `until_crack_fraction` × the bond elements it had when the test began (0: the first
+/// crack). The modulus window and the peak then lie in the slow phase when cracking starts early
+/// enough; the paired rule decides whether it does (`examples/fast_phase.rs`).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+pub struct FastPhase {
+    /// Speed of the fast phase over the platen velocity, in (1, 16] [-].
+    pub velocity_factor: f64,
+    /// Cracks over the initial bond elements that end the fast phase, in [0, 1] [-].
+    pub until_crack_fraction: f64,
 }
 
 /// The platens' first phase: they move at `velocity` until the window-mean platen force first

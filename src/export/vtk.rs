@@ -1,12 +1,16 @@
 //! VTK XML PolyData (.vtp, ASCII, for ParaView or any VTK 9 reader).
 //!
-//! Points are the balls (then, in test states, the two ends of each crack segment); cells are one
-//! vertex per ball, then one line per joint contact, then one line per crack. Every array name
+//! Points are the balls; cells are one vertex per ball, then one line per contact (the assembled
+//! specimen: per installed bond). A test state's cracks are a second file of their own
+//! (`<state>_cracks.vtp`: points are the segments' ends, one line per crack). Every array name
 //! ends in its unit where it has one (`radius_m`, `displacement_m`, `velocity_m_s`,
 //! `orientation_deg`, `length_m`); integer arrays (`law`, `grain_boundary`, `mode`, …) hold the
 //! codes of [`CODES_JSON`] (written beside the exported files as `vtk_codes.json`, and repeated in
-//! an XML comment of each file), −1 where an array does not apply to a cell or point. FieldData carries the case (`aspect_ratio`,
-//! `orientation_deg`, `replica`) and, for test states, `step`, `time_s` and `cracks`.
+//! an XML comment of each file), −1 where an array does not apply to a cell or point. FieldData
+//! carries the case (the assembled specimen: `aspect_ratio`, `orientation_deg`, `replica`; test
+//! states: `case_aspect_ratio`, `case_orientation_deg`, `case_replica`, so that no name is both a
+//! case value and a per-cell array) and, for test states, `TimeValue` (model time [s], read by
+//! ParaView as the state's time), `state_step`, `state_cracks` and `platen_force_n_m`.
 
 use crate::contact::{LawKind, Mode};
 use crate::geometry::Point;
@@ -18,17 +22,35 @@ use std::fmt::Write;
 
 /// The integer codes of every .vtp file (a JSON object: array name → code → meaning).
 pub const CODES_JSON: &str = r#"{
-  "cell": {"0": "ball (vertex)", "1": "joint contact (line between ball centres)", "2": "crack (line segment)"},
-  "law": {"0": "flat joint", "1": "smooth joint"},
+  "cell": {"0": "ball (vertex)", "1": "contact (line between ball centres)"},
+  "law": {"0": "flat joint", "1": "smooth joint", "2": "linear (a contact formed during the test)"},
+  "installed": {"0": "formed during the test", "1": "installed at assembly (a bond)"},
+  "present": {"0": "installed joint whose balls separated beyond detection (deleted; forces 0)", "1": "present"},
   "grain_boundary": {"0": "inside a grain (intra-granular)", "1": "on a grain boundary (inter-granular): the two balls' grains differ"},
   "mode": {"0": "tension", "1": "shear"},
-  "mineral": "index into the study's [[minerals]] list",
+  "mineral": "index into the study's [[minerals]] list (names under minerals)",
   "grain": "grain id, as in the grains_<case>.txt and .dxf files",
   "bonded_elements": "bonded elements of the joint now (a smooth joint has one)",
   "broken_elements": "elements of the joint broken so far (crack catalog)",
-  "step": "step at which the crack formed"
+  "force_n_m": "force on piece 2 (the higher ball id) [N/m]; normal_force_n_m (+ tension) and shear_force_n_m are its components along the line of centres",
+  "crack_step": "step at which the crack formed (<state>_cracks.vtp)",
+  "TimeValue": "model time of the state [s]"
 }
 "#;
+
+/// [`CODES_JSON`] with the study's minerals named: `minerals` maps each index of the `mineral`
+/// arrays to its name and short name.
+pub fn codes_json(minerals: &[(String, String)]) -> String {
+    let mut codes: serde_json::Map<String, serde_json::Value> =
+        serde_json::from_str(CODES_JSON).expect("CODES_JSON is JSON");
+    let names: serde_json::Map<String, serde_json::Value> = minerals
+        .iter()
+        .enumerate()
+        .map(|(k, (name, short))| (k.to_string(), format!("{name} ({short})").into()))
+        .collect();
+    codes.insert("minerals".into(), names.into());
+    serde_json::to_string_pretty(&codes).expect("JSON") + "\n"
+}
 
 /// Where a file's specimen comes from.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -131,8 +153,9 @@ impl PolyData {
 
 fn law_code(l: LawKind) -> i64 {
     match l {
+        LawKind::FlatJoint => 0,
         LawKind::SmoothJoint => 1,
-        LawKind::FlatJoint | LawKind::Linear => 0,
+        LawKind::Linear => 2,
     }
 }
 
@@ -216,10 +239,27 @@ pub fn specimen(s: &AssembledSpecimen, case: &CaseMeta) -> String {
     .write()
 }
 
-/// A test state: balls with radius, grain, mineral, displacement from the assembled position and
-/// velocity; every joint contact present with its law, bonded and broken element counts and the
-/// mode of its first break; every crack so far as a segment with law, mode, step, orientation and
-/// length, drawn as [`BreakEvent::segment`] (inter-granular cracks along their joint plane).
+/// The FieldData of a test state: its case, `TimeValue` (the model time, which ParaView reads as
+/// the state's time), step, crack count and platen reaction.
+fn state_field(snap: &Snapshot, case: &CaseMeta) -> Vec<(&'static str, f64)> {
+    vec![
+        ("case_aspect_ratio", case.aspect_ratio),
+        ("case_orientation_deg", case.orientation_deg),
+        ("case_replica", case.replica as f64),
+        ("TimeValue", snap.time),
+        ("state_step", snap.step as f64),
+        ("state_cracks", snap.cracks as f64),
+        ("platen_force_n_m", snap.platen_force),
+    ]
+}
+
+/// A test state's balls and contacts: balls with radius, grain, mineral, displacement from the
+/// assembled position and velocity; every ball–ball contact present that is a joint or touches,
+/// with its law, the force and moment it applies to piece 2 (`force_n_m`; `normal_force_n_m`,
+/// positive in tension, and `shear_force_n_m` along the line of centres; `moment_nm_m`), its gap, bonded
+/// and broken element counts and the mode of its first break; then every installed joint no
+/// longer present (its balls separated beyond detection), `present` = 0, forces 0. The cracks
+/// are in their own file ([`cracks`]).
 pub fn snapshot(
     spec: &AssembledSpecimen,
     snap: &Snapshot,
@@ -228,7 +268,6 @@ pub fn snapshot(
 ) -> String {
     let n = snap.centres.len();
     let cracks = &catalog[..snap.cracks.min(catalog.len())];
-    let (b, m) = (snap.joints.len(), cracks.len());
     // (ball pair) → (elements broken so far, mode of the first break).
     let mut broken: BTreeMap<(u32, u32), (i64, i64)> = BTreeMap::new();
     for c in cracks {
@@ -237,100 +276,154 @@ pub fn snapshot(
             .or_insert((0, mode_code(c.mode)))
             .0 += 1;
     }
-    let joint_broken = |j: &crate::protocol::platens::JointState| {
-        broken.get(&(j.i, j.j)).copied().unwrap_or((0, -1))
+    let broken_of = |i: u32, j: u32| broken.get(&(i, j)).copied().unwrap_or((0, -1));
+    let present: std::collections::BTreeSet<(u32, u32)> =
+        snap.contacts.iter().map(|c| (c.i, c.j)).collect();
+    let installed: std::collections::BTreeSet<(u32, u32)> =
+        spec.bonds.iter().map(|b| (b.i, b.j)).collect();
+    let gone: Vec<&crate::packing::BondSpec> = spec
+        .bonds
+        .iter()
+        .filter(|b| !present.contains(&(b.i, b.j)))
+        .collect();
+    let gone_law = |b: &crate::packing::BondSpec| match b.kind {
+        BondKind::FlatJoint => 0,
+        BondKind::SmoothJoint(_) => 1,
     };
-    let mut points = snap.centres.clone();
-    for c in cracks {
-        let (a, b) = c.segment();
-        points.extend([a, b]);
-    }
-    let ends = 2 * m;
     let displacement: Vec<Point> = snap
         .centres
         .iter()
         .zip(&spec.centres)
         .map(|(x, x0)| [x[0] - x0[0], x[1] - x0[1]])
         .collect();
-    let ints = |balls: i64,
-                joints: &dyn Fn(&crate::protocol::platens::JointState) -> i64,
-                crack: &dyn Fn(&BreakEvent) -> i64| {
+    let frame = |c: &crate::protocol::platens::ContactState| {
+        let (a, b) = (snap.centres[c.i as usize], snap.centres[c.j as usize]);
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let d = dx.hypot(dy).max(f64::MIN_POSITIVE);
+        let normal = [dx / d, dy / d];
+        // F on piece 2 = −F_n n̂ + F_s t̂, t̂ = ẑ×n̂.
+        let fnormal = -(c.force[0] * normal[0] + c.force[1] * normal[1]);
+        let fshear = -c.force[0] * normal[1] + c.force[1] * normal[0];
+        (fnormal, fshear)
+    };
+    let ints = |ball: i64,
+                contact: &dyn Fn(&crate::protocol::platens::ContactState) -> i64,
+                gone_joint: &dyn Fn(&crate::packing::BondSpec) -> i64| {
         Values::Int(
-            std::iter::repeat_n(balls, n)
-                .chain(snap.joints.iter().map(joints))
-                .chain(cracks.iter().map(crack))
+            std::iter::repeat_n(ball, n)
+                .chain(snap.contacts.iter().map(contact))
+                .chain(gone.iter().map(|b| gone_joint(b)))
                 .collect(),
         )
     };
-    let floats = |crack: &dyn Fn(&BreakEvent) -> f64| {
+    let floats = |contact: &dyn Fn(&crate::protocol::platens::ContactState) -> f64| {
         Values::Float(
-            std::iter::repeat_n(-1.0, n + b)
-                .chain(cracks.iter().map(crack))
+            std::iter::repeat_n(0.0, n)
+                .chain(snap.contacts.iter().map(contact))
+                .chain(std::iter::repeat_n(0.0, gone.len()))
                 .collect(),
         )
     };
-    let mut field = case_field(case);
-    field.extend([
-        ("step", snap.step as f64),
-        ("time_s", snap.time),
-        ("cracks", m as f64),
-    ]);
+    let forces = Values::Vector(
+        std::iter::repeat_n([0.0; 2], n)
+            .chain(snap.contacts.iter().map(|c| c.force))
+            .chain(std::iter::repeat_n([0.0; 2], gone.len()))
+            .collect(),
+    );
     PolyData {
-        field,
-        points,
+        field: state_field(snap, case),
+        points: snap.centres.clone(),
         point_data: vec![
-            (
-                "radius_m",
-                Values::Float(padded(spec.radii.clone(), 0.0, ends)),
-            ),
+            ("radius_m", Values::Float(spec.radii.clone())),
             (
                 "grain",
-                Values::Int(padded(spec.grain.iter().map(|&g| g as i64), -1, ends)),
+                Values::Int(spec.grain.iter().map(|&g| g as i64).collect()),
             ),
             (
                 "mineral",
-                Values::Int(padded(spec.mineral.iter().map(|&g| g as i64), -1, ends)),
+                Values::Int(spec.mineral.iter().map(|&g| g as i64).collect()),
             ),
-            (
-                "displacement_m",
-                Values::Vector(padded(displacement, [0.0; 2], ends)),
-            ),
-            (
-                "velocity_m_s",
-                Values::Vector(padded(snap.velocities.clone(), [0.0; 2], ends)),
-            ),
+            ("displacement_m", Values::Vector(displacement)),
+            ("velocity_m_s", Values::Vector(snap.velocities.clone())),
         ],
         verts: n,
         lines: snap
-            .joints
+            .contacts
             .iter()
-            .map(|j| (j.i as usize, j.j as usize))
-            .chain((0..m).map(|k| (n + 2 * k, n + 2 * k + 1)))
+            .map(|c| (c.i as usize, c.j as usize))
+            .chain(gone.iter().map(|b| (b.i as usize, b.j as usize)))
             .collect(),
         cell_data: vec![
-            ("cell", ints(0, &|_| 1, &|_| 2)),
-            ("law", ints(-1, &|j| law_code(j.law), &|c| law_code(c.law))),
+            ("cell", ints(0, &|_| 1, &|_| 1)),
+            ("law", ints(-1, &|c| law_code(c.law), &gone_law)),
+            (
+                "installed",
+                ints(-1, &|c| i64::from(installed.contains(&(c.i, c.j))), &|_| 1),
+            ),
+            ("present", ints(-1, &|_| 1, &|_| 0)),
             (
                 "grain_boundary",
-                ints(-1, &|j| boundary_code(spec, j.i, j.j), &|c| {
-                    i64::from(c.inter_granular())
+                ints(-1, &|c| boundary_code(spec, c.i, c.j), &|b| {
+                    boundary_code(spec, b.i, b.j)
                 }),
             ),
             (
                 "bonded_elements",
-                ints(-1, &|j| j.bonded_elements as i64, &|_| -1),
+                ints(-1, &|c| c.bonded_elements as i64, &|_| 0),
             ),
-            ("broken_elements", ints(-1, &|j| joint_broken(j).0, &|_| -1)),
+            (
+                "broken_elements",
+                ints(-1, &|c| broken_of(c.i, c.j).0, &|b| broken_of(b.i, b.j).0),
+            ),
             (
                 "mode",
-                ints(-1, &|j| joint_broken(j).1, &|c| mode_code(c.mode)),
+                ints(-1, &|c| broken_of(c.i, c.j).1, &|b| broken_of(b.i, b.j).1),
             ),
-            ("step", ints(-1, &|_| -1, &|c| c.step as i64)),
+            ("force_n_m", forces),
+            ("normal_force_n_m", floats(&|c| frame(c).0)),
+            ("shear_force_n_m", floats(&|c| frame(c).1)),
+            ("moment_nm_m", floats(&|c| c.moment)),
+            ("gap_m", floats(&|c| c.gap)),
+        ],
+    }
+    .write()
+}
+
+/// A test state's cracks: every crack so far as a line segment ([`BreakEvent::segment`]:
+/// inter-granular cracks along their joint plane) with its law, grain-boundary flag, mode, the
+/// step it formed (`crack_step`), orientation and length. Points are the segments' ends only.
+pub fn cracks(snap: &Snapshot, catalog: &[BreakEvent], case: &CaseMeta) -> String {
+    let cracks = &catalog[..snap.cracks.min(catalog.len())];
+    let ints = |f: &dyn Fn(&BreakEvent) -> i64| Values::Int(cracks.iter().map(f).collect());
+    let floats = |f: &dyn Fn(&BreakEvent) -> f64| Values::Float(cracks.iter().map(f).collect());
+    PolyData {
+        field: state_field(snap, case),
+        points: cracks
+            .iter()
+            .flat_map(|c| {
+                let (a, b) = c.segment();
+                [a, b]
+            })
+            .collect(),
+        point_data: vec![],
+        verts: 0,
+        lines: (0..cracks.len()).map(|k| (2 * k, 2 * k + 1)).collect(),
+        cell_data: vec![
+            ("law", ints(&|c| law_code(c.law))),
+            ("grain_boundary", ints(&|c| i64::from(c.inter_granular()))),
+            ("mode", ints(&|c| mode_code(c.mode))),
+            ("crack_step", ints(&|c| c.step as i64)),
             ("orientation_deg", floats(&|c| c.segment_orientation_deg())),
             ("length_m", floats(&|c| c.length)),
         ],
     }
     .write()
+}
+
+/// The crack file beside a state file: `peak.vtp` → `peak_cracks.vtp`.
+pub fn cracks_file(state_file: &str) -> String {
+    let stem = state_file.strip_suffix(".vtp").unwrap_or(state_file);
+    format!("{stem}_cracks.vtp")
 }
 
 /// A ParaView data-set collection (.pvd): the given (model time [s], file name) frames as one

@@ -24,10 +24,19 @@ impl Table {
         cells.iter().map(|s| s.to_string()).collect()
     }
 
-    /// Add the table to `out` as `<stem>.svg` and `<stem>.csv`.
-    pub fn insert_into(&self, out: &mut std::collections::BTreeMap<String, Vec<u8>>, stem: &str) {
+    /// Add the table to `out` as `<stem>.svg`, `<stem>.csv` and `<stem>.parquet` (numeric
+    /// columns as numbers, units from the headers: [`crate::export::table::text_table`]).
+    pub fn insert_into(
+        &self,
+        out: &mut std::collections::BTreeMap<String, Vec<u8>>,
+        stem: &str,
+    ) -> crate::error::Result<()> {
         out.insert(format!("{stem}.svg"), self.svg().into_bytes());
         out.insert(format!("{stem}.csv"), self.csv().into_bytes());
+        let file = format!("{stem}.parquet");
+        let pq = crate::export::table::text_table(&file, &self.header, &self.rows)?;
+        out.insert(file, pq);
+        Ok(())
     }
 
     /// CSV text (cells containing a comma or quote are quoted).

@@ -14,7 +14,9 @@
 //! nothing else acts on), + tension; the bottom grip's is its mirror up to the inertia of the
 //! free part.
 
-use super::platens::{PeakWatch, Window, platen_speed, show_progress, window_steps};
+use super::platens::{
+    PeakWatch, PlatenControl, Window, bond_elements, show_progress, window_steps,
+};
 use super::{Sample, StopReason};
 use crate::config::Loading;
 use crate::contact::assignment::MaterialTable;
@@ -79,8 +81,9 @@ pub fn pull(
     let mut watch = PeakWatch::new(loading);
     let mut window = Window::default();
     let mut k: u64 = 0;
+    let mut control = PlatenControl::new(loading, bond_elements(s), s.breaks.len());
     let stop = loop {
-        let v = platen_speed(loading, k, None);
+        let v = control.speed(k);
         for (set, vy) in [(bottom, -v), (top, v)] {
             for &i in set {
                 s.balls.vx[i] = 0.0;
@@ -96,6 +99,7 @@ pub fn pull(
             continue;
         }
         let sample = window.take(s.step, s.time, s.breaks.len());
+        control.observe(k, &sample);
         let (_, stop) = watch.observe(sample, k > loading.ramp_steps);
         show_progress(bar, &watch, &sample);
         if let Some(reason) = stop {

@@ -5,7 +5,7 @@
 //! has pushed little by the end of its ramp) from passing for post-peak softening.
 
 use crate::config::Loading;
-use crate::contact::{ContactLaw, LawKind};
+use crate::contact::{Body, ContactLaw, LawKind, cross, kinematics};
 use crate::error::Result;
 use crate::geometry::Point;
 use crate::model::Wall;
@@ -56,23 +56,31 @@ pub struct Snapshot {
     pub centres: Vec<Point>,
     /// Ball velocities (half a step behind the centres) [m/s].
     pub velocities: Vec<Point>,
-    /// Every flat-joint and smooth-joint contact present, in contact order.
-    pub joints: Vec<JointState>,
+    /// Every ball–ball contact present that is a joint or touches, in contact order.
+    pub contacts: Vec<ContactState>,
     /// Cracks at that moment (a prefix of the catalog).
     pub cracks: usize,
+    /// Mean of the two platen reactions, + compression [N/m].
+    pub platen_force: f64,
 }
 
-/// One joint contact at a snapshot.
+/// One ball–ball contact at a snapshot.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct JointState {
+pub struct ContactState {
     /// Piece 1 (lower ball id).
     pub i: u32,
     /// Piece 2.
     pub j: u32,
-    /// Flat joint or smooth joint.
+    /// Its law.
     pub law: LawKind,
     /// Bonded elements now (a smooth joint has one) [-].
     pub bonded_elements: u32,
+    /// Force on piece 2 [N/m].
+    pub force: Point,
+    /// Contact moment on piece 2 about the contact point [N·m/m].
+    pub moment: f64,
+    /// Surface gap d − R1 − R2 (− overlap) [m].
+    pub gap: f64,
 }
 
 /// The result of a platen test.
@@ -95,6 +103,9 @@ pub struct PlatenRun {
     pub series: Vec<Snapshot>,
     /// Timestep used at the end [s].
     pub timestep: f64,
+    /// Step count at the sample that ended a faster first phase (none: no fast phase, or it
+    /// never ended) [-].
+    pub fast_end: Option<u64>,
 }
 
 /// Put frictionless platens just touching the top and bottom of the balls; they are wider than
@@ -134,18 +145,43 @@ fn snapshot(s: &Solver) -> Snapshot {
         velocities: (0..s.balls.len())
             .map(|i| [s.balls.vx[i], s.balls.vy[i]])
             .collect(),
-        joints: s
+        contacts: s
             .contacts
             .iter()
-            .filter(|c| c.law.kind() != LawKind::Linear)
-            .map(|c| JointState {
-                i: c.i,
-                j: c.j,
-                law: c.law.kind(),
-                bonded_elements: c.law.bonded_elements(),
+            .enumerate()
+            .filter_map(|(k, c)| {
+                let b = |i: u32| {
+                    let i = i as usize;
+                    Body {
+                        position: s.balls.position(i),
+                        radius: s.balls.radius[i],
+                        ..Body::default()
+                    }
+                };
+                let (b1, b2) = (b(c.i), b(c.j));
+                let frame = kinematics(&b1, &b2, 0.0);
+                let law = c.law.kind();
+                if law == LawKind::Linear && frame.gap > 0.0 {
+                    return None; // a detection candidate, not touching
+                }
+                let (force, m2) = (s.contact_force(k), s.contact_moment(k));
+                let arm2 = [
+                    frame.point[0] - b2.position[0],
+                    frame.point[1] - b2.position[1],
+                ];
+                Some(ContactState {
+                    i: c.i,
+                    j: c.j,
+                    law,
+                    bonded_elements: c.law.bonded_elements(),
+                    force,
+                    moment: m2 - cross(arm2, force),
+                    gap: frame.gap,
+                })
             })
             .collect(),
         cracks: s.breaks.len(),
+        platen_force: 0.5 * (s.walls[TOP].force[1] - s.walls[BOTTOM].force[1]),
     }
 }
 
@@ -359,11 +395,16 @@ pub fn window_steps(loading: &Loading) -> u64 {
 }
 
 /// Speed of each platen in step `k` + 1 [m/s]: ramped up linearly over the first `ramp_steps` to
-/// the loading's platen velocity or, with an [`Approach`](crate::config::Approach), to its
-/// velocity; once the approach has ended with step `approach_end`, down linearly from the speed
-/// it had to the platen velocity over another `ramp_steps`, so neither change of speed sends a
-/// step-like wave through the specimen.
-pub(super) fn platen_speed(loading: &Loading, k: u64, approach_end: Option<u64>) -> f64 {
+/// the loading's platen velocity or, with a faster first phase, to its velocity `fast`; once that
+/// phase has ended with step `fast_end`, down linearly from the speed it had to the platen
+/// velocity over another `ramp_steps`, so neither change of speed sends a step-like wave through
+/// the specimen.
+pub(super) fn platen_speed(
+    loading: &Loading,
+    fast: Option<f64>,
+    k: u64,
+    fast_end: Option<u64>,
+) -> f64 {
     let ramp = |k: u64| {
         if loading.ramp_steps == 0 {
             1.0
@@ -371,14 +412,85 @@ pub(super) fn platen_speed(loading: &Loading, k: u64, approach_end: Option<u64>)
             ((k + 1) as f64 / loading.ramp_steps as f64).min(1.0)
         }
     };
-    match (loading.approach, approach_end) {
+    match (fast, fast_end) {
         (None, _) => loading.platen_velocity * ramp(k),
-        (Some(a), None) => a.velocity * ramp(k),
-        (Some(a), Some(end)) => {
+        (Some(fast), None) => fast * ramp(k),
+        (Some(fast), Some(end)) => {
             let slow = loading.platen_velocity;
-            slow + (a.velocity * ramp(end - 1) - slow) * (1.0 - ramp(k - end))
+            slow + (fast * ramp(end - 1) - slow) * (1.0 - ramp(k - end))
         }
     }
+}
+
+/// What ends a faster first phase.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Until {
+    /// The window-mean platen reaction first reaches this force [N/m] (bench approach).
+    Force(f64),
+    /// The specimen's cracks first reach this count (the study's fast phase) [-].
+    Cracks(usize),
+}
+
+/// The platens' speed schedule of one test: the ramp, an optional faster first phase (the study's
+/// [`FastPhase`](crate::config::FastPhase) or a bench [`Approach`](crate::config::Approach),
+/// which wins) and the step that ended it.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct PlatenControl {
+    loading: Loading,
+    fast: Option<(f64, Until)>,
+    /// The step count at the sample that ended the fast phase.
+    pub fast_end: Option<u64>,
+}
+
+impl PlatenControl {
+    /// The schedule of `loading` for a test starting now with `bond_elements` intact bond
+    /// elements and `cracks` cracks already in the catalog.
+    pub fn new(loading: &Loading, bond_elements: u64, cracks: usize) -> PlatenControl {
+        let fast = match (loading.approach, loading.fast_phase) {
+            (Some(a), _) => Some((a.velocity, Until::Force(a.until_force))),
+            (None, Some(f)) => {
+                // At least one crack: a fraction 0 ends the phase at the first one.
+                let n = (f.until_crack_fraction * bond_elements as f64)
+                    .ceil()
+                    .max(1.0) as usize;
+                Some((
+                    f.velocity_factor * loading.platen_velocity,
+                    Until::Cracks(cracks + n),
+                ))
+            }
+            (None, None) => None,
+        };
+        PlatenControl {
+            loading: *loading,
+            fast,
+            fast_end: None,
+        }
+    }
+
+    /// Speed of each platen in step `k` + 1 [m/s].
+    pub fn speed(&self, k: u64) -> f64 {
+        platen_speed(&self.loading, self.fast.map(|f| f.0), k, self.fast_end)
+    }
+
+    /// After step `k`, the window's sample: ends the fast phase when it reaches its trigger.
+    pub fn observe(&mut self, k: u64, sample: &Sample) {
+        let reached = match self.fast {
+            Some((_, Until::Force(f))) => sample.force >= f,
+            Some((_, Until::Cracks(n))) => sample.cracks >= n,
+            None => false,
+        };
+        if reached && self.fast_end.is_none() {
+            self.fast_end = Some(k);
+        }
+    }
+}
+
+/// Intact bond elements of a solver's contacts [-].
+pub(super) fn bond_elements(s: &Solver) -> u64 {
+    s.contacts
+        .iter()
+        .map(|c| u64::from(c.law.bonded_elements()))
+        .sum()
 }
 
 /// The progress line of a test: strain, load over the peak so far, cracks.
@@ -408,9 +520,9 @@ pub fn run(
     let mut series = Series::new(series_states);
     let mut at_peak = snapshot(s);
     let mut k: u64 = 0;
-    let mut approach_end = None;
+    let mut control = PlatenControl::new(loading, bond_elements(s), s.breaks.len());
     let stop = loop {
-        let v = platen_speed(loading, k, approach_end);
+        let v = control.speed(k);
         s.walls[BOTTOM].velocity = [0.0, v];
         s.walls[TOP].velocity = [0.0, -v];
         sides.control(s);
@@ -426,13 +538,7 @@ pub fn run(
             continue;
         }
         let sample = window.take(s.step, s.time, s.breaks.len());
-        if approach_end.is_none()
-            && loading
-                .approach
-                .is_some_and(|a| sample.force >= a.until_force)
-        {
-            approach_end = Some(k);
-        }
+        control.observe(k, &sample);
         let (new_peak, stop) = watch.observe(sample, k > loading.ramp_steps);
         if new_peak {
             at_peak = snapshot(s);
@@ -460,6 +566,7 @@ pub fn run(
         at_stop,
         series,
         timestep: s.dt,
+        fast_end: control.fast_end,
     })
 }
 
@@ -557,24 +664,24 @@ mod tests {
         let mut loading = crate::config::Study::quick().loading;
         let (slow, fast, r) = (loading.platen_velocity, 8.0 * loading.platen_velocity, 100);
         loading.ramp_steps = r;
-        // Without an approach: the plain ramp to the platen velocity.
-        assert_eq!(platen_speed(&loading, 0, None), slow * (1.0 / r as f64));
-        assert_eq!(platen_speed(&loading, r - 1, None), slow);
-        assert_eq!(platen_speed(&loading, 10 * r, Some(5)), slow);
-        loading.approach = Some(crate::config::Approach {
-            velocity: fast,
-            until_force: 1.0,
-        });
-        assert_eq!(platen_speed(&loading, r - 1, None), fast);
-        assert_eq!(platen_speed(&loading, 10 * r, None), fast);
+        // Without a fast phase: the plain ramp to the platen velocity.
+        assert_eq!(
+            platen_speed(&loading, None, 0, None),
+            slow * (1.0 / r as f64)
+        );
+        assert_eq!(platen_speed(&loading, None, r - 1, None), slow);
+        assert_eq!(platen_speed(&loading, None, 10 * r, Some(5)), slow);
+        let (fast, top) = (Some(fast), fast);
+        assert_eq!(platen_speed(&loading, fast, r - 1, None), top);
+        assert_eq!(platen_speed(&loading, fast, 10 * r, None), top);
         // Ended after step 3r: from the speed of that step down to `slow` in r steps, no faster
         // than the ramp's own rate of change, then constant.
         let end = 3 * r;
         let speeds: Vec<f64> = (end..end + 3 * r)
-            .map(|k| platen_speed(&loading, k, Some(end)))
+            .map(|k| platen_speed(&loading, fast, k, Some(end)))
             .collect();
-        let step = (fast - slow) / r as f64;
-        let mut previous = platen_speed(&loading, end - 1, None);
+        let step = (top - slow) / r as f64;
+        let mut previous = platen_speed(&loading, fast, end - 1, None);
         for &v in &speeds {
             assert!(
                 v <= previous && previous - v <= step * (1.0 + 1e-12),
@@ -582,14 +689,77 @@ mod tests {
             );
             previous = v;
         }
-        assert!((speeds[(r - 1) as usize] - slow).abs() <= 1e-15 * fast);
+        assert!((speeds[(r - 1) as usize] - slow).abs() <= 1e-15 * top);
         assert!(
             speeds[r as usize..]
                 .iter()
                 .all(|&v| v == speeds[r as usize])
         );
         // Ended during the first ramp, at a quarter of the fast speed: down from there.
-        let early = platen_speed(&loading, r / 4, Some(r / 4));
-        assert!(early < fast / 4.0 && early > slow, "{early}");
+        let early = platen_speed(&loading, fast, r / 4, Some(r / 4));
+        assert!(early < top / 4.0 && early > slow, "{early}");
+    }
+
+    /// The study's fast phase on a synthetic break history: no crack for 40 windows, then one per
+    /// window. It never exceeds factor × v, ends at the first window holding its crack count, and
+    /// is at the platen velocity within the ramp steps after it; a fraction 0 ends it at the first
+    /// crack, and cracks present before the test do not count.
+    #[test]
+    fn the_fast_phase_slows_to_the_platen_velocity_within_its_ramp_after_the_cracks_begin() {
+        let mut loading = crate::config::Study::quick().loading;
+        loading.ramp_steps = 1000;
+        let (v, factor) = (loading.platen_velocity, 4.0);
+        let every = window_steps(&loading);
+        let sample = |k: u64, cracks: usize| Sample {
+            step: k,
+            time: 0.0,
+            axial_strain: 0.0,
+            force: 0.0,
+            lateral_strain: 0.0,
+            cracks,
+        };
+        let history = |first_crack_window: u64, before: usize| {
+            move |k: u64| before + (k / every).saturating_sub(first_crack_window) as usize
+        };
+        for (fraction, bonds, before, wanted_cracks) in
+            [(0.0, 5000, 0, 1), (0.001, 5000, 0, 5), (0.001, 5000, 7, 5)]
+        {
+            loading.fast_phase = Some(crate::config::FastPhase {
+                velocity_factor: factor,
+                until_crack_fraction: fraction,
+            });
+            let cracks = history(40, before);
+            let mut c = PlatenControl::new(&loading, bonds, before);
+            let mut speeds = Vec::new();
+            for k in 0..200 * every {
+                speeds.push(c.speed(k));
+                if (k + 1).is_multiple_of(every) {
+                    c.observe(k + 1, &sample(k + 1, cracks(k + 1)));
+                }
+            }
+            let end = c.fast_end.expect("the cracks end the fast phase");
+            assert_eq!(
+                cracks(end) - before,
+                wanted_cracks,
+                "fraction {fraction}: ended at the first window with enough cracks"
+            );
+            assert!(cracks(end - every) - before < wanted_cracks);
+            assert!(
+                speeds.iter().all(|&s| s <= factor * v),
+                "never above its maximum"
+            );
+            assert_eq!(
+                speeds[(end - 1) as usize],
+                factor * v,
+                "fast until the trigger"
+            );
+            let ramp = loading.ramp_steps as usize;
+            let slow_from = end as usize + ramp - 1;
+            assert!(
+                (speeds[slow_from] - v).abs() <= 1e-12 * v,
+                "slow within the ramp"
+            );
+            assert!(speeds[slow_from..].iter().all(|&s| s == speeds[slow_from]));
+        }
     }
 }

@@ -59,14 +59,23 @@ pub struct RateCheckResult {
 /// (mean change, standard error) of pairs, both relative to the mean peak at v/2 [-]; the
 /// standard error is infinite for fewer than two pairs.
 fn statistics(pairs: &[RatePair]) -> (f64, f64) {
-    let n = pairs.len() as f64;
-    let d: Vec<f64> = pairs
+    let (a, b): (Vec<f64>, Vec<f64>) = pairs
         .iter()
-        .map(|p| p.at_velocity.peak_stress - p.at_half.peak_stress)
-        .collect();
-    let reference = pairs.iter().map(|p| p.at_half.peak_stress).sum::<f64>() / n;
+        .map(|p| (p.at_velocity.peak_stress, p.at_half.peak_stress))
+        .unzip();
+    paired_change(&a, &b)
+}
+
+/// The paired rule's statistics of any measured quantity: with d_i = a_i − b_i, (mean(d),
+/// sd(d)/√n) over mean(b) [-] (n − 1 in the sd; the standard error is infinite for fewer than
+/// two pairs). Offsets common to both members of a pair cancel.
+pub fn paired_change(a: &[f64], b: &[f64]) -> (f64, f64) {
+    assert_eq!(a.len(), b.len(), "paired samples");
+    let n = a.len() as f64;
+    let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
+    let reference = b.iter().sum::<f64>() / n;
     let mean = d.iter().sum::<f64>() / n;
-    let se = if pairs.len() < 2 {
+    let se = if a.len() < 2 {
         f64::INFINITY
     } else {
         let var = d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0);

@@ -519,6 +519,12 @@ impl Solver {
         self.state.out[k].force
     }
 
+    /// Moment on piece 2 of ball–ball contact `k` about its centre, lever arm included, from the
+    /// last force update [N·m/m].
+    pub fn contact_moment(&self, k: usize) -> f64 {
+        self.state.out[k].m2
+    }
+
     /// Mean unbalanced force over mean contact force (PFC's `ratio-average`).
     pub fn unbalanced_ratio(&self) -> f64 {
         let b = &self.balls;

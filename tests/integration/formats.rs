@@ -139,10 +139,33 @@ pub fn check_exports(root: &Path, label: &str) {
     let fig = root.join("figures/tiny");
     let stop = Vtp::read(&fig.join(format!("ucs_{label}_stop.vtp")));
     stop.check_sizes();
+    let stop_cracks = Vtp::read(&fig.join(format!("ucs_{label}_stop_cracks.vtp")));
+    stop_cracks.check_sizes();
     let cell = stop.ints("CellData", "cell");
-    let cracks = cell.iter().filter(|&&c| c == 2).count();
-    assert_eq!(stop.field["cracks"], cracks as f64);
+    let cracks = stop_cracks.lines;
+    assert_eq!(stop.field["state_cracks"], cracks as f64);
+    assert_eq!(stop_cracks.field["state_cracks"], cracks as f64);
+    assert_eq!(stop.field["TimeValue"], stop_cracks.field["TimeValue"]);
+    assert_eq!(
+        stop_cracks.points,
+        2 * cracks,
+        "crack points are the segments' ends only"
+    );
     assert_eq!(cell.iter().filter(|&&c| c == 0).count(), stop.verts);
+    assert_eq!(
+        stop.points, stop.verts,
+        "the state file's points are its balls"
+    );
+    // Every crack is counted on its joint, present or separated (`present` = 0).
+    let broken: i64 = stop
+        .ints("CellData", "broken_elements")
+        .iter()
+        .filter(|&&b| b > 0)
+        .sum();
+    assert_eq!(
+        broken, cracks as i64,
+        "broken elements over all joints = cracks"
+    );
     // The crack count of the stop state is the classify stage's (the sweep table's row).
     let sweep = std::fs::read_to_string(fig.join("table_sweep.csv")).unwrap();
     let header: Vec<&str> = sweep.lines().next().unwrap().split(',').collect();
@@ -174,21 +197,21 @@ pub fn check_exports(root: &Path, label: &str) {
     .sum();
     assert_eq!(cracks as f64, classified);
     // Cracks flagged on a grain boundary are the inter-granular ones of the table, and every
-    // joint's flag says whether its two balls' grains differ.
-    let boundary = stop.ints("CellData", "grain_boundary");
-    let on_boundary = cell
+    // contact's flag says whether its two balls' grains differ.
+    let on_boundary = stop_cracks
+        .ints("CellData", "grain_boundary")
         .iter()
-        .zip(&boundary)
-        .filter(|&(&c, &b)| c == 2 && b == 1)
+        .filter(|&&b| b == 1)
         .count();
     assert_eq!(
         on_boundary as f64,
         row[col("inter_tension_at_stop")] + row[col("inter_shear_at_stop")]
     );
+    let boundary = stop.ints("CellData", "grain_boundary");
+    check_section_equilibrium(&fig.join(format!("ucs_{label}_peak.vtp")));
     let grain = stop.ints("PointData", "grain");
     let ends = stop.ints("Lines", "connectivity");
-    let joints = cell.iter().filter(|&&c| c == 1).count();
-    for (k, pair) in ends.chunks(2).take(joints).enumerate() {
+    for (k, pair) in ends.chunks(2).enumerate() {
         let differ = grain[pair[0] as usize] != grain[pair[1] as usize];
         assert_eq!(boundary[stop.verts + k], i64::from(differ), "joint {k}");
     }
@@ -206,18 +229,7 @@ pub fn check_exports(root: &Path, label: &str) {
     // The Parquet history has the CSV's columns and rows, and a unit for every column.
     use polars::prelude::*;
     let pq = std::fs::read(fig.join(format!("history_ucs_{label}.parquet"))).unwrap();
-    let mut reader = ParquetReader::new(std::io::Cursor::new(pq.clone()));
-    let units = reader
-        .get_metadata()
-        .unwrap()
-        .key_value_metadata()
-        .clone()
-        .unwrap()
-        .into_iter()
-        .find(|kv| kv.key == "units")
-        .and_then(|kv| kv.value)
-        .unwrap();
-    let units: BTreeMap<String, String> = serde_json::from_str(&units).unwrap();
+    let units = parquet_units(&pq);
     let df = ParquetReader::new(std::io::Cursor::new(pq))
         .finish()
         .unwrap();
@@ -231,6 +243,45 @@ pub fn check_exports(root: &Path, label: &str) {
     }
     assert_eq!(df.column("cracks").unwrap().dtype(), &DataType::UInt64);
     check_series(&fig, label, &stop);
+    check_table_copy(&fig, "table3_micro_parameters", "E* (GPa)", "GPa");
+    check_table_copy(&fig, "table_geometry", "measured_orientation_deg", "deg");
+}
+
+/// The `units` key–value metadata of a Parquet file: column → unit.
+fn parquet_units(pq: &[u8]) -> BTreeMap<String, String> {
+    use polars::prelude::*;
+    let units = ParquetReader::new(std::io::Cursor::new(pq.to_vec()))
+        .get_metadata()
+        .unwrap()
+        .key_value_metadata()
+        .clone()
+        .unwrap()
+        .into_iter()
+        .find(|kv| kv.key == "units")
+        .and_then(|kv| kv.value)
+        .unwrap();
+    serde_json::from_str(&units).unwrap()
+}
+
+/// The Parquet copy of a text table: the CSV's columns and rows, `column` numeric with `unit`.
+fn check_table_copy(fig: &Path, stem: &str, column: &str, unit: &str) {
+    use polars::prelude::*;
+    let pq = std::fs::read(fig.join(format!("{stem}.parquet"))).unwrap();
+    let units = parquet_units(&pq);
+    let df = ParquetReader::new(std::io::Cursor::new(pq))
+        .finish()
+        .unwrap();
+    let csv = std::fs::read_to_string(fig.join(format!("{stem}.csv"))).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let names: Vec<&str> = df.get_column_names().iter().map(|n| n.as_str()).collect();
+    assert_eq!(names, header, "{stem}");
+    assert_eq!(df.height(), csv.lines().count() - 1, "{stem}");
+    assert_eq!(
+        df.column(column).unwrap().dtype(),
+        &DataType::Float64,
+        "{stem}"
+    );
+    assert_eq!(units[column], unit, "{stem}");
 }
 
 /// The UCS time series of `label` (the tiny study asks for 3 states in between): the .pvd lists
@@ -267,20 +318,66 @@ fn check_series(fig: &Path, label: &str, stop: &Vtp) {
         let v = Vtp::read(&fig.join(file));
         v.check_sizes();
         assert_eq!(v.verts, stop.verts, "{file}");
-        assert_eq!(v.field["time_s"], *time, "{file}");
-        let cracks = v
-            .ints("CellData", "cell")
-            .iter()
-            .filter(|&&c| c == 2)
-            .count() as f64;
-        assert_eq!(v.field["cracks"], cracks, "{file}");
+        assert_eq!(v.field["TimeValue"], *time, "{file}");
+        let crack_file = file.replace(".vtp", "_cracks.vtp");
+        let c = Vtp::read(&fig.join(&crack_file));
+        c.check_sizes();
+        let cracks = c.lines as f64;
+        assert_eq!(v.field["state_cracks"], cracks, "{file}");
+        assert_eq!(c.field["TimeValue"], *time, "{crack_file}");
         assert!(
-            *time > last.0 && v.field["step"] > last.1 && cracks >= last.2,
+            *time > last.0 && v.field["state_step"] > last.1 && cracks >= last.2,
             "{file}"
         );
-        last = (*time, v.field["step"], cracks);
+        last = (*time, v.field["state_step"], cracks);
     }
-    assert_eq!(last.2, stop.field["cracks"]);
+    assert_eq!(last.2, stop.field["state_cracks"]);
+}
+
+/// Equilibrium at the peak, read from the file alone: the forces of the contacts that cross the
+/// specimen's mid-height, as they act on their upper ball, add up to the platen reaction of the
+/// same state (FieldData `platen_force_n_m`). Not to rounding: the test is dynamic, and the
+/// balls' inertia and local damping carry the rest — in the tiny study (189 balls, 0.1 m/s) the
+/// section force runs smoothly from the bottom platen's reaction to the top one's with a 7 % dip
+/// at mid-height, so 10 % is the bound here (the smooth joints crossing mid-height carry 96 % of
+/// it, the flat joints 4 %).
+fn check_section_equilibrium(path: &Path) {
+    let v = Vtp::read(path);
+    v.check_sizes();
+    let coords: Vec<f64> = v.arrays[&("Points".to_string(), "coordinates".to_string())]
+        .1
+        .iter()
+        .map(|t| t.parse().unwrap())
+        .collect();
+    let y = |p: usize| coords[3 * p + 1];
+    let (lo, hi) = (0..v.points)
+        .map(y)
+        .fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(x), b.max(x)));
+    let mid = 0.5 * (lo + hi);
+    let force: Vec<f64> = v.arrays[&("CellData".to_string(), "force_n_m".to_string())]
+        .1
+        .iter()
+        .map(|t| t.parse().unwrap())
+        .collect();
+    let ends = v.ints("Lines", "connectivity");
+    let mut section = 0.0;
+    let mut crossing = 0;
+    for (k, pair) in ends.chunks(2).enumerate() {
+        let (p1, p2) = (pair[0] as usize, pair[1] as usize);
+        if (y(p1) < mid) == (y(p2) < mid) {
+            continue;
+        }
+        crossing += 1;
+        // force_n_m acts on piece 2 (the second end); on the upper ball it is ± that.
+        let fy = force[3 * (v.verts + k) + 1];
+        section += if y(p2) > y(p1) { fy } else { -fy };
+    }
+    let platen = v.field["platen_force_n_m"];
+    assert!(crossing > 10, "{crossing} contacts cross mid-height");
+    assert!(
+        (section / platen - 1.0).abs() < 0.10,
+        "section force {section} N/m against the platen reaction {platen} N/m ({crossing} contacts)"
+    );
 }
 
 /// Every SVG in `dir`, laid out by usvg (the renderer of resvg) with the system fonts: every text

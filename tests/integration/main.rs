@@ -6,6 +6,7 @@ mod common;
 mod contract;
 mod formats;
 mod geometry;
+mod golden;
 mod lab;
 mod physics;
 mod pipeline;

@@ -518,30 +518,38 @@ fn forces_are_equal_and_opposite_and_rigid_motion_leaves_them_unchanged() {
     }
 }
 
+/// `f` on a fresh specimen of 3000 balls of `study`, in a pool of `threads` threads.
+fn in_pool<T: Send>(
+    threads: usize,
+    study: &gbm2d::config::Study,
+    f: impl FnOnce(gbm2d::solver::Solver) -> T + Send,
+) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(|| f(gbm2d::bench::specimen(study, 3000).unwrap().solver))
+}
+
 #[test]
 fn a_breaking_specimen_is_bit_identical_for_1_2_and_4_threads() {
     let study = gbm2d::config::Study::quick();
     let run = |threads: usize| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap()
-            .install(|| {
-                let mut s = gbm2d::bench::specimen(&study, 3000).unwrap().solver;
-                // Fast platens so bonds break within the test.
-                s.walls[0].velocity = [0.0, 0.5];
-                s.walls[1].velocity = [0.0, -0.5];
-                s.run(4000).unwrap();
-                let bits: Vec<u64> = s
-                    .balls
-                    .x
-                    .iter()
-                    .chain(&s.balls.y)
-                    .chain(&s.balls.spin)
-                    .map(|v| v.to_bits())
-                    .collect();
-                (bits, s.breaks.len(), s.walls[1].force[1].to_bits())
-            })
+        in_pool(threads, &study, |mut s| {
+            // Fast platens so bonds break within the test.
+            s.walls[0].velocity = [0.0, 0.5];
+            s.walls[1].velocity = [0.0, -0.5];
+            s.run(4000).unwrap();
+            let bits: Vec<u64> = s
+                .balls
+                .x
+                .iter()
+                .chain(&s.balls.y)
+                .chain(&s.balls.spin)
+                .map(|v| v.to_bits())
+                .collect();
+            (bits, s.breaks.len(), s.walls[1].force[1].to_bits())
+        })
     };
     let one = run(1);
     assert!(
@@ -550,4 +558,43 @@ fn a_breaking_specimen_is_bit_identical_for_1_2_and_4_threads() {
     );
     assert_eq!(one, run(2));
     assert_eq!(one, run(4));
+}
+
+/// The activity-controlled platen (`[loading.fast_phase]`) on a breaking specimen: the same bits
+/// for 1 and 2 threads, and it did switch to the slow phase (so the switch itself was compared).
+#[test]
+fn the_fast_phase_is_bit_identical_for_1_and_2_threads() {
+    use gbm2d::protocol::platens::{BOTTOM, FreeSides, TOP, run, window_steps};
+    let mut study = gbm2d::config::Study::quick();
+    study.loading.platen_velocity = 0.1;
+    study.loading.ramp_steps = 400;
+    study.loading.max_axial_strain = 6e-4;
+    study.loading.fast_phase = Some(gbm2d::config::FastPhase {
+        velocity_factor: 4.0,
+        until_crack_fraction: 0.0,
+    });
+    let test = |threads: usize| {
+        in_pool(threads, &study, |mut s| {
+            let length0 = s.walls[TOP].a[1] - s.walls[BOTTOM].a[1];
+            let bar = indicatif::ProgressBar::hidden();
+            let r = run(&mut s, &study.loading, length0, &mut FreeSides, 0, &bar).unwrap();
+            let bits: Vec<u64> = r
+                .samples
+                .iter()
+                .flat_map(|x| [x.force, x.axial_strain])
+                .chain(s.balls.x.iter().chain(&s.balls.y).copied())
+                .map(f64::to_bits)
+                .collect();
+            // Steps of this test (the loop's count, the fast phase's end is in it).
+            let steps = r.samples.len() as u64 * window_steps(&study.loading);
+            (bits, r.cracks.len(), r.fast_end, steps)
+        })
+    };
+    let one = test(1);
+    let (end, steps) = (one.2.expect("the first crack ended the fast phase"), one.3);
+    assert!(
+        end + study.loading.ramp_steps < steps,
+        "the slow phase ran: fast phase ended at step {end} of {steps}"
+    );
+    assert_eq!(one, test(2));
 }

@@ -56,7 +56,9 @@ fn inputs(p: &Params, ctx: &Context, out: &mut Outputs) -> Result<Inputs> {
                     // history, so that any curve can be replotted and thresholds computed.
                     for (file, name) in [
                         ("peak.vtp", format!("ucs_{label}_peak.vtp")),
+                        ("peak_cracks.vtp", format!("ucs_{label}_peak_cracks.vtp")),
                         ("stop.vtp", format!("ucs_{label}_stop.vtp")),
+                        ("stop_cracks.vtp", format!("ucs_{label}_stop_cracks.vtp")),
                         ("history.csv", format!("history_ucs_{label}.csv")),
                         ("history.parquet", format!("history_ucs_{label}.parquet")),
                     ] {
@@ -65,17 +67,25 @@ fn inputs(p: &Params, ctx: &Context, out: &mut Outputs) -> Result<Inputs> {
                     // Its time series, when the study asked for one: every state and a .pvd.
                     if u.dir.join(SERIES.file).is_file() {
                         let frames: Vec<SeriesFrame> = ctx.load(u, &SERIES)?;
-                        let mut pvd = Vec::new();
+                        let (mut pvd, mut cracks_pvd) = (Vec::new(), Vec::new());
                         for f in &frames {
+                            let cracks = crate::export::vtk::cracks_file(&f.file);
                             let name = format!("ucs_{label}_{}", f.file);
+                            let cracks_name = format!("ucs_{label}_{cracks}");
                             if f.file.starts_with("series_") {
                                 out.insert(name.clone(), ctx.read(u, &f.file)?);
+                                out.insert(cracks_name.clone(), ctx.read(u, &cracks)?);
                             }
                             pvd.push((f.time_s, name));
+                            cracks_pvd.push((f.time_s, cracks_name));
                         }
                         out.insert(
                             format!("ucs_{label}_series.pvd"),
                             crate::export::vtk::pvd(&pvd).into_bytes(),
+                        );
+                        out.insert(
+                            format!("ucs_{label}_cracks_series.pvd"),
+                            crate::export::vtk::pvd(&cracks_pvd).into_bytes(),
                         );
                     }
                     Some(UcsData {
@@ -143,7 +153,7 @@ fn grain_files(p: &Params, grains: &[Grain], ball_grains: &[u32]) -> (Vec<u8>, V
 
 impl Stage for Figures {
     const NAME: &'static str = "figures";
-    const VERSION: u32 = 23;
+    const VERSION: u32 = 25;
 
     type Params = Params;
 
@@ -196,9 +206,14 @@ impl Stage for Figures {
                 );
             }
         }
+        let minerals: Vec<(String, String)> = p
+            .minerals
+            .iter()
+            .map(|m| (m.name.clone(), m.short.clone()))
+            .collect();
         out.insert(
             "vtk_codes.json".into(),
-            crate::export::vtk::CODES_JSON.as_bytes().to_vec(),
+            crate::export::vtk::codes_json(&minerals).into_bytes(),
         );
         Ok(out)
     }

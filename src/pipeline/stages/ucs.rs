@@ -1,8 +1,9 @@
 //! ucs: one uniaxial compression test of one case with the calibrated micro-parameters. Outputs
 //! the stress–strain–lateral-strain history, the summary, the crack catalog and VTK states of
-//! balls, joints and cracks at the peak and at the stop ([`crate::export::vtk::snapshot`]); when
-//! the study asks (`[export] ucs_series_states`), states in between (`series_NN.vtp`) and the
-//! frame list of the whole series (`series.json`, [`SeriesFrame`]).
+//! balls and contacts at the peak and at the stop ([`crate::export::vtk::snapshot`]) with their
+//! cracks beside them (`peak_cracks.vtp`, [`crate::export::vtk::cracks`]); when the study asks
+//! (`[export] ucs_series_states`), states in between (`series_NN.vtp`, `series_NN_cracks.vtp`)
+//! and the frame list of the whole series (`series.json`, [`SeriesFrame`]).
 
 use crate::config::{Loading, Study};
 use crate::error::Result;
@@ -48,7 +49,7 @@ impl Params {
 
 impl Stage for Ucs {
     const NAME: &'static str = "ucs";
-    const VERSION: u32 = 5;
+    const VERSION: u32 = 7;
 
     type Params = Params;
 
@@ -84,6 +85,10 @@ impl Stage for Ucs {
                     file.clone(),
                     vtk::snapshot(&spec, state, &run.cracks, &meta).into_bytes(),
                 );
+                out.insert(
+                    vtk::cracks_file(&file),
+                    vtk::cracks(state, &run.cracks, &meta).into_bytes(),
+                );
                 frames.push((file, state));
             }
             frames.extend([
@@ -111,15 +116,17 @@ impl Stage for Ucs {
             ("history.csv".to_string(), csv),
             ("history.parquet".to_string(), pq),
             CRACKS.output(&run.cracks)?,
-            (
-                "peak.vtp".to_string(),
-                vtk::snapshot(&spec, &run.at_peak, &run.cracks, &meta).into_bytes(),
-            ),
-            (
-                "stop.vtp".to_string(),
-                vtk::snapshot(&spec, &run.at_stop, &run.cracks, &meta).into_bytes(),
-            ),
         ]);
+        for (file, state) in [("peak.vtp", &run.at_peak), ("stop.vtp", &run.at_stop)] {
+            out.insert(
+                file.to_string(),
+                vtk::snapshot(&spec, state, &run.cracks, &meta).into_bytes(),
+            );
+            out.insert(
+                vtk::cracks_file(file),
+                vtk::cracks(state, &run.cracks, &meta).into_bytes(),
+            );
+        }
         Ok(out)
     }
 }

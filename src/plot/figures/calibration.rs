@@ -136,7 +136,7 @@ pub fn fig08b_sensitivity(inp: &Inputs, out: &mut Files) -> Result<()> {
             })
             .collect(),
     };
-    sensitivity.insert_into(out, "fig08b_sensitivity");
+    sensitivity.insert_into(out, "fig08b_sensitivity")?;
     Ok(())
 }
 
@@ -237,7 +237,7 @@ pub fn table2_macro_properties(inp: &Inputs, out: &mut Files) -> Result<()> {
             })
             .collect(),
     };
-    table2.insert_into(out, "table2_macro_properties");
+    table2.insert_into(out, "table2_macro_properties")?;
     Ok(())
 }
 
@@ -309,7 +309,7 @@ pub fn table3_micro_parameters(inp: &Inputs, out: &mut Files) -> Result<()> {
         ]),
         rows,
     };
-    table3.insert_into(out, "table3_micro_parameters");
+    table3.insert_into(out, "table3_micro_parameters")?;
     Ok(())
 }
 
@@ -355,7 +355,7 @@ pub fn table_rate_check(inp: &Inputs, out: &mut Files) -> Result<()> {
             })
             .collect(),
     };
-    rate.insert_into(out, "table_rate_check");
+    rate.insert_into(out, "table_rate_check")?;
     Ok(())
 }
 

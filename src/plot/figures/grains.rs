@@ -301,6 +301,16 @@ pub fn table_geometry(inp: &Inputs, out: &mut Files) -> Result<()> {
             a.normal_from_nearest_edge
         ));
     }
+    let mut lines = rows
+        .lines()
+        .map(|l| l.split(',').map(String::from).collect::<Vec<_>>());
+    let header = lines.next().unwrap_or_default();
+    let body: Vec<Vec<String>> = lines.collect();
+    let file = "table_geometry.parquet";
+    out.insert(
+        file.into(),
+        crate::export::table::text_table(file, &header, &body)?,
+    );
     out.insert("table_geometry.csv".into(), rows.into_bytes());
     Ok(())
 }

@@ -1,0 +1,83 @@
+//! What the loading examples (`rate_ladder`, `fast_phase`) read of a study that has been run:
+//! its calibration and the isotropic specimens of its rate check, from the cache.
+
+use anyhow::Context as _;
+use gbm2d::calibration::Calibrated;
+use gbm2d::config::Study;
+use gbm2d::packing::AssembledSpecimen;
+use gbm2d::pipeline::artifact::{CALIBRATED, SPECIMEN};
+use gbm2d::pipeline::{Cache, StageKind, resolve};
+use gbm2d::protocol::uniaxial::{self, UcsSummary};
+use std::path::PathBuf;
+
+/// The study's calibration and its rate-check specimens, replica 0 first.
+pub struct RateInputs {
+    /// The calibrate stage's output.
+    pub calibrated: Calibrated,
+    /// (replica, cached specimen file), in replica order.
+    pub specimens: Vec<(u32, PathBuf)>,
+}
+
+impl RateInputs {
+    /// Read them from `cache`; a missing entry asks for `gbm2d run` first.
+    pub fn of(study: &Study, cache: &Cache) -> anyhow::Result<RateInputs> {
+        let (plan, _, dirs) = resolve(study, cache)?;
+        let dir = |i: usize| {
+            dirs[i].clone().with_context(|| {
+                format!(
+                    "{} is not cached: run `gbm2d run` first",
+                    plan.instances[i].id
+                )
+            })
+        };
+        let cal = plan.single(StageKind::Calibrate)?;
+        let calibrated = serde_json::from_slice(&std::fs::read(dir(cal)?.join(CALIBRATED.file))?)?;
+        let rate = plan.single(StageKind::RateCheck)?;
+        let mut specimens = plan.instances[rate]
+            .deps
+            .iter()
+            .copied()
+            .filter(|&d| plan.instances[d].stage == StageKind::Assemble)
+            .map(|d| {
+                let replica = plan.instances[d].replica.unwrap_or(0);
+                Ok((replica, dir(d)?.join(SPECIMEN.file)))
+            })
+            .collect::<anyhow::Result<Vec<_>>>()?;
+        specimens.sort_by_key(|s| s.0);
+        Ok(RateInputs {
+            calibrated,
+            specimens,
+        })
+    }
+}
+
+/// A cached specimen file.
+pub fn specimen(file: &std::path::Path) -> anyhow::Result<AssembledSpecimen> {
+    Ok(serde_json::from_slice(&std::fs::read(file)?)?)
+}
+
+/// The cached specimen `file` loaded under `a` and under `b`, side by side (each test is
+/// deterministic whatever the thread count, so running them together changes no result).
+pub fn two_tests(
+    study: &Study,
+    calibrated: &Calibrated,
+    file: &std::path::Path,
+    a: &gbm2d::config::Loading,
+    b: &gbm2d::config::Loading,
+) -> anyhow::Result<(UcsSummary, UcsSummary)> {
+    let spec = specimen(file)?;
+    let bar = indicatif::ProgressBar::hidden();
+    let run = |l| {
+        uniaxial::run(
+            &spec,
+            &calibrated.table,
+            l,
+            study.particles.density,
+            0,
+            &bar,
+        )
+        .map(|(_, s, _)| s)
+    };
+    let (x, y) = rayon::join(|| run(a), || run(b));
+    Ok((x?, y?))
+}
