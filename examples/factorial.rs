@@ -11,9 +11,12 @@
 //! N = `linear` (default) or `flat` (unbonded flat joints).
 //!
 //! ```text
-//! cargo run --release --example factorial -- run CACHE_DIR STUDY OUT.csv REPLICAS BUDGET CELL ...
+//! cargo run --release --example factorial -- run CACHE_DIR STUDY OUT.csv REPLICAS|FIRST..END BUDGET CELL ...
 //! cargo run --release --example factorial -- summarize OUT_DIR TITLE IN.csv ...
 //! cargo run --release --example factorial -- pairs CACHE_DIR STUDY FACTORIAL.csv OUT.csv CELL
+//! cargo run --release --example factorial -- sweep CACHE_DIR STUDY FACTORIAL.csv OUT.csv CELL REPLICAS R THETA_DEG ...
+//! cargo run --release --example factorial -- biaxial CACHE_DIR STUDY FACTORIAL.csv OUT.csv CELL REPLICAS SIGMA3_MPA ...
+//! cargo run --release --example factorial -- sweep-summary OUT_DIR TITLE SWEEP.csv [BIAXIAL.csv]
 //! ```
 //!
 //! `run` needs nothing in the cache beforehand: it computes the study's calibrate entry (the
@@ -27,17 +30,22 @@
 //! `pairs` is the paired rate rule (physics.md, Decisions) on a cell's recalibrated replicas: each
 //! replica's specimen, with the multipliers its `run` line in FACTORIAL.csv reached, loaded at the
 //! study's platen velocity v and at v/2; one CSV line per replica to OUT.csv (peak, E, ν and the
-//! cracks at the stop at both velocities), resumable like `run`.
+//! cracks at the stop at both velocities), resumable like `run`. `sweep` loads the same
+//! recalibrated replicas as UCS specimens at aspect ratio R and each θ (the orientation sweep of a
+//! variant: peak, E, ν and the crack mix at the stop), `biaxial` their isotropic specimens at each
+//! σ3 (the variant's own φ), and `sweep-summary` turns those files into `sweep.md` and
+//! `sweep.svg`.
 
 use anyhow::Context as _;
 use gbm2d::calibration::variant::{VariantOutcome, calibrate_modulus_and_tensile, start_jacobian};
 use gbm2d::calibration::{Calibrated, Measured};
 use gbm2d::config::{BoundaryKinematics, FarPairs, Microstructure, NewContactModel, Study};
-use gbm2d::contact::assignment::{MaterialTable, Materials};
+use gbm2d::contact::LawKind;
+use gbm2d::contact::assignment::{MaterialTable, Materials, Multipliers};
 use gbm2d::contact::{ContactLaw, Mode};
 use gbm2d::packing::AssembledSpecimen;
 use gbm2d::pipeline::{Options, run_with_upstream};
-use gbm2d::protocol::{brazilian, direct_tension, uniaxial};
+use gbm2d::protocol::{biaxial, brazilian, direct_tension, uniaxial};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -116,16 +124,29 @@ impl Cell {
 
 const HEADER: &str = "cell,replica,ucs_mpa,tensile_mpa,ucs_over_tensile,young_gpa,poisson,shear_share,intra_share,coordination_installed,coordination_bonded,modulus_multiplier,tensile_multiplier,evaluations,converged,steps,wall_s,direct_tension_mpa,ucs_over_direct_tension";
 
+/// The cached specimen of one case (aspect ratio `ar`, orientation `theta` [deg]) and replica.
+fn specimen_at(
+    study: &Study,
+    opts: &Options,
+    kind: &str,
+    (ar, theta): (f64, f64),
+    r: u32,
+) -> anyhow::Result<AssembledSpecimen> {
+    let id = format!("assemble/{kind}-R{ar:.2}-th{theta:03.0}/r{r}");
+    let dir = run_with_upstream(study, opts, &id)?;
+    Ok(serde_json::from_slice(&std::fs::read(
+        dir.join(gbm2d::pipeline::artifact::SPECIMEN.file),
+    )?)?)
+}
+
+/// The isotropic specimen (R = 1, θ = 0) of a replica.
 fn specimen(
     study: &Study,
     opts: &Options,
     kind: &str,
     r: u32,
 ) -> anyhow::Result<AssembledSpecimen> {
-    let dir = run_with_upstream(study, opts, &format!("assemble/{kind}-R1.00-th000/r{r}"))?;
-    Ok(serde_json::from_slice(&std::fs::read(
-        dir.join(gbm2d::pipeline::artifact::SPECIMEN.file),
-    )?)?)
+    specimen_at(study, opts, kind, (1.0, 0.0), r)
 }
 
 /// One evaluation's extra results: the UCS test's crack mix and both tests' steps.
@@ -245,11 +266,15 @@ fn setup(cache_dir: &Path, base: &Study) -> anyhow::Result<(Options, Calibrated)
 
 /// Whether `out` already holds the line of (cell, replica): runs resume and share cells.
 fn done(out: &Path, cell: &Cell, replica: u32) -> bool {
-    let prefix = format!("{},{replica},", cell.name());
+    holds(out, &format!("{},{replica},", cell.name()))
+}
+
+/// Whether `out` already holds a line starting with `prefix`.
+fn holds(out: &Path, prefix: &str) -> bool {
     std::fs::read_to_string(out)
         .unwrap_or_default()
         .lines()
-        .any(|l| l.starts_with(&prefix))
+        .any(|l| l.starts_with(prefix))
 }
 
 /// Print `line` and append it to `out`, writing `header` first into a new file.
@@ -267,12 +292,17 @@ fn append(out: &Path, header: &str, line: &str) -> anyhow::Result<()> {
 }
 
 fn run(args: &[String]) -> anyhow::Result<()> {
-    let usage = "usage: factorial run CACHE_DIR STUDY OUT.csv REPLICAS BUDGET CELL ...";
+    let usage = "usage: factorial run CACHE_DIR STUDY OUT.csv REPLICAS|FIRST..END BUDGET CELL ...";
     anyhow::ensure!(args.len() >= 6, "{usage}");
     let cache_dir = PathBuf::from(&args[0]);
     let base = Study::load(Path::new(&args[1]))?;
     let out = PathBuf::from(&args[2]);
-    let replicas: u32 = args[3].parse().context(usage)?;
+    // REPLICAS: N (replicas 0 … N − 1) or FIRST..END (FIRST … END − 1, to split replicas over
+    // processes).
+    let replicas: std::ops::Range<u32> = match args[3].split_once("..") {
+        Some((a, b)) => a.parse().context(usage)?..b.parse().context(usage)?,
+        None => 0..args[3].parse().context(usage)?,
+    };
     let budget: u32 = args[4].parse().context(usage)?;
     let cells: Vec<Cell> = args[5..]
         .iter()
@@ -280,7 +310,7 @@ fn run(args: &[String]) -> anyhow::Result<()> {
         .collect::<anyhow::Result<_>>()?;
     let (opts, calibrated) = setup(&cache_dir, &base)?;
     for cell in &cells {
-        for r in 0..replicas {
+        for r in replicas.clone() {
             if done(&out, cell, r) {
                 continue;
             }
@@ -477,6 +507,30 @@ fn summarize(args: &[String]) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The multipliers each replica of `cell` reached in a `run` file (`name` names it in errors), as
+/// printed there (4 decimals): `pairs`, `sweep` and `biaxial` load the specimens with them.
+fn reached(
+    calibrated: &Calibrated,
+    factorial: &str,
+    name: &str,
+    cell: &Cell,
+) -> anyhow::Result<Vec<(u32, Multipliers)>> {
+    let column = |c: &str| HEADER.split(',').position(|h| h == c).unwrap();
+    let rows: Vec<(u32, Multipliers)> = factorial
+        .lines()
+        .map(|l| l.split(',').collect::<Vec<_>>())
+        .filter(|f| f[0] == cell.name())
+        .map(|f| {
+            let mut m = calibrated.multipliers;
+            m.modulus = f[column("modulus_multiplier")].parse()?;
+            m.tensile = f[column("tensile_multiplier")].parse()?;
+            Ok((f[1].parse()?, m))
+        })
+        .collect::<anyhow::Result<_>>()?;
+    anyhow::ensure!(!rows.is_empty(), "{name} has no line of {}", cell.name());
+    Ok(rows)
+}
+
 const PAIRS_HEADER: &str = "cell,replica,velocity_m_s,ucs_mpa,ucs_half_mpa,relative_change,young_gpa,young_half_gpa,poisson,poisson_half,cracks_at_stop,cracks_at_stop_half,steps,steps_half,wall_s";
 
 fn pairs(args: &[String]) -> anyhow::Result<()> {
@@ -489,26 +543,10 @@ fn pairs(args: &[String]) -> anyhow::Result<()> {
     let out = PathBuf::from(&args[3]);
     let cell = Cell::parse(&args[4])?;
     let (opts, calibrated) = setup(&cache_dir, &base)?;
-    let column = |name: &str| HEADER.split(',').position(|c| c == name).unwrap();
-    let rows: Vec<Vec<&str>> = factorial
-        .lines()
-        .map(|l| l.split(',').collect::<Vec<_>>())
-        .filter(|f| f[0] == cell.name())
-        .collect();
-    anyhow::ensure!(
-        !rows.is_empty(),
-        "{} has no line of {}",
-        args[2],
-        cell.name()
-    );
-    for f in rows {
-        let replica: u32 = f[1].parse()?;
+    for (replica, m) in reached(&calibrated, &factorial, &args[2], &cell)? {
         if done(&out, &cell, replica) {
             continue;
         }
-        let mut m = calibrated.multipliers;
-        m.modulus = f[column("modulus_multiplier")].parse()?;
-        m.tensile = f[column("tensile_multiplier")].parse()?;
         let s = cell.study(&base, replica + 1);
         let spec = specimen(&s, &opts, "ucs", replica)?;
         let table = MaterialTable::new(&Materials::of(&s), &m);
@@ -541,12 +579,410 @@ fn pairs(args: &[String]) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// What `sweep` and `biaxial` read: CACHE_DIR STUDY FACTORIAL.csv OUT.csv CELL REPLICAS, then
+/// numbers; the runs are the first REPLICAS recalibrated replicas of the cell.
+struct Recalibrated {
+    base: Study,
+    out: PathBuf,
+    cell: Cell,
+    opts: Options,
+    runs: Vec<(u32, Multipliers)>,
+    numbers: Vec<f64>,
+}
+
+impl Recalibrated {
+    fn load(args: &[String], usage: &str) -> anyhow::Result<Recalibrated> {
+        anyhow::ensure!(args.len() >= 7, "{usage}");
+        let base = Study::load(Path::new(&args[1]))?;
+        let factorial = std::fs::read_to_string(&args[2])
+            .with_context(|| format!("cannot read {}", args[2]))?;
+        let cell = Cell::parse(&args[4])?;
+        let replicas: u32 = args[5].parse().context(usage.to_string())?;
+        let numbers = args[6..]
+            .iter()
+            .map(|a| a.parse().context(usage.to_string()))
+            .collect::<anyhow::Result<_>>()?;
+        let (opts, calibrated) = setup(Path::new(&args[0]), &base)?;
+        let mut runs = reached(&calibrated, &factorial, &args[2], &cell)?;
+        runs.retain(|(r, _)| *r < replicas);
+        Ok(Recalibrated {
+            base,
+            out: PathBuf::from(&args[3]),
+            cell,
+            opts,
+            runs,
+            numbers,
+        })
+    }
+}
+
+const SWEEP_HEADER: &str = "cell,replica,aspect_ratio,orientation_deg,ucs_mpa,young_gpa,poisson,cracks_at_stop,shear_share,inter_share,inter_shear_share,steps,wall_s";
+
+/// The orientation sweep of a cell: each replica's specimen at aspect ratio R and each θ, loaded
+/// with the multipliers its replica reached (its own variant calibration), one CSV line per
+/// (replica, θ): peak, E, ν and the crack mix at the 70 % stop.
+fn sweep(args: &[String]) -> anyhow::Result<()> {
+    let usage = "usage: factorial sweep CACHE_DIR STUDY FACTORIAL.csv OUT.csv CELL REPLICAS R THETA_DEG ...";
+    let l = Recalibrated::load(args, usage)?;
+    anyhow::ensure!(l.numbers.len() >= 2, "{usage}");
+    let (ar, thetas) = (l.numbers[0], &l.numbers[1..]);
+    let (cell, base, opts, out) = (&l.cell, &l.base, &l.opts, &l.out);
+    for &theta in thetas {
+        for &(replica, m) in &l.runs {
+            let prefix = format!("{},{replica},{ar},{theta},", cell.name());
+            if holds(out, &prefix) {
+                continue;
+            }
+            let s = cell.study(base, replica + 1);
+            let spec = specimen_at(&s, opts, "ucs", (ar, theta), replica)?;
+            let table = MaterialTable::new(&Materials::of(&s), &m);
+            let bar = indicatif::ProgressBar::hidden();
+            let t = std::time::Instant::now();
+            let (run, u, _) =
+                uniaxial::run(&spec, &table, &s.loading, s.particles.density, 0, &bar)?;
+            let cracks = &run.cracks[..u.cracks_at_stop.min(run.cracks.len())];
+            let share = |f: &dyn Fn(&gbm2d::record::BreakEvent) -> bool| {
+                cracks.iter().filter(|c| f(c)).count() as f64 / cracks.len().max(1) as f64
+            };
+            let inter = |c: &gbm2d::record::BreakEvent| c.law == LawKind::SmoothJoint;
+            let line = format!(
+                "{prefix}{:.3},{:.2},{:.4},{},{:.5},{:.5},{:.5},{},{:.0}\n",
+                u.peak_stress * 1e-6,
+                u.young_modulus * 1e-9,
+                u.poisson_ratio,
+                u.cracks_at_stop,
+                share(&|c| c.mode == Mode::Shear),
+                share(&inter),
+                share(&|c| inter(c) && c.mode == Mode::Shear),
+                u.steps,
+                t.elapsed().as_secs_f64()
+            );
+            append(out, SWEEP_HEADER, &line)?;
+        }
+    }
+    Ok(())
+}
+
+const BIAXIAL_HEADER: &str =
+    "cell,replica,confining_mpa,peak_axial_mpa,post_peak,peak_strain,steps,wall_s";
+
+/// Biaxial tests of a cell's isotropic specimens (R = 1, θ = 0) at each σ3, with the multipliers
+/// each replica reached: the model's own friction angle for the critical angle 45° − φ/2.
+fn biaxial_tests(args: &[String]) -> anyhow::Result<()> {
+    let usage = "usage: factorial biaxial CACHE_DIR STUDY FACTORIAL.csv OUT.csv CELL REPLICAS SIGMA3_MPA ...";
+    let l = Recalibrated::load(args, usage)?;
+    let (cell, base, opts, out, sigma3) = (&l.cell, &l.base, &l.opts, &l.out, &l.numbers);
+    for &(replica, m) in &l.runs {
+        for &s3 in sigma3 {
+            let prefix = format!("{},{replica},{s3},", cell.name());
+            if holds(out, &prefix) {
+                continue;
+            }
+            let s = cell.study(base, replica + 1);
+            let spec = specimen(&s, opts, "ucs", replica)?;
+            let table = MaterialTable::new(&Materials::of(&s), &m);
+            let bar = indicatif::ProgressBar::hidden();
+            let t = std::time::Instant::now();
+            let (_, b) = biaxial::run(
+                &spec,
+                &table,
+                &s.loading,
+                s.particles.density,
+                s3 * 1e6,
+                &bar,
+            )?;
+            let line = format!(
+                "{prefix}{:.3},{},{:.6},{},{:.0}\n",
+                b.peak_axial_stress * 1e-6,
+                b.stop == gbm2d::protocol::platens::StopReason::PostPeak,
+                b.peak_strain,
+                b.steps,
+                t.elapsed().as_secs_f64()
+            );
+            append(out, BIAXIAL_HEADER, &line)?;
+        }
+    }
+    Ok(())
+}
+
+/// Rows of a CSV written by this example, split into fields, header dropped.
+fn csv_rows(path: &str) -> anyhow::Result<Vec<Vec<String>>> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {path}"))?;
+    Ok(text
+        .lines()
+        .skip(1)
+        .filter(|l| !l.is_empty())
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect())
+}
+
+/// A two-panel SVG of the sweep: UCS and the shear-crack share against θ, each replica's value
+/// as a small dot and the replica mean ± 1 sd as a line with bars.
+fn sweep_figure(title: &str, by_theta: &[(f64, Vec<(f64, f64)>)]) -> String {
+    let (w, left, pw, ph, gap) = (760.0, 80.0, 600.0, 260.0, 90.0);
+    let mut s = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{:.0}\" font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"10\" y=\"24\" font-size=\"14\">{}</text>\n",
+        60.0 + 2.0 * ph + gap + 50.0,
+        title.replace('&', "&amp;").replace('<', "&lt;")
+    );
+    let tmax = by_theta.iter().map(|t| t.0).fold(1.0, f64::max);
+    let x = |t: f64| left + pw * t / tmax;
+    for (panel, (label, pick)) in [("UCS (MPa)", 0usize), ("shear cracks at the stop (%)", 1)]
+        .iter()
+        .enumerate()
+    {
+        let top = 50.0 + panel as f64 * (ph + gap);
+        let vals = |v: &(f64, f64)| if *pick == 0 { v.0 } else { 100.0 * v.1 };
+        let top_value = by_theta
+            .iter()
+            .flat_map(|(_, r)| r.iter().map(vals))
+            .fold(if *pick == 0 { 10.0 } else { 1.0 }, f64::max)
+            * 1.1;
+        // At most six ticks on a round step (1, 2 or 5 × 10^k).
+        let raw = top_value / 6.0;
+        let mag = 10f64.powf(raw.log10().floor());
+        let step = [1.0, 2.0, 5.0, 10.0]
+            .iter()
+            .map(|m| m * mag)
+            .find(|s| *s >= raw)
+            .unwrap_or(10.0 * mag);
+        let ticks = (top_value / step).ceil() as u32;
+        let ymax = f64::from(ticks) * step;
+        let y = |v: f64| top + ph * (1.0 - v / ymax);
+        s.push_str(&format!(
+            "<rect x=\"{left}\" y=\"{top}\" width=\"{pw}\" height=\"{ph}\" fill=\"none\" stroke=\"black\"/>\n<text x=\"20\" y=\"{:.1}\" font-size=\"12\" transform=\"rotate(-90 20 {:.1})\" text-anchor=\"middle\">{label}</text>\n",
+            top + 0.5 * ph,
+            top + 0.5 * ph
+        ));
+        for k in 0..=ticks {
+            let v = step * f64::from(k);
+            s.push_str(&format!(
+                "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"11\" text-anchor=\"end\">{}</text>\n",
+                left - 6.0,
+                y(v) + 4.0,
+                if step >= 1.0 {
+                    format!("{v:.0}")
+                } else {
+                    format!("{v:.1}")
+                }
+            ));
+        }
+        for (t, _) in by_theta {
+            s.push_str(&format!(
+                "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"11\" text-anchor=\"middle\">{t}</text>\n",
+                x(*t),
+                top + ph + 16.0
+            ));
+        }
+        s.push_str(&format!(
+            "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"12\" text-anchor=\"middle\">θ (°)</text>\n",
+            left + 0.5 * pw,
+            top + ph + 34.0
+        ));
+        let mut line = String::new();
+        for (t, reps) in by_theta {
+            let v: Vec<f64> = reps.iter().map(vals).collect();
+            let (m, sd) = gbm2d::analysis::fit::mean_sd(&v);
+            // Beside the bar, inside the frame.
+            let dx = if *t < tmax { 6.0 } else { -6.0 };
+            for r in &v {
+                s.push_str(&format!(
+                    "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"2.5\" fill=\"#999999\"/>\n",
+                    x(*t) + dx,
+                    y(*r)
+                ));
+            }
+            s.push_str(&format!(
+                "<line x1=\"{0:.1}\" y1=\"{1:.1}\" x2=\"{0:.1}\" y2=\"{2:.1}\" stroke=\"#0072b2\"/>\n",
+                x(*t),
+                y(m - sd),
+                y(m + sd)
+            ));
+            line.push_str(&format!("{:.1},{:.1} ", x(*t), y(m)));
+        }
+        s.push_str(&format!(
+            "<polyline points=\"{line}\" fill=\"none\" stroke=\"#0072b2\" stroke-width=\"2\"/>\n"
+        ));
+    }
+    s.push_str(&format!(
+        "<text x=\"{left}\" y=\"{:.1}\" font-size=\"11\">blue: replica mean ± 1 sd; grey dots: each replica (its own recalibration)</text>\n</svg>\n",
+        60.0 + 2.0 * ph + gap + 40.0
+    ));
+    s
+}
+
+/// Summary of a `sweep` file (and optionally a `biaxial` file): per θ the replica mean ± sd of
+/// UCS, E and the crack mix, each replica's critical angle (local quadratic through the minimum)
+/// and the mean curve's, the interior minimum against the lower end, and φ from the biaxial peaks.
+fn sweep_summary(args: &[String]) -> anyhow::Result<()> {
+    let usage = "usage: factorial sweep-summary OUT_DIR TITLE SWEEP.csv [BIAXIAL.csv]";
+    anyhow::ensure!(args.len() == 3 || args.len() == 4, "{usage}");
+    let out = PathBuf::from(&args[0]);
+    let rows = csv_rows(&args[2])?;
+    let num = |f: &[String], k: usize| -> anyhow::Result<f64> {
+        f[k].parse::<f64>()
+            .with_context(|| format!("{}: bad number {:?}", args[2], f[k]))
+    };
+    // (θ, rows) in ascending θ; columns: 1 replica, 3 θ, 4 UCS, 5 E, 6 ν, 7 cracks, 8 shear,
+    // 9 inter, 10 inter shear.
+    let mut thetas: Vec<f64> = rows
+        .iter()
+        .map(|f| num(f, 3))
+        .collect::<anyhow::Result<_>>()?;
+    thetas.sort_by(f64::total_cmp);
+    thetas.dedup();
+    let mut md = String::from(
+        "| θ (°) | n | UCS (MPa) | UCS per replica (MPa) | E (GPa) | ν | cracks at the stop | shear (%) | inter-granular (%) | inter-granular shear (%) |\n|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    let mut by_theta = Vec::new();
+    let mut means = Vec::new();
+    let replicas: Vec<u32> = {
+        let mut r: Vec<u32> = rows.iter().map(|f| f[1].parse().unwrap_or(0)).collect();
+        r.sort_unstable();
+        r.dedup();
+        r
+    };
+    for &t in &thetas {
+        let at: Vec<&Vec<String>> = rows
+            .iter()
+            .filter(|f| f[3].parse::<f64>().ok() == Some(t))
+            .collect();
+        let col = |k: usize| -> Vec<f64> { at.iter().filter_map(|f| f[k].parse().ok()).collect() };
+        let ms = |k: usize, scale: f64, d: usize| {
+            let (m, sd) = gbm2d::analysis::fit::mean_sd(&col(k));
+            format!("{:.d$} ± {:.d$}", scale * m, scale * sd)
+        };
+        let ucs = col(4);
+        means.push(gbm2d::analysis::fit::mean_sd(&ucs));
+        md.push_str(&format!(
+            "| {t} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+            at.len(),
+            ms(4, 1.0, 1),
+            ucs.iter()
+                .map(|v| format!("{v:.1}"))
+                .collect::<Vec<_>>()
+                .join(", "),
+            ms(5, 1.0, 1),
+            ms(6, 1.0, 3),
+            ms(7, 1.0, 0),
+            ms(8, 100.0, 2),
+            ms(9, 100.0, 1),
+            ms(10, 100.0, 2),
+        ));
+        by_theta.push((t, col(4).into_iter().zip(col(8)).collect::<Vec<_>>()));
+    }
+    let crit = gbm2d::analysis::fit::critical_angle(
+        &thetas,
+        &means.iter().map(|m| m.0).collect::<Vec<_>>(),
+    );
+    let per_replica: Vec<String> = replicas
+        .iter()
+        .map(|r| {
+            let mut pts: Vec<(f64, f64)> = rows
+                .iter()
+                .filter(|f| f[1].parse::<u32>().ok() == Some(*r))
+                .filter_map(|f| Some((f[3].parse().ok()?, f[4].parse().ok()?)))
+                .collect();
+            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let (t, u): (Vec<f64>, Vec<f64>) = pts.into_iter().unzip();
+            let c = gbm2d::analysis::fit::critical_angle(&t, &u);
+            format!("r{r}: {}", c.map_or("—".into(), |c| format!("{c:.1}°")))
+        })
+        .collect();
+    let (kmin, &(mmin, sdmin)) = means
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.0.total_cmp(&b.1.0))
+        .context("empty sweep")?;
+    let n = replicas.len().max(1) as f64;
+    let ends = [0, means.len() - 1];
+    let lower_end = *ends
+        .iter()
+        .min_by(|&&a, &&b| means[a].0.total_cmp(&means[b].0))
+        .unwrap_or(&0);
+    let (me, sde) = means[lower_end];
+    let se = ((sdmin * sdmin + sde * sde) / n).sqrt();
+    md.push_str(&format!(
+        "\nMean curve: lowest mean UCS {mmin:.1} MPa at θ = {}°; critical angle (local quadratic through the minimum of the means) {}; per replica: {}.\n",
+        thetas[kmin],
+        crit.map_or("—".into(), |c| format!("{c:.1}°")),
+        per_replica.join(", ")
+    ));
+    if kmin != 0 && kmin + 1 != means.len() {
+        md.push_str(&format!(
+            "Interior minimum: {mmin:.1} MPa against {me:.1} MPa at θ = {}° (the lower end): difference {:.1} MPa, standard error of the difference {se:.1} MPa ({:.1} SE).\n",
+            thetas[lower_end],
+            me - mmin,
+            (me - mmin) / se.max(1e-12)
+        ));
+    } else {
+        md.push_str("The lowest mean is at an end of the swept range: no interior minimum.\n");
+    }
+    if let Some(path) = args.get(3) {
+        let b = csv_rows(path)?;
+        for r in &replicas {
+            let tests: Vec<gbm2d::protocol::biaxial::BiaxialSummary> = b
+                .iter()
+                .filter(|f| f[1].parse::<u32>().ok() == Some(*r))
+                .filter_map(|f| {
+                    Some(gbm2d::protocol::biaxial::BiaxialSummary {
+                        confining_stress: f[2].parse::<f64>().ok()? * 1e6,
+                        peak_axial_stress: f[3].parse::<f64>().ok()? * 1e6,
+                        peak_strain: f[5].parse().ok()?,
+                        stop: if f[4] == "true" {
+                            gbm2d::protocol::platens::StopReason::PostPeak
+                        } else {
+                            gbm2d::protocol::platens::StopReason::StrainLimit
+                        },
+                        steps: f[6].parse().ok()?,
+                    })
+                })
+                .collect();
+            if tests.is_empty() {
+                continue;
+            }
+            let peaks: Vec<String> = tests
+                .iter()
+                .map(|t| {
+                    format!(
+                        "σ3 {:.0} → σ1 {:.1} MPa",
+                        t.confining_stress * 1e-6,
+                        t.peak_axial_stress * 1e-6
+                    )
+                })
+                .collect();
+            match biaxial::envelope(&tests) {
+                Some((phi, c, l)) => md.push_str(&format!(
+                    "Biaxial, replica {r}: {}; φ = {:.1}°, c = {:.1} MPa (r² {:.3}); 45° − φ/2 = {:.1}°.\n",
+                    peaks.join(", "),
+                    phi.to_degrees(),
+                    c * 1e-6,
+                    l.r2,
+                    45.0 - 0.5 * phi.to_degrees()
+                )),
+                None => md.push_str(&format!(
+                    "Biaxial, replica {r}: {}; fewer than two post-peak tests, no envelope.\n",
+                    peaks.join(", ")
+                )),
+            }
+        }
+    }
+    std::fs::create_dir_all(&out)?;
+    std::fs::write(out.join("sweep.md"), &md)?;
+    std::fs::write(out.join("sweep.svg"), sweep_figure(&args[1], &by_theta))?;
+    println!("{md}");
+    Ok(())
+}
+
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match args.first().map(String::as_str) {
         Some("run") => run(&args[1..]),
         Some("summarize") => summarize(&args[1..]),
         Some("pairs") => pairs(&args[1..]),
+        Some("sweep") => sweep(&args[1..]),
+        Some("biaxial") => biaxial_tests(&args[1..]),
+        Some("sweep-summary") => sweep_summary(&args[1..]),
         _ => anyhow::bail!("usage: factorial run … | factorial summarize … (see the file's doc)"),
     }
 }

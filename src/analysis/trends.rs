@@ -700,12 +700,21 @@ fn t8(i: &Inputs) -> TrendRow {
         None => Side::Unresolved,
     };
     let most = extreme_at(&counts, 90.0, 1.0);
+    // θc at an end of the swept range is the UCS curve's lowest end, not an interior minimum: an
+    // agreement there says only that both curves fall toward the same end.
+    let swept = (counts.first().map(|s| s.0), counts.last().map(|s| s.0));
+    let boundary = match i.crit_max {
+        Some(c) if Some(c) == swept.0 || Some(c) == swept.1 => {
+            "; θc is an end of the swept range (no interior UCS minimum), so the comparison rests on a boundary minimum"
+        }
+        _ => "",
+    };
     row(
         "T8",
         "crack count lowest near the critical angle, highest at θ = 90°",
         "min near θc, max at 90°",
         format!(
-            "fewest at {lo}°, most at {hi}° (θc {}); cracks at the stop {}",
+            "fewest at {lo}°, most at {hi}° (θc {}{boundary}); cracks at the stop {}",
             i.crit_max.map(|c| format!("{c:.1}°")).unwrap_or("–".into()),
             listing(&counts, 1.0, 0, "")
         ),
@@ -752,6 +761,10 @@ fn t9(i: &Inputs) -> TrendRow {
     )
 }
 
+/// Fewest cracks of one mode per test from which a share within that mode is read (T10, Fig 16):
+/// below it one crack more or less moves the share by more than 10 points.
+pub const MIN_CRACKS_OF_MODE: usize = 10;
+
 /// T10: intra-granular share of the shear cracks vs θ.
 fn t10(i: &Inputs) -> TrendRow {
     let Some(groups) = &i.largest else {
@@ -763,7 +776,7 @@ fn t10(i: &Inputs) -> TrendRow {
         .flat_map(|g| &g.cases)
         .map(|c| c.classification.at_stop.shear())
         .sum();
-    let (measured, verdict) = if shear < 10 * tests {
+    let (measured, verdict) = if shear < MIN_CRACKS_OF_MODE * tests {
         (
             format!("{shear} shear cracks in {tests} tests: too few to form shares"),
             Verdict::NotTested,
@@ -1154,9 +1167,43 @@ mod tests {
         assert_eq!(t8.id, "T8");
         assert_eq!(t8.verdict, Verdict::Reproduced, "{t8:?}");
         assert!(t8.measured.contains("90°: 565 ± 5"), "{}", t8.measured);
+        assert!(!t8.measured.contains("boundary minimum"), "{}", t8.measured);
         let only0: Vec<CaseRow> = rows.into_iter().filter(|c| c.replica == 0).collect();
         let t8 = &evaluate(&fit(only0, Vec::new()), &ev)[7];
         assert_eq!(t8.verdict, Verdict::Partly, "replica 0 alone: {t8:?}");
+    }
+
+    #[test]
+    fn t8_says_when_its_critical_angle_is_an_end_of_the_swept_range() {
+        // UCS and crack counts both rise with θ: θc is 0°, the fewest cracks are at 0°, and the
+        // agreement rests on that end rather than on an interior minimum.
+        let mut rows = Vec::new();
+        for k in 0..3u32 {
+            for t in THETA {
+                let n = 300 + (4.0 * t) as usize + 5 * k as usize;
+                rows.push(CaseRow {
+                    replica: k,
+                    ..case(
+                        2.0,
+                        t,
+                        60.0 + 0.4 * t,
+                        cracks(n / 2, n - n / 2, 90.0),
+                        0.002,
+                    )
+                });
+            }
+        }
+        let ev = Evidence {
+            calibration_converged: true,
+            calibrated: [69e9, 0.26, 200e6, 7.4e6],
+        };
+        let t8 = &evaluate(&fit(rows, Vec::new()), &ev)[7];
+        assert!(
+            t8.measured
+                .contains("(θc 0.0°; θc is an end of the swept range"),
+            "{}",
+            t8.measured
+        );
     }
 
     #[test]

@@ -2,6 +2,7 @@
 
 use super::{Globals, Outcome, load};
 use crate::error::{IoContext, Result};
+use crate::pipeline::artifact::files;
 use crate::pipeline::{self, Cache, StageKind};
 use std::path::Path;
 
@@ -13,7 +14,7 @@ pub fn report(g: &Globals, study: Option<&Path>, check: bool, out_dir: &Path) ->
     let dir = out_dir.join("paper").join(&study.name);
     let mut out = Outcome::default();
     let mut stale = Vec::new();
-    for name in ["report.md", "report.html"] {
+    for name in [files::REPORT_MD, files::REPORT_HTML] {
         let fresh = &outputs[name];
         let path = dir.join(name);
         if check {

@@ -122,6 +122,46 @@ pub const FIT: Artifact<FitResult> = Artifact::new("fit.json");
 /// Every entry: its outputs and their digests.
 pub const MANIFEST: Artifact<Manifest> = Artifact::new(super::cache::MANIFEST);
 
+/// The output files that are not JSON artifacts (tables and VTK states), named once here: the
+/// stage that writes one and the stages that read it or copy it under a user-facing name use
+/// these.
+pub mod files {
+    /// ucs, biaxial: the load history (CSV with units in the header).
+    pub const HISTORY_CSV: &str = "history.csv";
+    /// ucs, biaxial: the same history as Parquet.
+    pub const HISTORY_PARQUET: &str = "history.parquet";
+    /// ucs: the state at the peak (its cracks beside it, `vtk::cracks_file`).
+    pub const PEAK_VTP: &str = "peak.vtp";
+    /// ucs: the state at the stop.
+    pub const STOP_VTP: &str = "stop.vtp";
+    /// assemble: the specimen before loading.
+    pub const SPECIMEN_VTP: &str = "specimen.vtp";
+    /// fit: one row per test of the sweep.
+    pub const SWEEP_CSV: &str = "sweep.csv";
+    /// fit: the same table as Parquet.
+    pub const SWEEP_PARQUET: &str = "sweep.parquet";
+    /// calibrate: one row per evaluation.
+    pub const TRACE_CSV: &str = "trace.csv";
+    /// calibrate: the measured sensitivities.
+    pub const SENSITIVITY_CSV: &str = "sensitivity.csv";
+    /// calibrate: the chosen evaluation's UCS history.
+    pub const CALIBRATION_UCS_HISTORY_CSV: &str = "ucs_history.csv";
+    /// calibrate: the same as Parquet.
+    pub const CALIBRATION_UCS_HISTORY_PARQUET: &str = "ucs_history.parquet";
+    /// calibrate: the chosen evaluation's Brazilian history.
+    pub const CALIBRATION_BRAZILIAN_HISTORY_CSV: &str = "brazilian_history.csv";
+    /// calibrate: the same as Parquet.
+    pub const CALIBRATION_BRAZILIAN_HISTORY_PARQUET: &str = "brazilian_history.parquet";
+    /// report: the report (Markdown).
+    pub const REPORT_MD: &str = "report.md";
+    /// report: the same as one HTML page with the figures inlined.
+    pub const REPORT_HTML: &str = "report.html";
+    /// report: wall times per stage (machine-dependent).
+    pub const TIMINGS_CSV: &str = "timings.csv";
+    /// report: the same as a Markdown table.
+    pub const TIMINGS_MD: &str = "timings.md";
+}
+
 #[cfg(test)]
 mod tests {
     use crate::rng::uniform;

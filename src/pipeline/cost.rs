@@ -22,8 +22,8 @@
 //! take their mean recorded wall time. A stage never recorded on this host borrows the ratio 1
 //! and says so; with no record at all there is no prediction.
 
-use super::instance::{Instance, SpecimenKind};
-use super::stage::StageKind;
+use super::instance::SpecimenKind;
+use super::stage::{Instance, StageKind};
 use crate::config::Study;
 use crate::error::{IoContext, Result};
 use crate::protocol::rate::MAX_PAIRS;

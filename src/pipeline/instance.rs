@@ -1,10 +1,9 @@
-//! What identifies a stage instance: its case, specimen, replica and confining stress, and the
-//! instance itself. The plan creates instances; stages see them (their own and their upstream's)
-//! and select upstream inputs by these typed fields, never by parsing an id.
+//! What identifies a stage instance besides its stage: its case, specimen, replica and confining
+//! stress, and their labels in instance ids. The plan creates instances
+//! ([`Instance`](super::stage::Instance)); stages see them (their own and their upstream's) and
+//! select upstream inputs by these typed fields, never by parsing an id.
 
-use super::stage::StageKind;
 use serde::{Deserialize, Serialize};
-use serde_json::Value;
 
 /// Which specimen a case uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -69,27 +68,6 @@ impl Case {
 /// distinct labels.
 pub fn confining_label(sigma3: f64) -> String {
     format!("s{}MPa", exact_label(sigma3 / 1e6, 1))
-}
-
-/// One stage instance.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Instance {
-    /// Stage.
-    pub stage: StageKind,
-    /// Id, e.g. `transform/R2.00-th030/r0`.
-    pub id: String,
-    /// Replica, where the stage has one.
-    pub replica: Option<u32>,
-    /// Case, where the stage has one.
-    pub case: Option<Case>,
-    /// Specimen, where the stage has one.
-    pub specimen: Option<SpecimenKind>,
-    /// Confining stress of a biaxial test [Pa].
-    pub confining_stress: Option<f64>,
-    /// The stage's parameters, as hashed into the key: everything the stage reads of the study.
-    pub params: Value,
-    /// Upstream instances (indices into the plan).
-    pub deps: Vec<usize>,
 }
 
 #[cfg(test)]

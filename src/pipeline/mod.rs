@@ -65,6 +65,6 @@ pub use executor::{
     Options, RunReport, cached, check_output_folders, compute_in_memory, resolve, run,
     run_instance, run_with_upstream, status,
 };
-pub use instance::{Case, Instance, SpecimenKind};
+pub use instance::{Case, SpecimenKind};
 pub use plan::Plan;
-pub use stage::{StageKind, Status};
+pub use stage::{Instance, StageKind, Status};

@@ -1,8 +1,8 @@
 //! The plan: every stage instance of a study (per case and replica) with its parameters and
 //! upstream instances, in an order where upstream always comes first.
 
-use super::instance::{Case, Instance, SpecimenKind, confining_label};
-use super::stage::StageKind;
+use super::instance::{Case, SpecimenKind, confining_label};
+use super::stage::{Instance, StageKind};
 use crate::config::Study;
 use crate::protocol::rate::MAX_PAIRS;
 use serde::Serialize;
@@ -48,106 +48,25 @@ impl Plan {
                 })
             })
             .collect();
-        let mut figure_deps = Vec::new();
-        let mut assembled_iso = Vec::new();
-        let mut assembled_cases = Vec::new();
-        let mut rate_specimens = Vec::new();
+        let mut sp = Specimens::default();
         // Replicas past the study's own exist only for the rate check's pairs: their isotropic
         // UCS specimen and its chain.
         for r in 0..study.replicas.max(MAX_PAIRS as u32) {
-            let rate_only = r >= study.replicas;
-            let at = At {
-                replica: Some(r),
-                ..At::default()
-            };
-            let tess = b.add(
-                StageKind::Tessellate,
-                format!("tessellate/r{r}"),
-                at,
-                vec![],
-            );
-            let mut packs = Vec::new();
-            let specimens: &[SpecimenKind] = if rate_only {
-                &[SpecimenKind::Ucs]
-            } else {
-                &[SpecimenKind::Ucs, SpecimenKind::Brazilian]
-            };
-            for &kind in specimens {
-                packs.push(b.add(
-                    StageKind::Pack,
-                    format!("pack/{}/r{r}", kind.label()),
-                    At {
-                        specimen: Some(kind),
-                        ..at
-                    },
-                    vec![],
-                ));
-            }
-            let mut all_cases = vec![Case::ISOTROPIC];
-            if !rate_only {
-                all_cases.extend(cases.iter().copied().filter(|c| *c != Case::ISOTROPIC));
-            }
-            for case in all_cases {
-                let at = At {
-                    case: Some(case),
-                    ..at
-                };
-                let tr = b.add(
-                    StageKind::Transform,
-                    format!("transform/{}/r{r}", case.label()),
-                    at,
-                    vec![tess],
-                );
-                let kinds = if case == Case::ISOTROPIC {
-                    specimens
-                } else {
-                    &[SpecimenKind::Ucs]
-                };
-                for &kind in kinds {
-                    let pack = packs[(kind == SpecimenKind::Brazilian) as usize];
-                    let a = b.add(
-                        StageKind::Assemble,
-                        format!("assemble/{}-{}/r{r}", kind.label(), case.label()),
-                        At {
-                            specimen: Some(kind),
-                            ..at
-                        },
-                        vec![tr, pack],
-                    );
-                    if case == Case::ISOTROPIC && r == 0 {
-                        assembled_iso.push(a);
-                    }
-                    if case == Case::ISOTROPIC && kind == SpecimenKind::Ucs {
-                        rate_specimens.push(a);
-                    }
-                    if cases.contains(&case) && kind == SpecimenKind::Ucs && !rate_only {
-                        assembled_cases.push((case, r, a));
-                    }
-                    if r == 0 {
-                        figure_deps.push(a);
-                    }
-                }
-                if r == 0 {
-                    figure_deps.push(tr);
-                }
-            }
-            if r == 0 {
-                figure_deps.push(tess);
-                figure_deps.extend(&packs);
-            }
+            b.replica(r, &cases, &mut sp);
         }
         let calibrate = b.add(
             StageKind::Calibrate,
             "calibrate".into(),
             At::default(),
-            assembled_iso.clone(),
+            sp.assembled_iso.clone(),
         );
         let rate = b.add(
             StageKind::RateCheck,
             "rate_check".into(),
             At::default(),
-            [vec![calibrate], rate_specimens].concat(),
+            [vec![calibrate], sp.rate_specimens].concat(),
         );
+        let mut figure_deps = sp.figure_deps;
         figure_deps.extend([calibrate, rate]);
         let mut biaxials = Vec::new();
         for &s3 in &study.confining_stresses {
@@ -158,35 +77,16 @@ impl Plan {
                     confining_stress: Some(s3),
                     ..At::default()
                 },
-                vec![assembled_iso[0], calibrate],
+                vec![sp.assembled_iso[0], calibrate],
             ));
         }
         figure_deps.extend(&biaxials);
         let mut fit_deps = biaxials;
-        for (case, r, a) in assembled_cases {
-            let at = At {
-                replica: Some(r),
-                case: Some(case),
-                ..At::default()
-            };
-            let ucs = b.add(
-                StageKind::Ucs,
-                format!("ucs/{}/r{r}", case.label()),
-                At {
-                    specimen: Some(SpecimenKind::Ucs),
-                    ..at
-                },
-                vec![a, calibrate],
-            );
-            let cl = b.add(
-                StageKind::Classify,
-                format!("classify/{}/r{r}", case.label()),
-                at,
-                vec![ucs],
-            );
-            fit_deps.extend([ucs, cl]);
+        for (case, r, a) in sp.assembled_cases {
+            let tested = b.test(case, r, a, calibrate);
+            fit_deps.extend(tested);
             if r == 0 {
-                figure_deps.extend([ucs, cl]);
+                figure_deps.extend(tested);
             }
         }
         let fit = b.add(StageKind::Fit, "fit".into(), At::default(), fit_deps);
@@ -239,7 +139,133 @@ struct Builder<'a> {
     instances: Vec<Instance>,
 }
 
+/// The specimen instances later stages read, collected over the replicas.
+#[derive(Default)]
+struct Specimens {
+    /// What the figures stage reads of the specimen chains (replica 0's).
+    figure_deps: Vec<usize>,
+    /// Replica 0's isotropic UCS specimen and Brazilian disc (the calibration's).
+    assembled_iso: Vec<usize>,
+    /// The isotropic UCS specimen of every replica the rate check pairs.
+    rate_specimens: Vec<usize>,
+    /// The sweep's UCS specimens: (case, replica, assemble instance).
+    assembled_cases: Vec<(Case, u32, usize)>,
+}
+
 impl Builder<'_> {
+    /// Replica `r`'s tessellation, packings, transforms and assembled specimens.
+    fn replica(&mut self, r: u32, cases: &[Case], sp: &mut Specimens) {
+        let rate_only = r >= self.study.replicas;
+        let at = At {
+            replica: Some(r),
+            ..At::default()
+        };
+        let tess = self.add(
+            StageKind::Tessellate,
+            format!("tessellate/r{r}"),
+            at,
+            vec![],
+        );
+        let specimens: &[SpecimenKind] = if rate_only {
+            &[SpecimenKind::Ucs]
+        } else {
+            &[SpecimenKind::Ucs, SpecimenKind::Brazilian]
+        };
+        let packs: Vec<usize> = specimens.iter().map(|&kind| self.pack(r, kind)).collect();
+        let mut all_cases = vec![Case::ISOTROPIC];
+        if !rate_only {
+            all_cases.extend(cases.iter().copied().filter(|c| *c != Case::ISOTROPIC));
+        }
+        for case in all_cases {
+            let at = At {
+                case: Some(case),
+                ..at
+            };
+            let tr = self.add(
+                StageKind::Transform,
+                format!("transform/{}/r{r}", case.label()),
+                at,
+                vec![tess],
+            );
+            let kinds = if case == Case::ISOTROPIC {
+                specimens
+            } else {
+                &[SpecimenKind::Ucs]
+            };
+            for &kind in kinds {
+                let pack = packs[(kind == SpecimenKind::Brazilian) as usize];
+                let a = self.add(
+                    StageKind::Assemble,
+                    format!("assemble/{}-{}/r{r}", kind.label(), case.label()),
+                    At {
+                        specimen: Some(kind),
+                        ..at
+                    },
+                    vec![tr, pack],
+                );
+                if case == Case::ISOTROPIC && r == 0 {
+                    sp.assembled_iso.push(a);
+                }
+                if case == Case::ISOTROPIC && kind == SpecimenKind::Ucs {
+                    sp.rate_specimens.push(a);
+                }
+                if cases.contains(&case) && kind == SpecimenKind::Ucs && !rate_only {
+                    sp.assembled_cases.push((case, r, a));
+                }
+                if r == 0 {
+                    sp.figure_deps.push(a);
+                }
+            }
+            if r == 0 {
+                sp.figure_deps.push(tr);
+            }
+        }
+        if r == 0 {
+            sp.figure_deps.push(tess);
+            sp.figure_deps.extend(&packs);
+        }
+    }
+
+    /// Replica `r`'s packing of one specimen's vessel.
+    fn pack(&mut self, r: u32, kind: SpecimenKind) -> usize {
+        let at = At {
+            replica: Some(r),
+            specimen: Some(kind),
+            ..At::default()
+        };
+        self.add(
+            StageKind::Pack,
+            format!("pack/{}/r{r}", kind.label()),
+            at,
+            vec![],
+        )
+    }
+
+    /// The UCS test of one sweep specimen and its crack classification: [ucs, classify].
+    fn test(&mut self, case: Case, r: u32, assembled: usize, calibrate: usize) -> [usize; 2] {
+        let at = At {
+            replica: Some(r),
+            case: Some(case),
+            ..At::default()
+        };
+        let ucs = self.add(
+            StageKind::Ucs,
+            format!("ucs/{}/r{r}", case.label()),
+            At {
+                specimen: Some(SpecimenKind::Ucs),
+                ..at
+            },
+            vec![assembled, calibrate],
+        );
+        let cl = self.add(
+            StageKind::Classify,
+            format!("classify/{}/r{r}", case.label()),
+            at,
+            vec![ucs],
+        );
+        [ucs, cl]
+    }
+
     fn add(&mut self, stage: StageKind, id: String, at: At, deps: Vec<usize>) -> usize {
         let mut inst = Instance {
             stage,

@@ -7,7 +7,7 @@
 
 use super::artifact::{self, Artifact};
 use super::cache::Outputs;
-use super::instance::{Case, Instance, SpecimenKind};
+use super::instance::{Case, SpecimenKind};
 use crate::calibration::Calibrated;
 use crate::config::Study;
 use crate::error::{Error, Result};
@@ -244,6 +244,27 @@ impl StageKind {
 }
 
 /// The state of one instance after planning or running.
+/// One stage instance.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Instance {
+    /// Stage.
+    pub stage: StageKind,
+    /// Id, e.g. `transform/R2.00-th030/r0`.
+    pub id: String,
+    /// Replica, where the stage has one.
+    pub replica: Option<u32>,
+    /// Case, where the stage has one.
+    pub case: Option<Case>,
+    /// Specimen, where the stage has one.
+    pub specimen: Option<SpecimenKind>,
+    /// Confining stress of a biaxial test [Pa].
+    pub confining_stress: Option<f64>,
+    /// The stage's parameters, as hashed into the key: everything the stage reads of the study.
+    pub params: serde_json::Value,
+    /// Upstream instances (indices into the plan).
+    pub deps: Vec<usize>,
+}
+
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 #[serde(tag = "state", rename_all = "snake_case")]
 pub enum Status {

@@ -174,6 +174,16 @@ fn legend_corner(c: &Chart, x: (f64, f64), y: (f64, f64), plot: (u32, u32)) -> L
             *n += usize::from(px >= cx && px <= cx + w && py >= cy && py <= cy + h);
         }
     };
+    // A reference band is data for the eye too: a legend over it hides what the points are
+    // judged against.
+    if let Some((lo, hi, _)) = &c.band {
+        for k in 0..=8 {
+            let px = k as f64 / 8.0;
+            for v in [*lo, 0.5 * (lo + hi), *hi] {
+                count(px, (v - y.0) / (y.1 - y.0));
+            }
+        }
+    }
     for s in &c.series {
         // Each point itself (a lone marker is data too), then samples along each segment.
         for p in &s.points {
@@ -402,7 +412,17 @@ fn draw(area: &DrawingArea<SVGBackend, Shift>, c: &Chart) -> Result<()> {
                 String::new()
             }
         })
-        .y_label_formatter(&|v| tick_label(*v, y_step))
+        // No labels beyond the values y can take (a share's axis raised to make room for the
+        // legend above the data does not read "150 %").
+        .y_label_formatter(&|v| {
+            if c.y_bounds
+                .is_some_and(|(lo, hi)| *v > hi + 1e-9 * hi.abs() || *v < lo - 1e-9 * lo.abs())
+            {
+                String::new()
+            } else {
+                tick_label(*v, y_step)
+            }
+        })
         .label_style((FONT, LABEL_SIZE))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()

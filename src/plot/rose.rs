@@ -22,44 +22,66 @@ pub struct RosePanel<'a> {
     pub roses: Vec<(&'a str, &'a Rose, RGBColor)>,
 }
 
-/// Panels in one row or grid.
-pub fn figure(title: &str, panels: &[RosePanel], cols: usize, size: u32) -> Result<String> {
-    let cols = cols.max(1);
-    let rows = panels.len().div_ceil(cols).max(1);
-    let width = size * cols as u32;
-    // Legend entries (only classes that occur in some panel) flow left to right and wrap at the
-    // figure's edge; they are placed first so that the foot is as tall as its rows.
-    let occurs = |k: usize| {
-        panels.iter().any(|q| {
-            q.roses
-                .get(k)
-                .is_some_and(|r| r.1.counts.iter().any(|&c| c > 0))
-        })
+/// Legend entries, each a label and the swatch's colour layers (none: text only): the classes
+/// that occur in some panel, with their crack count so that a class too rare to see says so; the
+/// mix where the two commonest overlap (the wedges are translucent); the scale's reading.
+fn legend_entries(panels: &[RosePanel]) -> Vec<(String, Vec<RGBColor>)> {
+    let total = |k: usize| -> u64 {
+        panels
+            .iter()
+            .filter_map(|q| q.roses.get(k))
+            .flat_map(|r| r.1.counts.iter())
+            .map(|&c| u64::from(c))
+            .sum()
     };
-    let mut entries: Vec<(String, Option<RGBColor>)> = panels
+    let classes: Vec<(&str, RGBColor, u64)> = panels
         .first()
         .map(|p| {
             p.roses
                 .iter()
                 .enumerate()
-                .filter(|(k, _)| occurs(*k))
-                .map(|(_, (label, _, colour))| (label.to_string(), Some(*colour)))
+                .map(|(k, (label, _, colour))| (*label, *colour, total(k)))
+                .filter(|c| c.2 > 0)
                 .collect()
         })
         .unwrap_or_default();
+    let mut entries: Vec<(String, Vec<RGBColor>)> = classes
+        .iter()
+        .map(|(label, colour, n)| (format!("{label} ({n})"), vec![*colour]))
+        .collect();
+    let mut commonest: Vec<usize> = (0..classes.len()).collect();
+    commonest.sort_by_key(|&k| (std::cmp::Reverse(classes[k].2), k));
+    if let [a, b, ..] = commonest[..] {
+        let (a, b) = (a.min(b), a.max(b)); // drawing order
+        entries.push((
+            format!("{} over {}", classes[b].0, classes[a].0),
+            vec![classes[a].1, classes[b].1],
+        ));
+    }
     entries.push((
-        "wedge area ∝ count; ring labels: cracks per bin".into(),
-        None,
+        "wedge area ∝ count; ring labels: cracks per bin; (n) cracks in all panels".into(),
+        vec![],
     ));
+    entries
+}
+
+/// Panels in one row or grid.
+pub fn figure(title: &str, panels: &[RosePanel], cols: usize, size: u32) -> Result<String> {
+    let cols = cols.max(1);
+    let rows = panels.len().div_ceil(cols).max(1);
+    let width = size * cols as u32;
+    // The legend flows left to right and wraps at the figure's edge; it is placed first so
+    // that the foot is as tall as its rows.
+    let entries = legend_entries(panels);
     let (mut x, mut y) = (10, 10);
     let mut placed = Vec::new();
-    for (label, colour) in entries {
+    for (label, layers) in entries {
         let len = 40 + 8 * label.chars().count() as i32;
         if x + len > width as i32 - 10 && x > 10 {
             x = 10;
             y += 22;
         }
-        placed.push(((x, y), label, colour));
+        placed.push(((x, y), label, layers));
         x += len;
     }
     let foot = (y + 30) as u32;
@@ -156,18 +178,15 @@ pub fn figure(title: &str, panels: &[RosePanel], cols: usize, size: u32) -> Resu
                 }
             }
         }
-        for ((x, y), label, colour) in placed {
-            let text_x = match colour {
-                Some(c) => {
-                    foot.draw(&Rectangle::new(
-                        [(x, y), (x + 14, y + 14)],
-                        c.mix(0.55).filled(),
-                    ))
-                    .map_err(err)?;
-                    x + 18
-                }
-                None => x,
-            };
+        for ((x, y), label, layers) in placed {
+            for c in &layers {
+                foot.draw(&Rectangle::new(
+                    [(x, y), (x + 14, y + 14)],
+                    c.mix(0.55).filled(),
+                ))
+                .map_err(err)?;
+            }
+            let text_x = if layers.is_empty() { x } else { x + 18 };
             foot.draw(&Text::new(label, (text_x, y), (FONT, LABEL_SIZE)))
                 .map_err(err)?;
         }

@@ -380,13 +380,9 @@ fn check_section_equilibrium(path: &Path) {
     );
 }
 
-/// Every SVG in `dir`, laid out by usvg (the renderer of resvg) with the system fonts: every text
-/// element and every drawn shape (legend boxes, wedges, markers) lies inside the canvas (1 px
-/// slack for anti-aliasing), and every figure has laid-out text (so missing fonts cannot make
-/// the check vacuous).
-pub fn check_svgs_inside_canvas(dir: &Path) {
-    // The figures ask for "sans-serif": resolve it as a browser on this machine would, through
-    // fontconfig (fontdb's own default is Arial).
+/// The system fonts, with "sans-serif" resolved as a browser on this machine would, through
+/// fontconfig (fontdb's own default is Arial).
+fn svg_fonts() -> usvg::FontdbResolver {
     let sans = std::process::Command::new("fc-match")
         .args(["-f", "%{family[0]}", "sans-serif"])
         .output()
@@ -394,72 +390,183 @@ pub fn check_svgs_inside_canvas(dir: &Path) {
         .and_then(|o| String::from_utf8(o.stdout).ok())
         .filter(|f| !f.is_empty())
         .unwrap_or_else(|| "DejaVu Sans".into());
-    let fonts = usvg::FontdbResolver::new(move || {
+    usvg::FontdbResolver::new(move || {
         let mut db = usvg::fontdb::Database::new();
         db.load_system_fonts();
         db.set_sans_serif_family(sans);
         db
-    });
+    })
+}
+
+/// What is wrong with one SVG as laid out by usvg (the renderer of resvg): elements outside the
+/// canvas (1 px slack for anti-aliasing) and legend swatches printed over text (a filled shape at
+/// most 20 px across with more than 30 % of its box on a text's box, as Fig 14's swatches once
+/// covered their labels). Also the number of texts laid out with glyphs, so that missing fonts
+/// cannot make the check vacuous.
+fn svg_defects(text: &str, fonts: &usvg::FontdbResolver) -> (Vec<String>, usize) {
     let resolvers = usvg::Resolvers {
-        font: &fonts,
+        font: fonts,
         ..Default::default()
     };
-    let mut figures = 0;
-    for e in std::fs::read_dir(dir).unwrap() {
-        let path = e.unwrap().path();
-        if path.extension().is_none_or(|x| x != "svg") {
-            continue;
-        }
-        figures += 1;
-        let text = std::fs::read_to_string(&path).unwrap();
-        let tree = usvg::Tree::from_str(&text, &usvg::Options::default(), &resolvers).unwrap();
-        let (w, h) = (tree.size().width(), tree.size().height());
-        let mut outside = Vec::new();
-        let mut glyphs = 0;
-        let mut stack = vec![tree.root()];
-        while let Some(g) = stack.pop() {
-            for n in g.children() {
-                let (what, bbox) = match n {
-                    usvg::Node::Group(c) => {
-                        stack.push(c);
-                        continue;
-                    }
-                    usvg::Node::Text(t) => {
-                        glyphs += usize::from(!t.flattened().children().is_empty());
-                        let s: String = t.chunks().iter().map(|c| c.text()).collect();
-                        (format!("text {s:?}"), Some(t.abs_bounding_box()))
-                    }
-                    usvg::Node::Path(p) => ("shape".to_string(), p.abs_bounding_box()),
-                    usvg::Node::Image(_) => continue,
-                };
-                let out_of_canvas = |b: &usvg::Rect| {
-                    b.left() < -1.0 || b.top() < -1.0 || b.right() > w + 1.0 || b.bottom() > h + 1.0
-                };
-                if let Some(b) = bbox.filter(out_of_canvas) {
-                    outside.push(format!(
-                        "{what} at x {:.0}..{:.0}, y {:.0}..{:.0}",
-                        b.left(),
-                        b.right(),
-                        b.top(),
-                        b.bottom()
-                    ));
+    let tree = usvg::Tree::from_str(text, &usvg::Options::default(), &resolvers).unwrap();
+    let (w, h) = (tree.size().width(), tree.size().height());
+    let mut defects = Vec::new();
+    let mut glyphs = 0;
+    let (mut texts, mut swatches) = (Vec::new(), Vec::new());
+    let mut stack = vec![tree.root()];
+    while let Some(g) = stack.pop() {
+        for n in g.children() {
+            let (what, bbox) = match n {
+                usvg::Node::Group(c) => {
+                    stack.push(c);
+                    continue;
                 }
+                usvg::Node::Text(t) => {
+                    glyphs += usize::from(!t.flattened().children().is_empty());
+                    let s: String = t.chunks().iter().map(|c| c.text()).collect();
+                    let b = t.abs_bounding_box();
+                    texts.push((s.clone(), b));
+                    (format!("text {s:?}"), Some(b))
+                }
+                usvg::Node::Path(p) => {
+                    let b = p.abs_bounding_box();
+                    if let Some(b) =
+                        b.filter(|b| p.fill().is_some() && b.width() <= 20.0 && b.height() <= 20.0)
+                    {
+                        swatches.push(b);
+                    }
+                    ("shape".to_string(), b)
+                }
+                usvg::Node::Image(_) => continue,
+            };
+            let out_of_canvas = |b: &usvg::Rect| {
+                b.left() < -1.0 || b.top() < -1.0 || b.right() > w + 1.0 || b.bottom() > h + 1.0
+            };
+            if let Some(b) = bbox.filter(out_of_canvas) {
+                defects.push(format!(
+                    "{what} outside the {w} × {h} px canvas at x {:.0}..{:.0}, y {:.0}..{:.0}",
+                    b.left(),
+                    b.right(),
+                    b.top(),
+                    b.bottom()
+                ));
             }
         }
+    }
+    for (s, t) in &texts {
+        let covered = swatches.iter().any(|b| {
+            let dx = t.right().min(b.right()) - t.left().max(b.left());
+            let dy = t.bottom().min(b.bottom()) - t.top().max(b.top());
+            dx > 0.0 && dy > 0.0 && dx * dy > 0.3 * b.width() * b.height()
+        });
+        if covered && !s.trim().is_empty() {
+            defects.push(format!("a swatch over the text {s:?}"));
+        }
+    }
+    (defects, glyphs)
+}
+
+/// Defects of the committed `figures/design` figures, drawn by an older revision than the one
+/// that fixed them (`gbm2d run pipeline/design.toml` regenerates them; this list then empties).
+pub const DESIGN_STALE: &[(&str, &str)] = &[
+    (
+        "fig08_calibration.svg",
+        "a swatch over the text \"α_ten, α_coh ×\"",
+    ),
+    (
+        "fig14_ucs_0_to_30_deg.svg",
+        "a swatch over the text \"R = 1.25\"",
+    ),
+    (
+        "fig14_ucs_0_to_30_deg.svg",
+        "a swatch over the text \"R = 1.5\"",
+    ),
+    (
+        "fig14_ucs_0_to_30_deg.svg",
+        "a swatch over the text \"R = 1.75\"",
+    ),
+    (
+        "fig14_ucs_0_to_30_deg.svg",
+        "a swatch over the text \"R = 2\"",
+    ),
+];
+
+/// The same for `figures/design35` (the same five).
+pub const DESIGN35_STALE: &[(&str, &str)] = DESIGN_STALE;
+
+/// Every SVG in `dir` is free of [`svg_defects`] and has laid-out text.
+pub fn check_svgs_inside_canvas(dir: &Path) {
+    check_svgs(dir, &[]);
+}
+
+/// Every SVG in `dir` has laid-out text and no [`svg_defects`] but the `known` ones (file name,
+/// defect), each of which must still be there: a figure committed before a check existed is
+/// listed until it is regenerated, and the list cannot outlive the defect.
+pub fn check_svgs(dir: &Path, known: &[(&str, &str)]) {
+    let fonts = svg_fonts();
+    let mut figures = 0;
+    let (mut unknown, mut seen) = (Vec::new(), BTreeSet::new());
+    let mut names: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "svg"))
+        .collect();
+    names.sort();
+    for path in names {
+        figures += 1;
+        let (defects, glyphs) = svg_defects(&std::fs::read_to_string(&path).unwrap(), &fonts);
         assert!(
             glyphs > 0,
             "{}: no text laid out (no system fonts?)",
             path.display()
         );
-        assert!(
-            outside.is_empty(),
-            "{} ({w} × {h} px): {} element(s) outside the canvas, e.g. {:?}",
-            path.display(),
-            outside.len(),
-            &outside[..outside.len().min(5)]
-        );
+        let file = path.file_name().unwrap().to_str().unwrap().to_string();
+        for d in defects {
+            match known.iter().find(|k| k.0 == file && k.1 == d) {
+                Some(k) => {
+                    seen.insert(*k);
+                }
+                None => unknown.push(format!("{file}: {d}")),
+            }
+        }
     }
+    assert!(
+        unknown.is_empty(),
+        "{}: {} defect(s): {unknown:#?}",
+        dir.display(),
+        unknown.len()
+    );
+    let gone: Vec<_> = known.iter().filter(|k| !seen.contains(*k)).collect();
+    assert!(
+        gone.is_empty(),
+        "{}: listed defects no longer there (take them off the list): {gone:?}",
+        dir.display()
+    );
     assert!(figures >= 20, "{figures} figures in {}", dir.display());
+}
+
+/// The check sees what it is for: a swatch laid over its label (the old Fig 14 legend) and a
+/// label past the canvas's edge are reported, the same swatch beside its label is not.
+#[test]
+fn the_svg_check_catches_a_swatch_over_its_label_and_text_off_the_canvas() {
+    let fonts = svg_fonts();
+    let svg = |swatch_x: f64, text_x: f64| {
+        format!(
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"300\" height=\"100\">\
+             <rect x=\"{swatch_x}\" y=\"40\" width=\"14\" height=\"14\" fill=\"#0072b2\"/>\
+             <text x=\"{text_x}\" y=\"52\" font-family=\"sans-serif\" font-size=\"14\">θ = 15°</text></svg>"
+        )
+    };
+    let (beside, glyphs) = svg_defects(&svg(10.0, 30.0), &fonts);
+    assert!(glyphs > 0, "no fonts");
+    assert!(beside.is_empty(), "{beside:?}");
+    let (over, _) = svg_defects(&svg(34.0, 30.0), &fonts);
+    assert!(
+        over.iter().any(|d| d.contains("swatch over the text")),
+        "{over:?}"
+    );
+    let (off, _) = svg_defects(&svg(10.0, 280.0), &fonts);
+    assert!(off.iter().any(|d| d.contains("outside")), "{off:?}");
 }
 
 /// Every committed study in `paper/` lists the sha256 of each figure it shows and one verification

@@ -6,7 +6,7 @@ use crate::export::vtk;
 use crate::geometry::mtm::Grain;
 use crate::packing::Packing;
 use crate::packing::assemble::{Outline, assemble};
-use crate::pipeline::artifact::{ASSEMBLY_STATS, GRAINS, PACKING, SPECIMEN};
+use crate::pipeline::artifact::{ASSEMBLY_STATS, GRAINS, PACKING, SPECIMEN, files};
 use crate::pipeline::cache::Outputs;
 use crate::pipeline::stage::{Context, Stage, StageKind};
 use crate::pipeline::{Instance, SpecimenKind};
@@ -68,7 +68,7 @@ impl Stage for Assemble {
         Ok(Outputs::from([
             ASSEMBLY_STATS.output(&s.stats)?,
             (
-                "specimen.vtp".to_string(),
+                files::SPECIMEN_VTP.to_string(),
                 vtk::specimen(&s, &ctx.case_meta()).into_bytes(),
             ),
             SPECIMEN.output(&s)?,

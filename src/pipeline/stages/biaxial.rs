@@ -4,7 +4,7 @@
 use crate::config::Study;
 use crate::error::Result;
 use crate::pipeline::Instance;
-use crate::pipeline::artifact::BIAXIAL;
+use crate::pipeline::artifact::{BIAXIAL, files};
 use crate::pipeline::cache::Outputs;
 use crate::pipeline::stage::{Context, Stage};
 use crate::protocol::biaxial;
@@ -62,8 +62,8 @@ impl Stage for Biaxial {
         )?;
         Ok(Outputs::from([
             BIAXIAL.output(&summary)?,
-            ("history.csv".to_string(), csv),
-            ("history.parquet".to_string(), pq),
+            (files::HISTORY_CSV.to_string(), csv),
+            (files::HISTORY_PARQUET.to_string(), pq),
         ]))
     }
 }

@@ -7,7 +7,7 @@ use crate::calibration::{self, Calibrated, Measured, Outcome, Role, unmet, withi
 use crate::config::{Calibration, Loading, Study};
 use crate::contact::assignment::{MaterialTable, Materials, Multipliers};
 use crate::error::Result;
-use crate::pipeline::artifact::CALIBRATED;
+use crate::pipeline::artifact::{CALIBRATED, files};
 use crate::pipeline::cache::Outputs;
 use crate::pipeline::stage::{Context, Stage};
 use crate::pipeline::{Instance, SpecimenKind};
@@ -159,12 +159,18 @@ impl Stage for Calibrate {
         )?;
         Ok(Outputs::from([
             CALIBRATED.output(&out)?,
-            ("trace.csv".to_string(), trace_csv.into_bytes()),
-            ("sensitivity.csv".to_string(), sens_csv.into_bytes()),
-            ("ucs_history.csv".to_string(), ucs_csv),
-            ("ucs_history.parquet".to_string(), ucs_pq),
-            ("brazilian_history.csv".to_string(), braz_csv),
-            ("brazilian_history.parquet".to_string(), braz_pq),
+            (files::TRACE_CSV.to_string(), trace_csv.into_bytes()),
+            (files::SENSITIVITY_CSV.to_string(), sens_csv.into_bytes()),
+            (files::CALIBRATION_UCS_HISTORY_CSV.to_string(), ucs_csv),
+            (files::CALIBRATION_UCS_HISTORY_PARQUET.to_string(), ucs_pq),
+            (
+                files::CALIBRATION_BRAZILIAN_HISTORY_CSV.to_string(),
+                braz_csv,
+            ),
+            (
+                files::CALIBRATION_BRAZILIAN_HISTORY_PARQUET.to_string(),
+                braz_pq,
+            ),
         ]))
     }
 }

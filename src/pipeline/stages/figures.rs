@@ -12,7 +12,7 @@ use crate::geometry::mtm::{Grain, clip_all};
 use crate::geometry::polygon::rectangle;
 use crate::pipeline::artifact::{
     CALIBRATED, CRACKS, FIT, GRAINS, PACKING, RATE_CHECK, SERIES, SPECIMEN, SeriesFrame,
-    TESSELLATION, TRANSFORM_STATS,
+    TESSELLATION, TRANSFORM_STATS, files,
 };
 use crate::pipeline::cache::Outputs;
 use crate::pipeline::instance::confining_label;
@@ -48,21 +48,34 @@ fn inputs(p: &Params, ctx: &Context, out: &mut Outputs) -> Result<Inputs> {
             )?;
             out.insert(
                 format!("specimen_{label}.vtp"),
-                ctx.read(asm, "specimen.vtp")?,
+                ctx.read(asm, files::SPECIMEN_VTP)?,
             );
             let ucs = match ctx.select(StageKind::Ucs, Some(c), Some(SpecimenKind::Ucs), Some(0)) {
                 Some(u) => {
                     // The test itself: its states at the peak and at the stop and its load
                     // history, so that any curve can be replotted and thresholds computed.
+                    let cracks_file = crate::export::vtk::cracks_file;
                     for (file, name) in [
-                        ("peak.vtp", format!("ucs_{label}_peak.vtp")),
-                        ("peak_cracks.vtp", format!("ucs_{label}_peak_cracks.vtp")),
-                        ("stop.vtp", format!("ucs_{label}_stop.vtp")),
-                        ("stop_cracks.vtp", format!("ucs_{label}_stop_cracks.vtp")),
-                        ("history.csv", format!("history_ucs_{label}.csv")),
-                        ("history.parquet", format!("history_ucs_{label}.parquet")),
+                        (files::PEAK_VTP.into(), format!("ucs_{label}_peak.vtp")),
+                        (
+                            cracks_file(files::PEAK_VTP),
+                            format!("ucs_{label}_peak_cracks.vtp"),
+                        ),
+                        (files::STOP_VTP.into(), format!("ucs_{label}_stop.vtp")),
+                        (
+                            cracks_file(files::STOP_VTP),
+                            format!("ucs_{label}_stop_cracks.vtp"),
+                        ),
+                        (
+                            files::HISTORY_CSV.into(),
+                            format!("history_ucs_{label}.csv"),
+                        ),
+                        (
+                            files::HISTORY_PARQUET.into(),
+                            format!("history_ucs_{label}.parquet"),
+                        ),
                     ] {
-                        out.insert(name, ctx.read(u, file)?);
+                        out.insert(name, ctx.read(u, &file)?);
                     }
                     // Its time series, when the study asked for one: every state and a .pvd.
                     if u.dir.join(SERIES.file).is_file() {
@@ -89,7 +102,7 @@ fn inputs(p: &Params, ctx: &Context, out: &mut Outputs) -> Result<Inputs> {
                         );
                     }
                     Some(UcsData {
-                        history: parse_history(&ctx.read(u, "history.csv")?),
+                        history: parse_history(&ctx.read(u, files::HISTORY_CSV)?),
                         cracks: ctx.load(u, &CRACKS)?,
                     })
                 }
@@ -123,7 +136,7 @@ fn inputs(p: &Params, ctx: &Context, out: &mut Outputs) -> Result<Inputs> {
         calibration_ucs: ctx.calibration_specimen(SpecimenKind::Ucs)?,
         calibration_brazilian: ctx.calibration_specimen(SpecimenKind::Brazilian)?,
         calibrated: ctx.load(cal, &CALIBRATED)?,
-        calibration_history: parse_history(&ctx.read(cal, "ucs_history.csv")?),
+        calibration_history: parse_history(&ctx.read(cal, files::CALIBRATION_UCS_HISTORY_CSV)?),
         rate_check: ctx.load(ctx.input(StageKind::RateCheck)?, &RATE_CHECK)?,
         fit: ctx.load(ctx.input(StageKind::Fit)?, &FIT)?,
         cases,
@@ -153,7 +166,7 @@ fn grain_files(p: &Params, grains: &[Grain], ball_grains: &[u32]) -> (Vec<u8>, V
 
 impl Stage for Figures {
     const NAME: &'static str = "figures";
-    const VERSION: u32 = 25;
+    const VERSION: u32 = 28;
 
     type Params = Params;
 
@@ -180,29 +193,44 @@ impl Stage for Figures {
         out.extend(draw(&inp)?);
         let fit = ctx.input(StageKind::Fit)?;
         for (file, name) in [
-            ("sweep.csv", "table_sweep.csv"),
-            ("sweep.parquet", "table_sweep.parquet"),
+            (files::SWEEP_CSV, "table_sweep.csv"),
+            (files::SWEEP_PARQUET, "table_sweep.parquet"),
         ] {
             out.insert(name.into(), ctx.read(fit, file)?);
         }
         let cal = ctx.input(StageKind::Calibrate)?;
-        for test in ["ucs", "brazilian"] {
-            for ext in ["csv", "parquet"] {
-                out.insert(
-                    format!("history_calibration_{test}.{ext}"),
-                    ctx.read(cal, &format!("{test}_history.{ext}"))?,
-                );
-            }
+        for (file, name) in [
+            (
+                files::CALIBRATION_UCS_HISTORY_CSV,
+                "history_calibration_ucs.csv",
+            ),
+            (
+                files::CALIBRATION_UCS_HISTORY_PARQUET,
+                "history_calibration_ucs.parquet",
+            ),
+            (
+                files::CALIBRATION_BRAZILIAN_HISTORY_CSV,
+                "history_calibration_brazilian.csv",
+            ),
+            (
+                files::CALIBRATION_BRAZILIAN_HISTORY_PARQUET,
+                "history_calibration_brazilian.parquet",
+            ),
+        ] {
+            out.insert(name.into(), ctx.read(cal, file)?);
         }
         for b in ctx.inputs_of(StageKind::Biaxial) {
             let s3 = b
                 .instance
                 .confining_stress
                 .expect("biaxial instances have one");
-            for ext in ["csv", "parquet"] {
+            for (file, ext) in [
+                (files::HISTORY_CSV, "csv"),
+                (files::HISTORY_PARQUET, "parquet"),
+            ] {
                 out.insert(
                     format!("history_biaxial_{}.{ext}", confining_label(s3)),
-                    ctx.read(b, &format!("history.{ext}"))?,
+                    ctx.read(b, file)?,
                 );
             }
         }

@@ -5,7 +5,7 @@ use crate::analysis::sweep::{CaseRow, fit, sweep_table};
 use crate::config::Study;
 use crate::error::Result;
 use crate::pipeline::Instance;
-use crate::pipeline::artifact::{BIAXIAL, CLASSIFICATION, FIT, UCS_SUMMARY};
+use crate::pipeline::artifact::{BIAXIAL, CLASSIFICATION, FIT, UCS_SUMMARY, files};
 use crate::pipeline::cache::Outputs;
 use crate::pipeline::stage::{Context, Stage, StageKind};
 
@@ -43,8 +43,8 @@ impl Stage for Fit {
         let (csv, pq) = sweep_table(&result.cases)?;
         Ok(Outputs::from([
             FIT.output(&result)?,
-            ("sweep.csv".to_string(), csv),
-            ("sweep.parquet".to_string(), pq),
+            (files::SWEEP_CSV.to_string(), csv),
+            (files::SWEEP_PARQUET.to_string(), pq),
         ]))
     }
 }

@@ -9,7 +9,7 @@ use crate::config::{Loading, Study};
 use crate::error::Result;
 use crate::export::vtk;
 use crate::pipeline::Instance;
-use crate::pipeline::artifact::{CRACKS, SERIES, SeriesFrame, UCS_SUMMARY};
+use crate::pipeline::artifact::{CRACKS, SERIES, SeriesFrame, UCS_SUMMARY, files};
 use crate::pipeline::cache::Outputs;
 use crate::pipeline::stage::{Context, Stage};
 use crate::protocol::history_tables;
@@ -92,8 +92,8 @@ impl Stage for Ucs {
                 frames.push((file, state));
             }
             frames.extend([
-                ("stop.vtp".to_string(), &run.at_stop),
-                ("peak.vtp".to_string(), &run.at_peak),
+                (files::STOP_VTP.to_string(), &run.at_stop),
+                (files::PEAK_VTP.to_string(), &run.at_peak),
             ]);
             // A test stopped on the strain limit at its peak sample: one frame for both, the
             // stop (the sort is stable), so that the series always ends with the stop.
@@ -113,11 +113,14 @@ impl Stage for Ucs {
         }
         out.extend([
             UCS_SUMMARY.output(&summary)?,
-            ("history.csv".to_string(), csv),
-            ("history.parquet".to_string(), pq),
+            (files::HISTORY_CSV.to_string(), csv),
+            (files::HISTORY_PARQUET.to_string(), pq),
             CRACKS.output(&run.cracks)?,
         ]);
-        for (file, state) in [("peak.vtp", &run.at_peak), ("stop.vtp", &run.at_stop)] {
+        for (file, state) in [
+            (files::PEAK_VTP, &run.at_peak),
+            (files::STOP_VTP, &run.at_stop),
+        ] {
             out.insert(
                 file.to_string(),
                 vtk::snapshot(&spec, state, &run.cracks, &meta).into_bytes(),

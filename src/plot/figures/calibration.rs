@@ -16,7 +16,28 @@ fn fmt(v: f64, digits: usize) -> String {
 /// Fig 8: the calibration trace against the Table 2 bands.
 pub fn fig08_calibration(inp: &Inputs, out: &mut Files) -> Result<()> {
     let cal = &inp.calibrated;
-    let t = &inp.params.calibration;
+    let mut charts = trace_charts(cal, &inp.params.calibration);
+    mark_chosen(&mut charts, cal);
+    out.insert(
+        "fig08_calibration.svg".into(),
+        figure(
+            "Fig 8: automatic calibration of the isotropic model (R = 1)",
+            &charts,
+            3,
+            420,
+            // Tall enough that the level-1 legend (six rows) can sit above its traces.
+            380,
+        )?
+        .into_bytes(),
+    );
+    Ok(())
+}
+
+/// Fig 8's panels: each Table 2 property's trace against its band, and the multipliers'.
+fn trace_charts(
+    cal: &crate::calibration::Calibrated,
+    t: &crate::config::Calibration,
+) -> Vec<Chart> {
     // Fig 8: calibration trace.
     let it = |f: &dyn Fn(&crate::calibration::Step) -> f64| -> Vec<(f64, f64)> {
         cal.trace
@@ -32,7 +53,7 @@ pub fn fig08_calibration(inp: &Inputs, out: &mut Files) -> Result<()> {
             "Table 2 ± tolerance".to_string(),
         ))
     };
-    let charts = vec![
+    vec![
         Chart {
             title: "Young's modulus".into(),
             x_label: "iteration".into(),
@@ -69,31 +90,60 @@ pub fn fig08_calibration(inp: &Inputs, out: &mut Files) -> Result<()> {
             band: band(t.tensile_strength, t.tensile_strength_tolerance, 1e-6),
             ..Chart::default()
         },
-        Chart {
-            title: "micro-parameters (level 1: grains, level 2: boundaries)".into(),
-            x_label: "iteration".into(),
-            y_label: "multiplier of Table 3, or slit fraction (-)".into(),
-            series: Parameter::ALL
+        // The multipliers, by calibration level, in the grid's last two slots: one panel of all
+        // six had a legend taller than half its plot, which then covered the traces.
+        multiplier_chart(cal, "level 1: grain micro-parameters", 1),
+        multiplier_chart(cal, "level 2: grain-boundary strength", 2),
+    ]
+}
+
+/// The trace of the multipliers of one calibration level (Table 3's values × them, or the slit
+/// fraction's shift), each in its colour of [`Parameter::ALL`].
+fn multiplier_chart(cal: &crate::calibration::Calibrated, title: &str, level: u8) -> Chart {
+    Chart {
+        title: title.into(),
+        x_label: "iteration".into(),
+        y_label: "multiplier of Table 3, or slit fraction (-)".into(),
+        series: Parameter::ALL
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| p.level() == level)
+            .map(|(k, p)| {
+                let pts = cal
+                    .trace
+                    .iter()
+                    .map(|s| (s.iteration as f64, p.value(&s.multipliers)))
+                    .collect();
+                Series::marked(p.name(), pts, palette(k))
+            })
+            .collect(),
+        ..Chart::default()
+    }
+}
+
+/// Mark the evaluation every later stage uses (Table 2's row) in each panel, across the range of
+/// its data and band: the best point of a trace is not always its last one.
+fn mark_chosen(charts: &mut [Chart], cal: &crate::calibration::Calibrated) {
+    if let Some(chosen) = cal.trace.get(cal.chosen as usize).map(|s| s.iteration) {
+        for c in charts.iter_mut() {
+            let (lo, hi) = c
+                .series
                 .iter()
-                .enumerate()
-                .map(|(k, p)| one(p.name(), it(&|s| p.value(&s.multipliers)), k))
-                .collect(),
-            band: None,
-            ..Chart::default()
-        },
-    ];
-    out.insert(
-        "fig08_calibration.svg".into(),
-        figure(
-            "Fig 8: automatic calibration of the isotropic model (R = 1)",
-            &charts,
-            3,
-            420,
-            320,
-        )?
-        .into_bytes(),
-    );
-    Ok(())
+                .flat_map(|s| s.points.iter().map(|p| p.1))
+                .chain(c.band.iter().flat_map(|b| [b.0, b.1]))
+                .filter(|y| y.is_finite())
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), y| {
+                    (lo.min(y), hi.max(y))
+                });
+            if lo < hi {
+                c.series.push(Series::dashed(
+                    format!("used: iteration {chosen}"),
+                    vec![(f64::from(chosen), lo), (f64::from(chosen), hi)],
+                    palette(6),
+                ));
+            }
+        }
+    }
 }
 
 /// Fig 8b: the measured sensitivity matrix (SVG and CSV).

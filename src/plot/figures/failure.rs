@@ -78,6 +78,14 @@ pub fn fig19_crack_density(inp: &Inputs, out: &mut Files) -> Result<()> {
         .max()
         .unwrap_or(0)
         .max(1) as f64;
+    // Every case uses the classify stage's one grid.
+    let cell = rows.first().map_or(String::new(), |(_, c)| {
+        format!(
+            "; cells {:.1} × {:.1} mm",
+            1e3 * sp.ucs_width / c.density.0 as f64,
+            1e3 * sp.ucs_height / c.density.1 as f64
+        )
+    });
     let mut panels = Vec::new();
     for (t, _) in tested(inp) {
         let Some(cl) = rows.iter().find(|(x, _)| *x == t).map(|r| r.1) else {
@@ -108,7 +116,7 @@ pub fn fig19_crack_density(inp: &Inputs, out: &mut Files) -> Result<()> {
         "fig19_crack_density.svg".into(),
         maps::figure(
             &format!(
-                "Fig 19: crack density at the stop (R = {rmax}{})",
+                "Fig 19: crack density at the stop (R = {rmax}{}{cell})",
                 inp.one_replica()
             ),
             &panels,

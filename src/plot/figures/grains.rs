@@ -50,9 +50,18 @@ pub fn fig04_voronoi_generation(inp: &Inputs, out: &mut Files) -> Result<()> {
     let iso = inp.clipped(&inp.isotropic_grains);
     let panels = [
         Panel {
-            title: "(a) mineral seeds".into(),
+            // Discs that cross the window's edge would be drawn over the axes (SVG has no clip
+            // here): the panel shows the seeds wholly inside it.
+            title: "(a) mineral seeds (wholly inside)".into(),
             window,
-            discs: seeds.clone(),
+            discs: seeds
+                .iter()
+                .filter(|s| {
+                    let (p, r) = (s.0, s.1);
+                    inside([p[0] - r, p[1] - r]) && inside([p[0] + r, p[1] + r])
+                })
+                .copied()
+                .collect(),
             ..Panel::default()
         },
         Panel {

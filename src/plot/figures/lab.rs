@@ -155,6 +155,8 @@ pub fn fig13_stress_strain_per_aspect_ratio(inp: &Inputs, out: &mut Files) -> Re
             ..Chart::default()
         });
     }
+    // One aspect ratio fills the figure rather than half of a two-column grid.
+    let (cols, width) = if panels.len() > 1 { (2, 520) } else { (1, 760) };
     out.insert(
         "fig13_stress_strain_per_aspect_ratio.svg".into(),
         figure(
@@ -163,8 +165,8 @@ pub fn fig13_stress_strain_per_aspect_ratio(inp: &Inputs, out: &mut Files) -> Re
                 inp.one_replica()
             ),
             &panels,
-            2,
-            520,
+            cols,
+            width,
             400,
         )?
         .into_bytes(),

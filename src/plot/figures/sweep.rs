@@ -5,6 +5,7 @@ use super::{Files, Inputs, single};
 use crate::analysis::classify::Classification;
 use crate::analysis::fit::mean_sd;
 use crate::analysis::rose::Rose;
+use crate::analysis::trends::MIN_CRACKS_OF_MODE;
 use crate::error::Result;
 use crate::plot::curves::{Chart, Series, figure, ordered, palette};
 use crate::plot::rose::{self, RosePanel};
@@ -248,9 +249,19 @@ pub fn fig16_intra_inter_shares(inp: &Inputs, out: &mut Files) -> Result<()> {
     // Shares within one mode are dashed: with almost every crack tensile, the tension share lies
     // on top of the overall one.
     let dashed = |s: Series| Series { dashed: true, ..s };
+    // A share within one mode [%], undefined (not drawn) below the cracks it needs.
+    let of_mode = |n: usize, share: f64| {
+        if n >= MIN_CRACKS_OF_MODE {
+            100.0 * share
+        } else {
+            f64::NAN
+        }
+    };
     let chart = against_theta(
         inp,
-        format!("R = {rmax} (no point where a share is 0/0)"),
+        format!(
+            "R = {rmax} (shares within a mode: tests with ≥ {MIN_CRACKS_OF_MODE} cracks of it)"
+        ),
         "share (%)",
         (0.0, 100.0),
         vec![
@@ -264,13 +275,13 @@ pub fn fig16_intra_inter_shares(inp: &Inputs, out: &mut Files) -> Result<()> {
                 inp,
                 "intra-granular shear / all shear",
                 palette(2),
-                &|c| 100.0 * c.at_stop.intra_share_of_shear(),
+                &|c| of_mode(c.at_stop.shear(), c.at_stop.intra_share_of_shear()),
             )),
             dashed(per_theta(
                 inp,
                 "intra-granular tension / all tension",
                 palette(3),
-                &|c| 100.0 * c.at_stop.intra_share_of_tension(),
+                &|c| of_mode(c.at_stop.tension(), c.at_stop.intra_share_of_tension()),
             )),
         ],
     );
@@ -335,6 +346,33 @@ pub fn fig17_crack_rose_diagrams(inp: &Inputs, out: &mut Files) -> Result<()> {
     Ok(())
 }
 
+/// The quadratic fit of the critical angle against R over the fitted points' range, kept within
+/// the swept θ range `bounds` [deg].
+fn fit_curve(
+    q: &crate::analysis::fit::QuadraticFit,
+    crit: &[(f64, f64)],
+    bounds: (f64, f64),
+) -> Series {
+    let (lo, hi) = (
+        crit.first().map(|p| p.0).unwrap_or(1.0),
+        crit.last().map(|p| p.0).unwrap_or(2.0),
+    );
+    Series::line(
+        format!(
+            "quadratic fit, r² = {:.3} ({} points, 3 parameters)",
+            q.r2,
+            crit.len()
+        ),
+        (0..=40)
+            .map(|k| {
+                let x = lo + (hi - lo) * k as f64 / 40.0;
+                (x, q.eval(x).clamp(bounds.0, bounds.1))
+            })
+            .collect(),
+        palette(1),
+    )
+}
+
 /// Fig 23: critical angle vs R with its quadratic fit, the paper's and the model's 45° − φ/2.
 pub fn fig23_critical_angle_vs_aspect_ratio(inp: &Inputs, out: &mut Files) -> Result<()> {
     let fit = &inp.fit;
@@ -352,23 +390,25 @@ pub fn fig23_critical_angle_vs_aspect_ratio(inp: &Inputs, out: &mut Files) -> Re
                 .map(|p| p.critical_angle_sd_deg.unwrap_or(0.0))
                 .collect(),
         ),
-        ..Series::marked("critical angle (local quadratic)", crit.clone(), palette(0))
+        ..Series::marked(
+            if inp.replicas() > 1 {
+                "critical angle (local quadratic), ± 1 sd over replicas"
+            } else {
+                "critical angle (local quadratic)"
+            },
+            crit.clone(),
+            palette(0),
+        )
     }];
+    // The critical angle is an orientation of the sweep: neither its replica spread nor the
+    // fitted curve can leave the swept θ range, so both stop at its ends.
+    let swept = inp.tested_orientations();
+    let bounds = (
+        swept.iter().copied().fold(f64::INFINITY, f64::min),
+        swept.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    );
     if let Some(q) = &fit.critical_angle_vs_r {
-        let (lo, hi) = (
-            crit.first().map(|p| p.0).unwrap_or(1.0),
-            crit.last().map(|p| p.0).unwrap_or(2.0),
-        );
-        s23.push(Series::line(
-            format!("quadratic fit, r² = {:.3}", q.r2),
-            (0..=40)
-                .map(|k| {
-                    let x = lo + (hi - lo) * k as f64 / 40.0;
-                    (x, q.eval(x))
-                })
-                .collect(),
-            palette(1),
-        ));
+        s23.push(fit_curve(q, &crit, bounds));
     }
     if let Some(phi) = fit.friction_angle_deg {
         // The model's own 45° − φ/2, which T7 compares against.
@@ -407,6 +447,7 @@ pub fn fig23_critical_angle_vs_aspect_ratio(inp: &Inputs, out: &mut Files) -> Re
             x_label: "aspect ratio R (-)".into(),
             y_label: "critical angle (°)".into(),
             series: s23,
+            y_bounds: (bounds.0 <= bounds.1).then_some(bounds),
             band: Some((20.0, 25.0, "paper: 45° − φ/2 for φ = 40–50°".into())),
             ..Chart::default()
         },
