@@ -15,7 +15,11 @@
 //! (an `ablation.csv` of an earlier, interrupted run) the (row, replica) pairs it holds are read
 //! back instead of recomputed.
 
+#[path = "common/assembled.rs"]
+mod assembled;
+
 use anyhow::Context as _;
+use assembled::specimen;
 use gbm2d::calibration::Calibrated;
 use gbm2d::config::Study;
 use gbm2d::contact::assignment::MaterialTable;
@@ -255,19 +259,6 @@ fn parse_line(line: &str) -> anyhow::Result<Measured> {
         balls_per_grain: num(1)?,
         wall: num(0)?,
     })
-}
-
-fn specimen(
-    study: &Study,
-    opts: &Options,
-    kind: &str,
-    r: u32,
-) -> anyhow::Result<AssembledSpecimen> {
-    let id = format!("assemble/{kind}-R1.00-th000/r{r}");
-    let dir = run_with_upstream(study, opts, &id)?;
-    Ok(serde_json::from_slice(&std::fs::read(
-        dir.join("specimen.json"),
-    )?)?)
 }
 
 fn main() -> anyhow::Result<()> {

@@ -36,14 +36,17 @@
 //! σ3 (the variant's own φ), and `sweep-summary` turns those files into `sweep.md` and
 //! `sweep.svg`.
 
+#[path = "common/assembled.rs"]
+mod assembled;
+
 use anyhow::Context as _;
+use assembled::{specimen, specimen_at};
 use gbm2d::calibration::variant::{VariantOutcome, calibrate_modulus_and_tensile, start_jacobian};
 use gbm2d::calibration::{Calibrated, Measured};
 use gbm2d::config::{BoundaryKinematics, FarPairs, Microstructure, NewContactModel, Study};
 use gbm2d::contact::LawKind;
 use gbm2d::contact::assignment::{MaterialTable, Materials, Multipliers};
 use gbm2d::contact::{ContactLaw, Mode};
-use gbm2d::packing::AssembledSpecimen;
 use gbm2d::pipeline::{Options, run_with_upstream};
 use gbm2d::protocol::{biaxial, brazilian, direct_tension, uniaxial};
 use std::io::Write as _;
@@ -123,31 +126,6 @@ impl Cell {
 }
 
 const HEADER: &str = "cell,replica,ucs_mpa,tensile_mpa,ucs_over_tensile,young_gpa,poisson,shear_share,intra_share,coordination_installed,coordination_bonded,modulus_multiplier,tensile_multiplier,evaluations,converged,steps,wall_s,direct_tension_mpa,ucs_over_direct_tension";
-
-/// The cached specimen of one case (aspect ratio `ar`, orientation `theta` [deg]) and replica.
-fn specimen_at(
-    study: &Study,
-    opts: &Options,
-    kind: &str,
-    (ar, theta): (f64, f64),
-    r: u32,
-) -> anyhow::Result<AssembledSpecimen> {
-    let id = format!("assemble/{kind}-R{ar:.2}-th{theta:03.0}/r{r}");
-    let dir = run_with_upstream(study, opts, &id)?;
-    Ok(serde_json::from_slice(&std::fs::read(
-        dir.join(gbm2d::pipeline::artifact::SPECIMEN.file),
-    )?)?)
-}
-
-/// The isotropic specimen (R = 1, θ = 0) of a replica.
-fn specimen(
-    study: &Study,
-    opts: &Options,
-    kind: &str,
-    r: u32,
-) -> anyhow::Result<AssembledSpecimen> {
-    specimen_at(study, opts, kind, (1.0, 0.0), r)
-}
 
 /// One evaluation's extra results: the UCS test's crack mix and both tests' steps.
 struct Extra {
