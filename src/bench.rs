@@ -7,6 +7,7 @@
 //! study's own loading, to its stop: the cost of one UCS instance of that study at its resolution.
 
 use crate::config::{Approach, Study};
+use crate::contact::assignment::NewContacts;
 use crate::contact::assignment::{MaterialTable, Materials, Multipliers};
 use crate::error::{Error, IoContext, Result};
 use crate::geometry::mtm::{Mtm, transform_cells};
@@ -18,7 +19,7 @@ use crate::pipeline::key::{FORMAT, KeyRecord};
 use crate::pipeline::{StageKind, executor::environment};
 use crate::protocol::platens::{BOTTOM, StopReason, TOP, add_platens};
 use crate::protocol::uniaxial;
-use crate::solver::{NewContacts, PhaseTimes, Solver};
+use crate::solver::{PhaseTimes, Solver};
 use crate::units::THICKNESS;
 use indicatif::ProgressBar;
 use std::collections::BTreeMap;

@@ -320,111 +320,12 @@ fn validate_minerals(c: &Checker, raw: &[RawMineral], smallest_side: f64) -> Res
     if raw.is_empty() || raw.len() > 16 {
         return Err(c.fail("minerals", raw.len(), "need 1 to 16 minerals"));
     }
-    let mut minerals = Vec::with_capacity(raw.len());
-    let mut fraction_sum = 0.0;
+    let mut minerals: Vec<Mineral> = Vec::with_capacity(raw.len());
     for (i, m) in raw.iter().enumerate() {
-        let f = |name: &str| format!("minerals[{i}].{name}");
-        if m.short.is_empty() || m.name.is_empty() {
-            return Err(c.fail(&f("short"), &m.short, "name and short must be non-empty"));
-        }
-        // The short label names a DXF layer and a table column; the name is printed in tables and
-        // the report, so neither may carry a line break, a delimiter or a path separator.
-        if m.short.len() > 8 || !m.short.chars().all(|ch| ch.is_ascii_alphanumeric()) {
-            return Err(c.fail(
-                &f("short"),
-                format!("{:?}", m.short),
-                "must be 1 to 8 ASCII letters or digits (it names a DXF layer and table columns)",
-            ));
-        }
-        if m.name.chars().count() > 40
-            || !m
-                .name
-                .chars()
-                .all(|ch| ch.is_alphanumeric() || " -_().'".contains(ch))
-        {
-            return Err(c.fail(
-                &f("name"),
-                format!("{:?}", m.name),
-                "must be at most 40 letters, digits, spaces and - _ ( ) . '",
-            ));
-        }
-        if minerals.iter().any(|o: &Mineral| o.short == m.short) {
-            return Err(c.fail(&f("short"), &m.short, "must be unique"));
-        }
-        if minerals.iter().any(|o: &Mineral| o.name == m.name) {
-            return Err(c.fail(&f("name"), &m.name, "must be unique"));
-        }
-        let area_fraction = c.unit_right(&f("area_fraction"), m.area_fraction)?;
-        fraction_sum += area_fraction;
-        let dmin = c.positive(&f("seed_diameter_min_mm"), m.seed_diameter_min_mm)?;
-        let dmax = c.positive(&f("seed_diameter_max_mm"), m.seed_diameter_max_mm)?;
-        if dmax < dmin {
-            return Err(c.fail(
-                &f("seed_diameter_max_mm"),
-                dmax,
-                &format!("must be >= seed_diameter_min_mm ({dmin})"),
-            ));
-        }
-        if mm(dmax) > smallest_side {
-            return Err(c.fail(
-                &f("seed_diameter_max_mm"),
-                dmax,
-                &format!(
-                    "larger than the specimen: a grain must fit inside its smallest dimension ({} mm)",
-                    smallest_side * 1e3
-                ),
-            ));
-        }
-        if !(1..=crate::contact::flat_joint::MAX_ELEMENTS as u32).contains(&m.fj_elements) {
-            return Err(c.fail(&f("fj_elements"), m.fj_elements, "must be in 1..=4"));
-        }
-        minerals.push(Mineral {
-            name: m.name.clone(),
-            short: m.short.clone(),
-            area_fraction,
-            seed_diameter_min: mm(dmin),
-            seed_diameter_max: mm(dmax),
-            fj_emod: gpa(c.modulus_gpa(&f("fj_emod_gpa"), m.fj_emod_gpa)?),
-            fj_kratio: c.kratio(&f("fj_kratio"), m.fj_kratio)?,
-            fj_friction: c.non_negative(&f("fj_friction"), m.fj_friction)?,
-            fj_elements: m.fj_elements,
-            fj_cohesion: mpa(c.non_negative(&f("fj_cohesion_mpa"), m.fj_cohesion_mpa)?),
-            fj_friction_angle: c.angle_deg(
-                &f("fj_friction_angle_deg"),
-                m.fj_friction_angle_deg,
-                90.0,
-            )?,
-            fj_tensile: mpa(c.non_negative(&f("fj_tensile_mpa"), m.fj_tensile_mpa)?),
-            fj_slit_fraction: c.fraction(&f("fj_slit_fraction"), m.fj_slit_fraction)?,
-            fj_gapped_fraction: c.fraction(&f("fj_gapped_fraction"), m.fj_gapped_fraction)?,
-            fj_initial_gap_ratio: c
-                .non_negative(&f("fj_initial_gap_ratio"), m.fj_initial_gap_ratio)?,
-            fj_radius_multiplier: {
-                let v = m.fj_radius_multiplier;
-                if !(v.is_finite() && v > 0.0 && v <= 2.0) {
-                    return Err(c.fail(&f("fj_radius_multiplier"), v, "must be in (0, 2]"));
-                }
-                v
-            },
-        });
-        if m.fj_slit_fraction + m.fj_gapped_fraction > 1.0 {
-            return Err(c.fail(
-                &f("fj_gapped_fraction"),
-                m.fj_gapped_fraction,
-                &format!(
-                    "slit + gapped fractions must be <= 1 (fj_slit_fraction = {})",
-                    m.fj_slit_fraction
-                ),
-            ));
-        }
-        if m.fj_gapped_fraction > 0.0 && m.fj_initial_gap_ratio <= 0.0 {
-            return Err(c.fail(
-                &f("fj_initial_gap_ratio"),
-                m.fj_initial_gap_ratio,
-                "must be > 0 when fj_gapped_fraction > 0 (a gapped joint starts open)",
-            ));
-        }
+        check_labels(c, i, m, &minerals)?;
+        minerals.push(validate_mineral(c, i, m, smallest_side)?);
     }
+    let fraction_sum: f64 = minerals.iter().map(|m| m.area_fraction).sum();
     if (fraction_sum - 1.0).abs() > 1e-6 {
         return Err(c.fail(
             "minerals[*].area_fraction",
@@ -433,6 +334,117 @@ fn validate_minerals(c: &Checker, raw: &[RawMineral], smallest_side: f64) -> Res
         ));
     }
     Ok(minerals)
+}
+
+/// Mineral `i`'s name and short label: non-empty, printable where they are used, and unlike
+/// those of the minerals before it.
+fn check_labels(c: &Checker, i: usize, m: &RawMineral, before: &[Mineral]) -> Result<()> {
+    let f = |name: &str| format!("minerals[{i}].{name}");
+    if m.short.is_empty() || m.name.is_empty() {
+        return Err(c.fail(&f("short"), &m.short, "name and short must be non-empty"));
+    }
+    // The short label names a DXF layer and a table column; the name is printed in tables and
+    // the report, so neither may carry a line break, a delimiter or a path separator.
+    if m.short.len() > 8 || !m.short.chars().all(|ch| ch.is_ascii_alphanumeric()) {
+        return Err(c.fail(
+            &f("short"),
+            format!("{:?}", m.short),
+            "must be 1 to 8 ASCII letters or digits (it names a DXF layer and table columns)",
+        ));
+    }
+    if m.name.chars().count() > 40
+        || !m
+            .name
+            .chars()
+            .all(|ch| ch.is_alphanumeric() || " -_().'".contains(ch))
+    {
+        return Err(c.fail(
+            &f("name"),
+            format!("{:?}", m.name),
+            "must be at most 40 letters, digits, spaces and - _ ( ) . '",
+        ));
+    }
+    if before.iter().any(|o| o.short == m.short) {
+        return Err(c.fail(&f("short"), &m.short, "must be unique"));
+    }
+    if before.iter().any(|o| o.name == m.name) {
+        return Err(c.fail(&f("name"), &m.name, "must be unique"));
+    }
+    Ok(())
+}
+
+/// Mineral `i`'s table in SI, each field in its range (a grain must fit in `smallest_side` [m]).
+fn validate_mineral(c: &Checker, i: usize, m: &RawMineral, smallest_side: f64) -> Result<Mineral> {
+    let f = |name: &str| format!("minerals[{i}].{name}");
+    let area_fraction = c.unit_right(&f("area_fraction"), m.area_fraction)?;
+    let dmin = c.positive(&f("seed_diameter_min_mm"), m.seed_diameter_min_mm)?;
+    let dmax = c.positive(&f("seed_diameter_max_mm"), m.seed_diameter_max_mm)?;
+    if dmax < dmin {
+        return Err(c.fail(
+            &f("seed_diameter_max_mm"),
+            dmax,
+            &format!("must be >= seed_diameter_min_mm ({dmin})"),
+        ));
+    }
+    if mm(dmax) > smallest_side {
+        return Err(c.fail(
+            &f("seed_diameter_max_mm"),
+            dmax,
+            &format!(
+                "larger than the specimen: a grain must fit inside its smallest dimension ({} mm)",
+                smallest_side * 1e3
+            ),
+        ));
+    }
+    if !(1..=crate::contact::flat_joint::MAX_ELEMENTS as u32).contains(&m.fj_elements) {
+        return Err(c.fail(&f("fj_elements"), m.fj_elements, "must be in 1..=4"));
+    }
+    let mineral = Mineral {
+        name: m.name.clone(),
+        short: m.short.clone(),
+        area_fraction,
+        seed_diameter_min: mm(dmin),
+        seed_diameter_max: mm(dmax),
+        fj_emod: gpa(c.modulus_gpa(&f("fj_emod_gpa"), m.fj_emod_gpa)?),
+        fj_kratio: c.kratio(&f("fj_kratio"), m.fj_kratio)?,
+        fj_friction: c.non_negative(&f("fj_friction"), m.fj_friction)?,
+        fj_elements: m.fj_elements,
+        fj_cohesion: mpa(c.non_negative(&f("fj_cohesion_mpa"), m.fj_cohesion_mpa)?),
+        fj_friction_angle: c.angle_deg(
+            &f("fj_friction_angle_deg"),
+            m.fj_friction_angle_deg,
+            90.0,
+        )?,
+        fj_tensile: mpa(c.non_negative(&f("fj_tensile_mpa"), m.fj_tensile_mpa)?),
+        fj_slit_fraction: c.fraction(&f("fj_slit_fraction"), m.fj_slit_fraction)?,
+        fj_gapped_fraction: c.fraction(&f("fj_gapped_fraction"), m.fj_gapped_fraction)?,
+        fj_initial_gap_ratio: c.non_negative(&f("fj_initial_gap_ratio"), m.fj_initial_gap_ratio)?,
+        fj_radius_multiplier: {
+            let v = m.fj_radius_multiplier;
+            if !(v.is_finite() && v > 0.0 && v <= 2.0) {
+                return Err(c.fail(&f("fj_radius_multiplier"), v, "must be in (0, 2]"));
+            }
+            v
+        },
+    };
+    if m.fj_slit_fraction + m.fj_gapped_fraction > 1.0 {
+        return Err(c.fail(
+            &f("fj_gapped_fraction"),
+            m.fj_gapped_fraction,
+            &format!(
+                "slit + gapped fractions must be <= 1 (fj_slit_fraction = {})",
+                m.fj_slit_fraction
+            ),
+        ));
+    }
+    if m.fj_gapped_fraction > 0.0 && m.fj_initial_gap_ratio <= 0.0 {
+        return Err(c.fail(
+            &f("fj_initial_gap_ratio"),
+            m.fj_initial_gap_ratio,
+            "must be > 0 when fj_gapped_fraction > 0 (a gapped joint starts open)",
+        ));
+    }
+    Ok(mineral)
 }
 
 fn one() -> f64 {

@@ -378,7 +378,6 @@ pub fn calibrate<T: Send>(
     let mut sensitivities: Vec<Sensitivity> = Vec::new();
     // Sensitivity columns dz/dx, by parameter (Broyden-updated).
     let mut columns: Vec<(Parameter, [f64; 4])> = Vec::new();
-    let usable = |m: &Measured| z(m).iter().all(|v| v.is_finite());
     // Targets the steps aim at; one the linearised model cannot meet with the others is dropped.
     let mut active = [true; 4];
     let mut given_up: Vec<GivenUp> = Vec::new();
@@ -387,28 +386,7 @@ pub fn calibrate<T: Send>(
         if within(&best.measured, t) || !usable(&best.measured) {
             break;
         }
-        let params: Vec<Parameter> = Parameter::ALL
-            .into_iter()
-            .filter(|p| p.level() == level)
-            .collect();
-        // As many probes as the budget allows, each from the best point so far.
-        let probes: Vec<(Parameter, f64, Multipliers)> = params
-            .iter()
-            .take(budget.saturating_sub(trace.len()))
-            .map(|&p| {
-                let x = p.coordinate(&best.multipliers);
-                // The other way when the probe would leave the range.
-                let (lo, hi) = p.bounds();
-                let h = if (lo..=hi).contains(&(x + p.probe())) {
-                    p.probe()
-                } else {
-                    -p.probe()
-                };
-                let mut m = best.multipliers;
-                p.set_coordinate(&mut m, x + h);
-                (p, h, m)
-            })
-            .collect();
+        let probes = probes(level, &best.multipliers, budget.saturating_sub(trace.len()));
         let account = crate::solver::meter::current();
         let results: Vec<Result<(Measured, T)>> = probes
             .par_iter()
@@ -418,18 +396,11 @@ pub fn calibrate<T: Send>(
             .collect();
         for ((p, h, m), result) in probes.into_iter().zip(results) {
             let y = record(m, Role::Probe(p), result?, &mut trace);
-            let (z0, z1) = (z(&best.measured), z(&y));
-            let effect: [f64; 4] = std::array::from_fn(|i| z1[i] - z0[i]);
-            let frozen = !usable(&y) || effect.iter().zip(NOISE).all(|(e, n)| e.abs() <= 2.0 * n);
-            sensitivities.push(Sensitivity {
-                parameter: p,
-                probe: h,
-                effect,
-                frozen,
-            });
-            if !frozen {
-                columns.push((p, std::array::from_fn(|i| effect[i] / h)));
+            let s = sensitivity(p, h, &best.measured, &y);
+            if !s.frozen {
+                columns.push((p, std::array::from_fn(|i| s.effect[i] / h)));
             }
+            sensitivities.push(s);
         }
         // Leave room for the next level's probes and at least one step there.
         let reserve = if level == 1 {
@@ -446,16 +417,7 @@ pub fn calibrate<T: Send>(
             let zb = z(&best.measured);
             let r: [f64; 4] = std::array::from_fn(|i| (zb[i] - zt[i]) / tol[i]);
             let dx = step(&columns, &r, &tol, &mut active, trace.len(), &mut given_up);
-            let mut m = best.multipliers;
-            for ((p, _), d) in columns.iter().zip(&dx) {
-                let x = p.coordinate(&m);
-                p.set_coordinate(&mut m, x + d);
-            }
-            // The step actually taken (bounds may have cut it).
-            let taken: Vec<f64> = columns
-                .iter()
-                .map(|(p, _)| p.coordinate(&m) - p.coordinate(&best.multipliers))
-                .collect();
+            let (m, taken) = moved(&best.multipliers, &columns, &dx);
             if taken.iter().all(|d| d.abs() < 1e-9) {
                 break;
             }
@@ -480,6 +442,66 @@ pub fn calibrate<T: Send>(
         },
         kept,
     ))
+}
+
+/// Whether every measured value is finite (a test that broke down gives no direction).
+fn usable(m: &Measured) -> bool {
+    z(m).iter().all(|v| v.is_finite())
+}
+
+/// The probes of `level`'s parameters from `best`, at most `room` of them: each parameter moved by
+/// its probe step, the other way when that would leave its range.
+fn probes(level: u8, best: &Multipliers, room: usize) -> Vec<(Parameter, f64, Multipliers)> {
+    Parameter::ALL
+        .into_iter()
+        .filter(|p| p.level() == level)
+        .take(room)
+        .map(|p| {
+            let x = p.coordinate(best);
+            let (lo, hi) = p.bounds();
+            let h = if (lo..=hi).contains(&(x + p.probe())) {
+                p.probe()
+            } else {
+                -p.probe()
+            };
+            let mut m = *best;
+            p.set_coordinate(&mut m, x + h);
+            (p, h, m)
+        })
+        .collect()
+}
+
+/// What probing `parameter` by `h` from the point that measured `base` did (measuring `probed`):
+/// frozen when it broke a test down or moved no target beyond twice its noise.
+fn sensitivity(parameter: Parameter, h: f64, base: &Measured, probed: &Measured) -> Sensitivity {
+    let (z0, z1) = (z(base), z(probed));
+    let effect: [f64; 4] = std::array::from_fn(|i| z1[i] - z0[i]);
+    let frozen = !usable(probed) || effect.iter().zip(NOISE).all(|(e, n)| e.abs() <= 2.0 * n);
+    Sensitivity {
+        parameter,
+        probe: h,
+        effect,
+        frozen,
+    }
+}
+
+/// `from` moved by the step `dx` along the columns' parameters (each kept in its bounds), and the
+/// step actually taken.
+fn moved(
+    from: &Multipliers,
+    columns: &[(Parameter, [f64; 4])],
+    dx: &[f64],
+) -> (Multipliers, Vec<f64>) {
+    let mut m = *from;
+    for ((p, _), d) in columns.iter().zip(dx) {
+        let x = p.coordinate(&m);
+        p.set_coordinate(&mut m, x + d);
+    }
+    let taken = columns
+        .iter()
+        .map(|(p, _)| p.coordinate(&m) - p.coordinate(from))
+        .collect();
+    (m, taken)
 }
 
 /// The damped Gauss–Newton step: (JᵀJ + D) Δx = −Jᵀr with J_ik = S_ik / tol_i and

@@ -13,7 +13,7 @@
 //! `grain_boundary.kinematics = "flat"` makes boundary contacts flat joints of the boundary's
 //! values (bonded, the fewer elements of the two minerals, λ = 1), and `grain_boundary.kratio`
 //! gives them their own κ; `default_contact.model = "flat_joint"` makes contacts created later
-//! unbonded flat joints ([`crate::solver::NewContacts`]).
+//! unbonded flat joints ([`NewContacts`]).
 //!
 //! The micro-parameters are Table 3 times the calibration [`Multipliers`], which keep the per-mineral
 //! ratios and the grain-boundary attenuation factors.
@@ -349,6 +349,92 @@ impl MaterialTable {
     }
 }
 
+/// How contacts created by detection are made.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NewContacts {
+    /// Effective modulus per mineral; a new ball–ball contact uses the mean of its two balls' [Pa].
+    pub emod: Vec<f64>,
+    /// Normal-to-shear stiffness ratio [-].
+    pub kratio: f64,
+    /// Friction coefficient [-].
+    pub friction: f64,
+    /// Ball–wall effective modulus [Pa].
+    pub wall_emod: f64,
+    /// Ball–wall friction [-].
+    pub wall_friction: f64,
+    /// Law of new ball–ball contacts.
+    pub model: NewContactModel,
+    /// Flat-joint elements per mineral; a new flat joint takes the fewer of its two balls' [-].
+    pub elements: Vec<u8>,
+}
+
+impl NewContacts {
+    /// From a material table: default contacts and frictionless platens (physics.md §5).
+    pub fn from_table(t: &MaterialTable) -> NewContacts {
+        NewContacts {
+            emod: t.minerals.iter().map(|m| m.emod).collect(),
+            kratio: t.default_kratio,
+            friction: t.default_friction,
+            wall_emod: t.platen_emod,
+            wall_friction: 0.0,
+            model: t.new_contacts,
+            elements: t.elements.clone(),
+        }
+    }
+
+    /// Linear contacts of modulus `emod` [Pa] for one mineral, with frictionless walls of the same
+    /// modulus (packing and engine tests).
+    pub fn linear(emod: f64, kratio: f64, friction: f64) -> NewContacts {
+        NewContacts {
+            emod: vec![emod],
+            kratio,
+            friction,
+            wall_emod: emod,
+            wall_friction: 0.0,
+            model: NewContactModel::Linear,
+            elements: vec![super::flat_joint::MAX_ELEMENTS as u8],
+        }
+    }
+
+    /// A contact that detection has just found between balls of minerals `minerals`, radii
+    /// `radii` [m] and surface gap `gap` [m]: linear, or an unbonded flat joint whose notional
+    /// surfaces start at that gap (so it pushes only once they touch, as the linear law does).
+    pub fn ball_ball(&self, minerals: [usize; 2], radii: [f64; 2], gap: f64) -> Law {
+        let [mi, mj] = minerals;
+        let e = 0.5 * (self.emod[mi] + self.emod[mj]);
+        let [r1, r2] = radii;
+        match self.model {
+            NewContactModel::Linear => {
+                Law::Linear(Linear::ball_ball(r1, r2, e, self.kratio, self.friction))
+            }
+            NewContactModel::FlatJoint => {
+                let kn = e / (r1 + r2);
+                let params = FlatJointParams {
+                    kn,
+                    ks: kn / self.kratio,
+                    tensile: 0.0,
+                    cohesion: 0.0,
+                    tan_friction_angle: 0.0,
+                    friction: self.friction,
+                };
+                Law::FlatJoint(FlatJoint::new(
+                    params,
+                    r1,
+                    r2,
+                    self.elements[mi].min(self.elements[mj]),
+                    1.0,
+                    Installation::Gapped(gap),
+                ))
+            }
+        }
+    }
+
+    /// A ball–wall contact for a ball of radius `radius` [m].
+    pub fn ball_wall(&self, radius: f64) -> Linear {
+        Linear::ball_wall(radius, self.wall_emod, self.kratio, self.wall_friction)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -534,5 +620,63 @@ mod tests {
         }
         // 20 % gapped, 10 % slit in both, 70 % bonded at the lower slit fraction.
         assert_eq!(counts, [200, 100, 700]);
+    }
+
+    /// With `default_contact.model = "flat_joint"` a contact found during a test is an unbonded
+    /// flat joint of the new-contact stiffness and friction whose surfaces start at the pair's
+    /// present gap: nothing while apart, compression once they touch, never tension.
+    #[test]
+    fn a_new_flat_joint_contact_starts_unbonded_at_the_pairs_present_gap() {
+        let (r, gap) = (1e-3, 3e-7);
+        let new = NewContacts {
+            model: NewContactModel::FlatJoint,
+            ..NewContacts::linear(60e9, 1.5, 0.5)
+        };
+        let mut law = new.ball_ball([0, 0], [r, r], gap);
+        let Law::FlatJoint(fj) = &law else {
+            panic!("{law:?}")
+        };
+        assert_eq!(fj.bonded_elements(), 0);
+        assert!((fj.gap - gap).abs() < 1e-18, "{}", fj.gap);
+        assert_eq!(fj.params.kn, 60e9 / (2.0 * r));
+        assert_eq!(
+            (fj.params.ks, fj.params.friction),
+            (fj.params.kn / 1.5, 0.5)
+        );
+        let dt = 1e-6;
+        let b1 = Body {
+            radius: r,
+            ..Body::default()
+        };
+        let mut b2 = Body {
+            position: [2.0 * r + gap, 0.0],
+            velocity: [-1e-7 / dt, 0.0],
+            radius: r,
+            ..Body::default()
+        };
+        for k in 0..3 {
+            let (resp, _, _) = single(&mut law, &b1, &b2, dt);
+            // The third step closes the gap to within rounding.
+            assert!(
+                resp.normal_force.abs() <= if k < 2 { 0.0 } else { 1e-3 },
+                "{resp:?}"
+            );
+            b2.position[0] -= 1e-7;
+        }
+        // 3e-7 closed; one more step of 1e-7 compresses by K_n = k_n · 2r · t over 1e-7.
+        let (resp, _, _) = single(&mut law, &b1, &b2, dt);
+        let k = 60e9 / (2.0 * r) * 2.0 * r;
+        assert!(
+            (resp.normal_force + k * 1e-7).abs() < 1e-6 * k * 1e-7,
+            "{resp:?}"
+        );
+        b2.velocity = [1e-6 / dt, 0.0];
+        let (resp, _, _) = single(&mut law, &b1, &b2, dt);
+        assert_eq!((resp.normal_force, resp.broken), (0.0, 0));
+        // The linear default is unchanged.
+        assert!(matches!(
+            NewContacts::linear(60e9, 1.5, 0.5).ball_ball([0, 0], [r, r], gap),
+            Law::Linear(_)
+        ));
     }
 }

@@ -39,7 +39,7 @@
 //!
 //! **References.** Potyondy (2012, 2015) flat-joint model; PFC 6/7 `cmflatjoint`; physics.md §2.
 
-use super::{ContactLaw, Kinematics, Mode, Response, Stiffness, coulomb};
+use super::{ContactLaw, ElementBreak, Kinematics, Mode, Response, Stiffness, coulomb};
 use crate::units::THICKNESS;
 
 /// Largest number of elements per interface.
@@ -339,14 +339,23 @@ impl ContactLaw for FlatJoint {
     fn bonded_elements(&self) -> u32 {
         self.bonded.count_ones()
     }
-}
 
-/// Mode of element `e` in a response.
-pub fn element_mode(r: &Response, e: usize) -> Mode {
-    if r.broken_in_shear & (1 << e) != 0 {
-        Mode::Shear
-    } else {
-        Mode::Tension
+    /// Each named element: its own centre and length along the interface.
+    fn breaks(&self, broken: u8, in_shear: u8) -> Vec<ElementBreak> {
+        (0..self.elements)
+            .filter(|e| broken & (1 << e) != 0)
+            .map(|e| ElementBreak {
+                element: e,
+                mode: if in_shear & (1 << e) != 0 {
+                    Mode::Shear
+                } else {
+                    Mode::Tension
+                },
+                offset: self.element_offset(e as usize),
+                length: self.element_length(),
+                joint_normal: [0.0, 0.0],
+            })
+            .collect()
     }
 }
 

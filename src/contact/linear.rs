@@ -19,7 +19,7 @@
 //!
 //! **References.** PFC 7 linear model (`def_linear_property`), physics.md §1.
 
-use super::{ContactLaw, Kinematics, Response, Stiffness, coulomb};
+use super::{ContactLaw, ElementBreak, Kinematics, Response, Stiffness, coulomb};
 use crate::units::THICKNESS;
 
 /// Linear contact: parameters and state.
@@ -115,5 +115,9 @@ impl ContactLaw for Linear {
 
     fn bonded_elements(&self) -> u32 {
         0
+    }
+
+    fn breaks(&self, _: u8, _: u8) -> Vec<ElementBreak> {
+        Vec::new()
     }
 }

@@ -13,41 +13,18 @@
 
 pub mod assignment;
 pub mod flat_joint;
+mod kinematics;
 pub mod linear;
 pub mod smooth_joint;
 
 use crate::geometry::Point;
 pub use flat_joint::FlatJoint;
+pub use kinematics::{
+    Body, Kinematics, clearly_apart, kinematics, moments_about_centres, point_velocity,
+    wall_kinematics,
+};
 pub use linear::Linear;
 pub use smooth_joint::SmoothJoint;
-
-/// Relative motion of the two pieces over one step, in the contact frame.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Kinematics {
-    /// Unit normal from piece 1 to piece 2 [-].
-    pub normal: Point,
-    /// Unit tangent ẑ×n̂ [-].
-    pub tangent: Point,
-    /// Contact gap g_c = d − R1 − R2 (ball–wall: |p − x1| − R1) [m].
-    pub gap: f64,
-    /// Contact point x_c [m].
-    pub point: Point,
-    /// Relative contact-point displacement increment Δδ = (u2 − u1)Δt [m].
-    pub increment: Point,
-    /// Relative rotation increment Δθ_b = (ω2 − ω1)Δt [rad].
-    pub bend_increment: f64,
-}
-
-impl Kinematics {
-    /// Δδ·n̂ (+ = opening) [m].
-    pub fn normal_increment(&self) -> f64 {
-        dot(self.increment, self.normal)
-    }
-    /// Δδ·t̂ [m].
-    pub fn shear_increment(&self) -> f64 {
-        dot(self.increment, self.tangent)
-    }
-}
 
 /// Breakage mode of a bond or bond element.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -96,6 +73,24 @@ pub trait ContactLaw {
     fn strain_energy(&self) -> f64;
     /// Number of intact bond elements (0 for unbonded laws).
     fn bonded_elements(&self) -> u32;
+    /// The bond elements a response's masks name (`broken`, `in_shear`: bit e = element e, as in
+    /// [`Response`]), in element order, described by the law that broke them.
+    fn breaks(&self, broken: u8, in_shear: u8) -> Vec<ElementBreak>;
+}
+
+/// One bond element that a force update broke, as its law describes it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ElementBreak {
+    /// Element index (0 for a smooth joint).
+    pub element: u8,
+    /// Failure mode.
+    pub mode: Mode,
+    /// The element centre's offset from the contact point along the tangent [m].
+    pub offset: f64,
+    /// Length of the broken interface [m].
+    pub length: f64,
+    /// The joint's fixed normal; [0, 0] for a law acting along the line of centres [-].
+    pub joint_normal: Point,
 }
 
 /// The closed set of laws, with inline state.
@@ -137,6 +132,13 @@ impl ContactLaw for Law {
             Law::Linear(l) => l.bonded_elements(),
             Law::FlatJoint(l) => l.bonded_elements(),
             Law::SmoothJoint(l) => l.bonded_elements(),
+        }
+    }
+    fn breaks(&self, broken: u8, in_shear: u8) -> Vec<ElementBreak> {
+        match self {
+            Law::Linear(l) => l.breaks(broken, in_shear),
+            Law::FlatJoint(l) => l.breaks(broken, in_shear),
+            Law::SmoothJoint(l) => l.breaks(broken, in_shear),
         }
     }
 }
@@ -207,67 +209,6 @@ pub fn cross(a: Point, b: Point) -> f64 {
     a[0] * b[1] - a[1] * b[0]
 }
 
-/// One body's state as seen by a contact.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Body {
-    /// Centre [m].
-    pub position: Point,
-    /// Velocity [m/s].
-    pub velocity: Point,
-    /// Spin, counter-clockwise + [rad/s].
-    pub spin: f64,
-    /// Radius [m].
-    pub radius: f64,
-}
-
-/// Ball–ball kinematics over a step of length `dt` [s] (physics.md §0).
-#[inline]
-pub fn kinematics(b1: &Body, b2: &Body, dt: f64) -> Kinematics {
-    let dx = b2.position[0] - b1.position[0];
-    let dy = b2.position[1] - b1.position[1];
-    let d = (dx * dx + dy * dy).sqrt();
-    let normal = if d > 0.0 {
-        [dx / d, dy / d]
-    } else {
-        [1.0, 0.0]
-    };
-    let gap = d - b1.radius - b2.radius;
-    let a = b1.radius + 0.5 * gap;
-    let point = [
-        b1.position[0] + a * normal[0],
-        b1.position[1] + a * normal[1],
-    ];
-    let u1 = point_velocity(b1, point);
-    let u2 = point_velocity(b2, point);
-    Kinematics {
-        normal,
-        tangent: [-normal[1], normal[0]],
-        gap,
-        point,
-        increment: [(u2[0] - u1[0]) * dt, (u2[1] - u1[1]) * dt],
-        bend_increment: (b2.spin - b1.spin) * dt,
-    }
-}
-
-/// Whether two balls are apart by more than any rounding of [`kinematics`]' gap could hide:
-/// d² > (R1 + R2)² (1 + 10⁻⁹), decided without the square root. A linear contact between them
-/// responds exactly as [`Linear::separate`], so the hot loop can skip its kinematics.
-#[inline]
-pub fn clearly_apart(b1: &Body, b2: &Body) -> bool {
-    let dx = b2.position[0] - b1.position[0];
-    let dy = b2.position[1] - b1.position[1];
-    let s = b1.radius + b2.radius;
-    dx * dx + dy * dy > s * s * (1.0 + 1e-9)
-}
-
-/// Velocity of the material point of `b` at `p`: v + ω ẑ×(p − x) [m/s].
-#[inline]
-pub fn point_velocity(b: &Body, p: Point) -> Point {
-    let rx = p[0] - b.position[0];
-    let ry = p[1] - b.position[1];
-    [b.velocity[0] - b.spin * ry, b.velocity[1] + b.spin * rx]
-}
-
 /// Evaluate one contact between two bodies outside the solver (tests, figures, golden files).
 /// Returns the law's response plus the moments on piece 1 and piece 2 about their own centres.
 pub fn single(law: &mut Law, b1: &Body, b2: &Body, dt: f64) -> (Response, f64, f64) {
@@ -275,16 +216,6 @@ pub fn single(law: &mut Law, b1: &Body, b2: &Body, dt: f64) -> (Response, f64, f
     let r = law.respond(&k);
     let (m1, m2) = moments_about_centres(&r, k.point, b1.position, b2.position);
     (r, m1, m2)
-}
-
-/// Moments on piece 1 and piece 2 about their centres, lever arms included (physics.md §0).
-#[inline]
-pub fn moments_about_centres(r: &Response, point: Point, x1: Point, x2: Point) -> (f64, f64) {
-    let arm2 = [point[0] - x2[0], point[1] - x2[1]];
-    let arm1 = [point[0] - x1[0], point[1] - x1[1]];
-    let m2 = r.moment + cross(arm2, r.force);
-    let m1 = -r.moment - cross(arm1, r.force);
-    (m1, m2)
 }
 
 #[cfg(test)]

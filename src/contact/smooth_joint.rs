@@ -25,7 +25,7 @@
 //!
 //! **References.** Mas Ivars et al. (2011); PFC 7 `cmsmoothjoint`; physics.md §3.
 
-use super::{ContactLaw, Kinematics, Response, Stiffness, dot};
+use super::{ContactLaw, ElementBreak, Kinematics, Mode, Response, Stiffness, coulomb, dot};
 use crate::geometry::Point;
 use crate::units::THICKNESS;
 
@@ -116,7 +116,7 @@ impl SmoothJoint {
                 0.0
             };
             self.dilation += self.params.tan_dilation * slip;
-            (self.unbonded_normal(), limit.copysign(trial))
+            (self.unbonded_normal(), coulomb(trial, limit))
         } else {
             (fn_, trial)
         }
@@ -188,5 +188,23 @@ impl ContactLaw for SmoothJoint {
 
     fn bonded_elements(&self) -> u32 {
         self.bonded as u32
+    }
+
+    /// The joint breaks whole: one break over its length, at the contact point, with its normal.
+    fn breaks(&self, broken: u8, in_shear: u8) -> Vec<ElementBreak> {
+        if broken == 0 {
+            return Vec::new();
+        }
+        vec![ElementBreak {
+            element: 0,
+            mode: if in_shear != 0 {
+                Mode::Shear
+            } else {
+                Mode::Tension
+            },
+            offset: 0.0,
+            length: self.area / THICKNESS,
+            joint_normal: self.normal,
+        }]
     }
 }

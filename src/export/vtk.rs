@@ -1,10 +1,13 @@
 //! VTK XML PolyData (.vtp, ASCII, for ParaView or any VTK 9 reader).
 //!
 //! Points are the balls; cells are one vertex per ball, then one line per contact (the assembled
-//! specimen: per installed bond). A test state's cracks are a second file of their own
-//! (`<state>_cracks.vtp`: points are the segments' ends, one line per crack). Every array name
-//! ends in its unit where it has one (`radius_m`, `displacement_m`, `velocity_m_s`,
-//! `orientation_deg`, `length_m`); integer arrays (`law`, `grain_boundary`, `mode`, …) hold the
+//! specimen: per installed bond). A test state's balls carry their average stress
+//! (`stress_xx_pa`, `stress_yy_pa`, `stress_xy_pa`, tension positive) and its contacts their
+//! forces, moments and gaps. Its cracks are a second file of their own (`<state>_cracks.vtp`:
+//! points are the segments' ends, one line per crack) and its walls a third
+//! (`<state>_platens.vtp`: one line per platen or jaw, with the balls' force on it and its
+//! velocity). Every array name ends in its unit where it has one (`radius_m`, `displacement_m`,
+//! `velocity_m_s`, `stress_xx_pa`, `orientation_deg`, `length_m`); integer arrays (`law`, `grain_boundary`, `mode`, …) hold the
 //! codes of [`CODES_JSON`] (written beside the exported files as `vtk_codes.json`, and repeated in
 //! an XML comment of each file), −1 where an array does not apply to a cell or point. FieldData
 //! carries the case (the assembled specimen: `aspect_ratio`, `orientation_deg`, `replica`; test
@@ -14,10 +17,10 @@
 
 use crate::contact::{LawKind, Mode};
 use crate::geometry::Point;
-use crate::packing::{AssembledSpecimen, BondKind};
-use crate::protocol::platens::Snapshot;
+use crate::packing::{AssembledSpecimen, BondKind, BondSpec};
+use crate::protocol::platens::{ContactState, Snapshot};
 use crate::record::BreakEvent;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write;
 
 /// The integer codes of every .vtp file (a JSON object: array name → code → meaning).
@@ -33,7 +36,9 @@ pub const CODES_JSON: &str = r#"{
   "bonded_elements": "bonded elements of the joint now (a smooth joint has one)",
   "broken_elements": "elements of the joint broken so far (crack catalog)",
   "force_n_m": "force on piece 2 (the higher ball id) [N/m]; normal_force_n_m (+ tension) and shear_force_n_m are its components along the line of centres",
+  "stress_xx_pa": "the ball's average stress (1/area) sum over its contacts of (contact point - centre) x force on the ball, symmetrised, tension positive [Pa]; stress_yy_pa, stress_xy_pa likewise",
   "crack_step": "step at which the crack formed (<state>_cracks.vtp)",
+  "platens": "<state>_platens.vtp: one line per wall (platen or jaw); force_n_m is the balls' force on it [N/m], velocity_m_s its velocity",
   "TimeValue": "model time of the state [s]"
 }
 "#;
@@ -192,7 +197,7 @@ fn padded<T: Clone>(head: impl IntoIterator<Item = T>, fill: T, n: usize) -> Vec
 pub fn specimen(s: &AssembledSpecimen, case: &CaseMeta) -> String {
     let n = s.centres.len();
     let m = s.bonds.len();
-    let law = |b: &crate::packing::BondSpec| match b.kind {
+    let law = |b: &BondSpec| match b.kind {
         BondKind::FlatJoint => 0,
         BondKind::SmoothJoint(_) => 1,
     };
@@ -254,21 +259,71 @@ fn state_field(snap: &Snapshot, case: &CaseMeta) -> Vec<(&'static str, f64)> {
 }
 
 /// A test state's balls and contacts: balls with radius, grain, mineral, displacement from the
-/// assembled position and velocity; every ball–ball contact present that is a joint or touches,
-/// with its law, the force and moment it applies to piece 2 (`force_n_m`; `normal_force_n_m`,
-/// positive in tension, and `shear_force_n_m` along the line of centres; `moment_nm_m`), its gap, bonded
-/// and broken element counts and the mode of its first break; then every installed joint no
-/// longer present (its balls separated beyond detection), `present` = 0, forces 0. The cracks
-/// are in their own file ([`cracks`]).
+/// assembled position, velocity and average stress; every ball–ball contact present that is a
+/// joint or touches, with its law, the force and moment it applies to piece 2 (`force_n_m`;
+/// `normal_force_n_m`, positive in tension, and `shear_force_n_m` along the line of centres;
+/// `moment_nm_m`), its gap, bonded and broken element counts and the mode of its first break;
+/// then every installed joint no longer present (its balls separated beyond detection),
+/// `present` = 0, forces 0. The cracks and the platens are in their own files ([`cracks`],
+/// [`platens`]).
 pub fn snapshot(
     spec: &AssembledSpecimen,
     snap: &Snapshot,
     catalog: &[BreakEvent],
     case: &CaseMeta,
 ) -> String {
-    let n = snap.centres.len();
-    let cracks = &catalog[..snap.cracks.min(catalog.len())];
-    // (ball pair) → (elements broken so far, mode of the first break).
+    let gone: Vec<&BondSpec> = {
+        let present: BTreeSet<(u32, u32)> = snap.contacts.iter().map(|c| (c.i, c.j)).collect();
+        spec.bonds
+            .iter()
+            .filter(|b| !present.contains(&(b.i, b.j)))
+            .collect()
+    };
+    PolyData {
+        field: state_field(snap, case),
+        points: snap.centres.clone(),
+        point_data: ball_arrays(spec, snap),
+        verts: snap.centres.len(),
+        lines: snap
+            .contacts
+            .iter()
+            .map(|c| (c.i as usize, c.j as usize))
+            .chain(gone.iter().map(|b| (b.i as usize, b.j as usize)))
+            .collect(),
+        cell_data: contact_arrays(spec, snap, catalog, &gone),
+    }
+    .write()
+}
+
+/// Per ball of a state: radius, grain, mineral, displacement, velocity, average stress.
+fn ball_arrays(spec: &AssembledSpecimen, snap: &Snapshot) -> Vec<(&'static str, Values)> {
+    let displacement: Vec<Point> = snap
+        .centres
+        .iter()
+        .zip(&spec.centres)
+        .map(|(x, x0)| [x[0] - x0[0], x[1] - x0[1]])
+        .collect();
+    let stress = |k: usize| Values::Float(snap.ball_stresses.iter().map(|s| s[k]).collect());
+    vec![
+        ("radius_m", Values::Float(spec.radii.clone())),
+        (
+            "grain",
+            Values::Int(spec.grain.iter().map(|&g| g as i64).collect()),
+        ),
+        (
+            "mineral",
+            Values::Int(spec.mineral.iter().map(|&g| g as i64).collect()),
+        ),
+        ("displacement_m", Values::Vector(displacement)),
+        ("velocity_m_s", Values::Vector(snap.velocities.clone())),
+        ("stress_xx_pa", stress(0)),
+        ("stress_yy_pa", stress(1)),
+        ("stress_xy_pa", stress(2)),
+    ]
+}
+
+/// Per ball pair with cracks: (elements broken so far, mode code of the first break).
+fn broken_joints(cracks: &[BreakEvent]) -> BTreeMap<(u32, u32), (i64, i64)> {
     let mut broken: BTreeMap<(u32, u32), (i64, i64)> = BTreeMap::new();
     for c in cracks {
         broken
@@ -276,39 +331,41 @@ pub fn snapshot(
             .or_insert((0, mode_code(c.mode)))
             .0 += 1;
     }
+    broken
+}
+
+/// A contact's force on piece 2 along the line of centres (+ tension) and across it:
+/// F = −F_n n̂ + F_s t̂, t̂ = ẑ×n̂ [N/m].
+fn normal_and_shear(snap: &Snapshot, c: &ContactState) -> (f64, f64) {
+    let (a, b) = (snap.centres[c.i as usize], snap.centres[c.j as usize]);
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let d = dx.hypot(dy).max(f64::MIN_POSITIVE);
+    let normal = [dx / d, dy / d];
+    let fnormal = -(c.force[0] * normal[0] + c.force[1] * normal[1]);
+    let fshear = -c.force[0] * normal[1] + c.force[1] * normal[0];
+    (fnormal, fshear)
+}
+
+/// Per cell of a state: the balls' vertices (−1 or 0 where a contact array does not apply), then
+/// the contacts present, then the installed joints `gone`.
+fn contact_arrays(
+    spec: &AssembledSpecimen,
+    snap: &Snapshot,
+    catalog: &[BreakEvent],
+    gone: &[&BondSpec],
+) -> Vec<(&'static str, Values)> {
+    let n = snap.centres.len();
+    let broken = broken_joints(&catalog[..snap.cracks.min(catalog.len())]);
     let broken_of = |i: u32, j: u32| broken.get(&(i, j)).copied().unwrap_or((0, -1));
-    let present: std::collections::BTreeSet<(u32, u32)> =
-        snap.contacts.iter().map(|c| (c.i, c.j)).collect();
-    let installed: std::collections::BTreeSet<(u32, u32)> =
-        spec.bonds.iter().map(|b| (b.i, b.j)).collect();
-    let gone: Vec<&crate::packing::BondSpec> = spec
-        .bonds
-        .iter()
-        .filter(|b| !present.contains(&(b.i, b.j)))
-        .collect();
-    let gone_law = |b: &crate::packing::BondSpec| match b.kind {
+    let installed: BTreeSet<(u32, u32)> = spec.bonds.iter().map(|b| (b.i, b.j)).collect();
+    let gone_law = |b: &BondSpec| match b.kind {
         BondKind::FlatJoint => 0,
         BondKind::SmoothJoint(_) => 1,
     };
-    let displacement: Vec<Point> = snap
-        .centres
-        .iter()
-        .zip(&spec.centres)
-        .map(|(x, x0)| [x[0] - x0[0], x[1] - x0[1]])
-        .collect();
-    let frame = |c: &crate::protocol::platens::ContactState| {
-        let (a, b) = (snap.centres[c.i as usize], snap.centres[c.j as usize]);
-        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-        let d = dx.hypot(dy).max(f64::MIN_POSITIVE);
-        let normal = [dx / d, dy / d];
-        // F on piece 2 = −F_n n̂ + F_s t̂, t̂ = ẑ×n̂.
-        let fnormal = -(c.force[0] * normal[0] + c.force[1] * normal[1]);
-        let fshear = -c.force[0] * normal[1] + c.force[1] * normal[0];
-        (fnormal, fshear)
-    };
+    let frame = |c: &ContactState| normal_and_shear(snap, c);
     let ints = |ball: i64,
-                contact: &dyn Fn(&crate::protocol::platens::ContactState) -> i64,
-                gone_joint: &dyn Fn(&crate::packing::BondSpec) -> i64| {
+                contact: &dyn Fn(&ContactState) -> i64,
+                gone_joint: &dyn Fn(&BondSpec) -> i64| {
         Values::Int(
             std::iter::repeat_n(ball, n)
                 .chain(snap.contacts.iter().map(contact))
@@ -316,7 +373,7 @@ pub fn snapshot(
                 .collect(),
         )
     };
-    let floats = |contact: &dyn Fn(&crate::protocol::platens::ContactState) -> f64| {
+    let floats = |contact: &dyn Fn(&ContactState) -> f64| {
         Values::Float(
             std::iter::repeat_n(0.0, n)
                 .chain(snap.contacts.iter().map(contact))
@@ -330,63 +387,38 @@ pub fn snapshot(
             .chain(std::iter::repeat_n([0.0; 2], gone.len()))
             .collect(),
     );
-    PolyData {
-        field: state_field(snap, case),
-        points: snap.centres.clone(),
-        point_data: vec![
-            ("radius_m", Values::Float(spec.radii.clone())),
-            (
-                "grain",
-                Values::Int(spec.grain.iter().map(|&g| g as i64).collect()),
-            ),
-            (
-                "mineral",
-                Values::Int(spec.mineral.iter().map(|&g| g as i64).collect()),
-            ),
-            ("displacement_m", Values::Vector(displacement)),
-            ("velocity_m_s", Values::Vector(snap.velocities.clone())),
-        ],
-        verts: n,
-        lines: snap
-            .contacts
-            .iter()
-            .map(|c| (c.i as usize, c.j as usize))
-            .chain(gone.iter().map(|b| (b.i as usize, b.j as usize)))
-            .collect(),
-        cell_data: vec![
-            ("cell", ints(0, &|_| 1, &|_| 1)),
-            ("law", ints(-1, &|c| law_code(c.law), &gone_law)),
-            (
-                "installed",
-                ints(-1, &|c| i64::from(installed.contains(&(c.i, c.j))), &|_| 1),
-            ),
-            ("present", ints(-1, &|_| 1, &|_| 0)),
-            (
-                "grain_boundary",
-                ints(-1, &|c| boundary_code(spec, c.i, c.j), &|b| {
-                    boundary_code(spec, b.i, b.j)
-                }),
-            ),
-            (
-                "bonded_elements",
-                ints(-1, &|c| c.bonded_elements as i64, &|_| 0),
-            ),
-            (
-                "broken_elements",
-                ints(-1, &|c| broken_of(c.i, c.j).0, &|b| broken_of(b.i, b.j).0),
-            ),
-            (
-                "mode",
-                ints(-1, &|c| broken_of(c.i, c.j).1, &|b| broken_of(b.i, b.j).1),
-            ),
-            ("force_n_m", forces),
-            ("normal_force_n_m", floats(&|c| frame(c).0)),
-            ("shear_force_n_m", floats(&|c| frame(c).1)),
-            ("moment_nm_m", floats(&|c| c.moment)),
-            ("gap_m", floats(&|c| c.gap)),
-        ],
-    }
-    .write()
+    vec![
+        ("cell", ints(0, &|_| 1, &|_| 1)),
+        ("law", ints(-1, &|c| law_code(c.law), &gone_law)),
+        (
+            "installed",
+            ints(-1, &|c| i64::from(installed.contains(&(c.i, c.j))), &|_| 1),
+        ),
+        ("present", ints(-1, &|_| 1, &|_| 0)),
+        (
+            "grain_boundary",
+            ints(-1, &|c| boundary_code(spec, c.i, c.j), &|b| {
+                boundary_code(spec, b.i, b.j)
+            }),
+        ),
+        (
+            "bonded_elements",
+            ints(-1, &|c| c.bonded_elements as i64, &|_| 0),
+        ),
+        (
+            "broken_elements",
+            ints(-1, &|c| broken_of(c.i, c.j).0, &|b| broken_of(b.i, b.j).0),
+        ),
+        (
+            "mode",
+            ints(-1, &|c| broken_of(c.i, c.j).1, &|b| broken_of(b.i, b.j).1),
+        ),
+        ("force_n_m", forces),
+        ("normal_force_n_m", floats(&|c| frame(c).0)),
+        ("shear_force_n_m", floats(&|c| frame(c).1)),
+        ("moment_nm_m", floats(&|c| c.moment)),
+        ("gap_m", floats(&|c| c.gap)),
+    ]
 }
 
 /// A test state's cracks: every crack so far as a line segment ([`BreakEvent::segment`]:
@@ -420,10 +452,43 @@ pub fn cracks(snap: &Snapshot, catalog: &[BreakEvent], case: &CaseMeta) -> Strin
     .write()
 }
 
+/// A test state's walls (the platens, or the Brazilian test's jaws): one line per wall between
+/// its ends, with the balls' force on it (`force_n_m`) and its velocity (`velocity_m_s`).
+pub fn platens(snap: &Snapshot, case: &CaseMeta) -> String {
+    let walls = &snap.walls;
+    PolyData {
+        field: state_field(snap, case),
+        points: walls.iter().flat_map(|w| [w.a, w.b]).collect(),
+        point_data: vec![],
+        verts: 0,
+        lines: (0..walls.len()).map(|k| (2 * k, 2 * k + 1)).collect(),
+        cell_data: vec![
+            (
+                "force_n_m",
+                Values::Vector(walls.iter().map(|w| w.force).collect()),
+            ),
+            (
+                "velocity_m_s",
+                Values::Vector(walls.iter().map(|w| w.velocity).collect()),
+            ),
+        ],
+    }
+    .write()
+}
+
 /// The crack file beside a state file: `peak.vtp` → `peak_cracks.vtp`.
 pub fn cracks_file(state_file: &str) -> String {
+    beside(state_file, "cracks")
+}
+
+/// The platen file beside a state file: `peak.vtp` → `peak_platens.vtp`.
+pub fn platens_file(state_file: &str) -> String {
+    beside(state_file, "platens")
+}
+
+fn beside(state_file: &str, what: &str) -> String {
     let stem = state_file.strip_suffix(".vtp").unwrap_or(state_file);
-    format!("{stem}_cracks.vtp")
+    format!("{stem}_{what}.vtp")
 }
 
 /// A ParaView data-set collection (.pvd): the given (model time [s], file name) frames as one

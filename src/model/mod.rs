@@ -118,7 +118,7 @@ impl Balls {
 }
 
 /// A rigid wall: a segment moving at a prescribed velocity. Balls touch it from either side.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Wall {
     /// First end [m].
     pub a: Point,

@@ -4,11 +4,12 @@
 //! and local damping until the mean unbalanced-force ratio is ≤ 1e-4.
 
 use crate::config::Particles;
+use crate::contact::assignment::NewContacts;
 use crate::error::{Error, Result};
 use crate::geometry::Point;
 use crate::model::{Balls, Wall};
 use crate::rng::uniform;
-use crate::solver::{NewContacts, Settings, Solver};
+use crate::solver::{Settings, Solver};
 use rand_chacha::ChaCha8Rng;
 
 /// Radius factors of the expansion stages.

@@ -151,6 +151,23 @@ pub fn resolve(
     Ok((plan, statuses, dirs))
 }
 
+/// The run's progress bars (hidden with `--quiet`) and its overall bar over `n` instances.
+fn run_progress(study: &Study, opts: &Options, n: usize) -> (MultiProgress, ProgressBar) {
+    let progress = if opts.quiet {
+        MultiProgress::with_draw_target(ProgressDrawTarget::hidden())
+    } else {
+        MultiProgress::new()
+    };
+    let overall = progress.add(ProgressBar::new(n as u64));
+    overall.set_style(
+        ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} instances {msg}")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    overall.set_prefix(format!("gbm2d run {}", study.name));
+    (progress, overall)
+}
+
 /// Run a study: compute every cache miss of the implemented stages, then export outputs.
 pub fn run(study: &Study, opts: &Options) -> Result<RunReport> {
     super::footprint::preflight(study)?;
@@ -167,18 +184,7 @@ pub fn run(study: &Study, opts: &Options) -> Result<RunReport> {
     cache.remove_orphans()?;
     let recorder = Recorder::start();
     let n = plan.instances.len();
-    let progress = if opts.quiet {
-        MultiProgress::with_draw_target(ProgressDrawTarget::hidden())
-    } else {
-        MultiProgress::new()
-    };
-    let overall = progress.add(ProgressBar::new(n as u64));
-    overall.set_style(
-        ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} instances {msg}")
-            .expect("valid template")
-            .progress_chars("=> "),
-    );
-    overall.set_prefix(format!("gbm2d run {}", study.name));
+    let (progress, overall) = run_progress(study, opts, n);
     let mut digests: Vec<Option<String>> = vec![None; n];
     let mut dirs: Vec<Option<PathBuf>> = vec![None; n];
     let mut statuses: Vec<Option<Status>> = vec![None; n];

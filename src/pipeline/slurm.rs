@@ -80,18 +80,7 @@ pub fn write(
     })?;
     let cache_dir = absolute(&opts.cache_dir)?;
     let out_dir = absolute(&opts.out_dir)?;
-    let header = |name: &str, extra: &str| {
-        let mut h = format!(
-            "#!/bin/bash\n#SBATCH --job-name=gbm2d-{}-{name}\n#SBATCH --cpus-per-task={}\n",
-            study.name, opts.cpus_per_task
-        );
-        if let Some(p) = &opts.partition {
-            h.push_str(&format!("#SBATCH --partition={p}\n"));
-        }
-        h.push_str(extra);
-        h.push_str("set -euo pipefail\nexport RAYON_NUM_THREADS=\"${SLURM_CPUS_PER_TASK:-1}\"\n");
-        h
-    };
+    let header = |name: &str, extra: &str| header(&study.name, opts, name, extra);
     let rates = Rates::load(cache.root());
     let efficiency = rates.efficiency();
     let mut waves = Vec::new();
@@ -124,6 +113,7 @@ pub fn write(
                     .map(|p| p.wall_seconds(opts.cpus_per_task as usize, efficiency))
             })
             .try_fold(0.0f64, |m, w| w.map(|w| m.max(w)));
+        // Unknown while some stage of the wave has no measured rate yet.
         let limit = slowest.map(|w| (TIME_FACTOR * w / 60.0).ceil() as u64 + TIME_EXTRA_MIN);
         time_limits.push(limit);
         let time = limit
@@ -140,17 +130,29 @@ pub fn write(
                 dir.display()
             ),
         );
-        s.push_str(&format!(
-            "id=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" '{}')\nexec '{}' --quiet --cache-dir '{}' run-one '{}' --instance \"$id\"\n",
-            list.display(),
-            exe.display(),
-            cache_dir.display(),
-            study_file.display()
-        ));
+        s.push_str(&run_one_line(&list, &exe, &cache_dir, &study_file));
         let script = dir.join(format!("wave{k}.sbatch"));
         std::fs::write(&script, s).at(&script)?;
         waves.push((script, todo.len()));
     }
+    let gather = write_gather(&dir, &exe, &cache_dir, &study_file, &out_dir, &header)?;
+    Ok(Scripts {
+        dir,
+        waves,
+        time_limits,
+        gather,
+    })
+}
+
+/// The gather job: the ordinary `run` over the filled cache, writing the outputs.
+fn write_gather(
+    dir: &Path,
+    exe: &Path,
+    cache_dir: &Path,
+    study_file: &Path,
+    out_dir: &Path,
+    header: &dyn Fn(&str, &str) -> String,
+) -> Result<PathBuf> {
     let mut g = header(
         "gather",
         &format!("#SBATCH --output={}/logs/gather-%j.out\n", dir.display()),
@@ -164,12 +166,34 @@ pub fn write(
     ));
     let gather = dir.join("gather.sbatch");
     std::fs::write(&gather, g).at(&gather)?;
-    Ok(Scripts {
-        dir,
-        waves,
-        time_limits,
-        gather,
-    })
+    Ok(gather)
+}
+
+/// An array task's body: the instance id on line `SLURM_ARRAY_TASK_ID + 1` of the wave's list,
+/// run by `run-one`.
+fn run_one_line(list: &Path, exe: &Path, cache_dir: &Path, study_file: &Path) -> String {
+    format!(
+        "id=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" '{}')\nexec '{}' --quiet --cache-dir '{}' run-one '{}' --instance \"$id\"\n",
+        list.display(),
+        exe.display(),
+        cache_dir.display(),
+        study_file.display()
+    )
+}
+
+/// The head of every script: job name, CPUs, partition, the job's own `extra` directives, and a
+/// strict shell whose rayon pool is the job's CPUs.
+fn header(study: &str, opts: &SbatchOptions, name: &str, extra: &str) -> String {
+    let mut h = format!(
+        "#!/bin/bash\n#SBATCH --job-name=gbm2d-{study}-{name}\n#SBATCH --cpus-per-task={}\n",
+        opts.cpus_per_task
+    );
+    if let Some(p) = &opts.partition {
+        h.push_str(&format!("#SBATCH --partition={p}\n"));
+    }
+    h.push_str(extra);
+    h.push_str("set -euo pipefail\nexport RAYON_NUM_THREADS=\"${SLURM_CPUS_PER_TASK:-1}\"\n");
+    h
 }
 
 /// Submit the waves and the gather job with `sbatch --parsable`, each after the previous one

@@ -333,7 +333,46 @@ fn bounded(c: &Chart, y: f64) -> f64 {
     c.y_bounds.map_or(y, |(lo, hi)| y.clamp(lo, hi))
 }
 
+/// The chart type every panel draws on.
+type Panel<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Where a panel's data and legend go: its x and y ranges, the legend's place, and the plotting
+/// area's size in pixels.
+struct Frame {
+    x: (f64, f64),
+    y: (f64, f64),
+    legend: Legend,
+    plot_px: (u32, u32),
+}
+
 fn draw(area: &DrawingArea<SVGBackend, Shift>, c: &Chart) -> Result<()> {
+    let f = frame(area, c)?;
+    let ((x0, x1), (y0, y1)) = (f.x, f.y);
+    let mut chart = build(area, &c.title, x0..x1, y0..y1)?;
+    mesh(&mut chart, c, f.x, f.y)?;
+    if let Some(band) = &c.band {
+        draw_band(&mut chart, band, f.x, f.plot_px)?;
+    }
+    let mut marked = 0;
+    for s in &c.series {
+        let shape = marked;
+        marked += usize::from(s.markers);
+        draw_series(&mut chart, c, s, shape, f.plot_px)?;
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(180, 180, 180))
+        .label_font((FONT, LABEL_SIZE))
+        .position(f.legend.corner)
+        .draw()
+        .map_err(err)?;
+    Ok(())
+}
+
+/// The ranges of a panel's data (error bars and band included, within `y_bounds`), raised above
+/// the data when the legend would hide some in every corner, and widened for equal axes.
+fn frame(area: &DrawingArea<SVGBackend, Shift>, c: &Chart) -> Result<Frame> {
     let (mut x0, mut x1) = range(c.series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
     let ys = c.series.iter().flat_map(|s| {
         s.points.iter().enumerate().flat_map(move |(k, p)| {
@@ -383,6 +422,16 @@ fn draw(area: &DrawingArea<SVGBackend, Shift>, c: &Chart) -> Result<()> {
             (x0, x1) = (0.5 * (x0 + x1) - h, 0.5 * (x0 + x1) + h);
         }
     }
+    Ok(Frame {
+        x: (x0, x1),
+        y: (y0, y1),
+        legend,
+        plot_px,
+    })
+}
+
+/// Axes, ticks and grid of a panel over the ranges `x`, `y`.
+fn mesh(chart: &mut Panel, c: &Chart, (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> Result<()> {
     // Tick steps are round (1, 2, 5 × 10^k); requested x ticks are labelled on a round step that
     // divides them all, and the other ticks of that step stay unlabelled.
     let (x_step, x_count) = match c.x_ticks.as_deref() {
@@ -398,7 +447,6 @@ fn draw(area: &DrawingArea<SVGBackend, Shift>, c: &Chart) -> Result<()> {
             t.len() < 2 || t.iter().any(|x| (x - v).abs() <= 1e-9 * (1.0 + x.abs()))
         })
     };
-    let mut chart = build(area, &c.title, x0..x1, y0..y1)?;
     chart
         .configure_mesh()
         .x_desc(&c.x_label)
@@ -427,98 +475,101 @@ fn draw(area: &DrawingArea<SVGBackend, Shift>, c: &Chart) -> Result<()> {
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(err)?;
-    if let Some((lo, hi, label)) = &c.band {
-        chart
-            .draw_series(std::iter::once(Rectangle::new(
-                [(x0, *lo), (x1, *hi)],
-                RGBColor(220, 220, 220).mix(0.6).filled(),
-            )))
-            .map_err(err)?
-            .label(fitted(label, legend_chars(plot_px.0)))
-            .legend(|(x, y)| {
-                Rectangle::new(
-                    [(x, y - 5), (x + 15, y + 5)],
-                    RGBColor(220, 220, 220).filled(),
-                )
-            });
-    }
-    let mut marked = 0;
-    for s in &c.series {
-        let colour = s.colour;
-        let shape = marked;
-        marked += usize::from(s.markers);
-        let runs = finite_runs(&s.points);
-        for (k, run) in runs.iter().enumerate() {
-            let drawn = if s.dashed {
-                chart.draw_series(DashedLineSeries::new(
-                    run.iter().copied(),
-                    6,
-                    4,
-                    colour.stroke_width(2),
-                ))
-            } else {
-                chart.draw_series(LineSeries::new(run.iter().copied(), colour.stroke_width(2)))
-            }
-            .map_err(err)?;
-            // One legend entry per labelled series, on its first run.
-            if k == 0 && !s.label.is_empty() {
-                let (dashed, markers) = (s.dashed, s.markers);
-                drawn
-                    .label(fitted(&s.label, legend_chars(plot_px.0)))
-                    .legend(move |(x, y)| {
-                        // A solid line is two touching pieces, a dashed one two apart.
-                        let gap = if dashed { 4 } else { 0 };
-                        let mark = if markers {
-                            marker_shape(shape)
-                        } else {
-                            vec![(0, 0)]
-                        };
-                        EmptyElement::at((x, y))
-                            + PathElement::new(
-                                vec![(0, 0), (8 - gap / 2, 0)],
-                                colour.stroke_width(2),
-                            )
-                            + PathElement::new(
-                                vec![(8 + gap / 2, 0), (16, 0)],
-                                colour.stroke_width(2),
-                            )
-                            + Polygon::new(
-                                mark.into_iter()
-                                    .map(|(a, b)| (a + 8, b))
-                                    .collect::<Vec<_>>(),
-                                colour.filled(),
-                            )
-                    });
-            }
-        }
-        if let Some(errors) = &s.errors {
-            for (p, e) in s.points.iter().zip(errors) {
-                if *e > 0.0 && p.1.is_finite() {
-                    chart
-                        .draw_series(std::iter::once(PathElement::new(
-                            vec![(p.0, bounded(c, p.1 - e)), (p.0, bounded(c, p.1 + e))],
-                            colour.stroke_width(1),
-                        )))
-                        .map_err(err)?;
-                }
-            }
-        }
-        if s.markers {
-            chart
-                .draw_series(runs.iter().flatten().map(|&p| {
-                    EmptyElement::at(p) + Polygon::new(marker_shape(shape), colour.filled())
-                }))
-                .map_err(err)?;
-        }
-    }
+    Ok(())
+}
+
+/// A reference band (e.g. a target ± tolerance) across the whole x range, with its legend entry.
+fn draw_band<'a, 'b: 'a>(
+    chart: &mut Panel<'a, 'b>,
+    (lo, hi, label): &(f64, f64, String),
+    (x0, x1): (f64, f64),
+    plot_px: (u32, u32),
+) -> Result<()> {
     chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(180, 180, 180))
-        .label_font((FONT, LABEL_SIZE))
-        .position(legend.corner)
-        .draw()
+        .draw_series(std::iter::once(Rectangle::new(
+            [(x0, *lo), (x1, *hi)],
+            RGBColor(220, 220, 220).mix(0.6).filled(),
+        )))
+        .map_err(err)?
+        .label(fitted(label, legend_chars(plot_px.0)))
+        .legend(|(x, y)| {
+            Rectangle::new(
+                [(x, y - 5), (x + 15, y + 5)],
+                RGBColor(220, 220, 220).filled(),
+            )
+        });
+    Ok(())
+}
+
+/// One series: its line (broken at non-finite points), its legend entry, error bars and markers
+/// of shape number `shape`.
+fn draw_series<'a, 'b: 'a>(
+    chart: &mut Panel<'a, 'b>,
+    c: &Chart,
+    s: &Series,
+    shape: usize,
+    plot_px: (u32, u32),
+) -> Result<()> {
+    let colour = s.colour;
+    let runs = finite_runs(&s.points);
+    for (k, run) in runs.iter().enumerate() {
+        let drawn = if s.dashed {
+            chart.draw_series(DashedLineSeries::new(
+                run.iter().copied(),
+                6,
+                4,
+                colour.stroke_width(2),
+            ))
+        } else {
+            chart.draw_series(LineSeries::new(run.iter().copied(), colour.stroke_width(2)))
+        }
         .map_err(err)?;
+        // One legend entry per labelled series, on its first run.
+        if k == 0 && !s.label.is_empty() {
+            let (dashed, markers) = (s.dashed, s.markers);
+            drawn
+                .label(fitted(&s.label, legend_chars(plot_px.0)))
+                .legend(move |(x, y)| {
+                    // A solid line is two touching pieces, a dashed one two apart.
+                    let gap = if dashed { 4 } else { 0 };
+                    let mark = if markers {
+                        marker_shape(shape)
+                    } else {
+                        vec![(0, 0)]
+                    };
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (8 - gap / 2, 0)], colour.stroke_width(2))
+                        + PathElement::new(vec![(8 + gap / 2, 0), (16, 0)], colour.stroke_width(2))
+                        + Polygon::new(
+                            mark.into_iter()
+                                .map(|(a, b)| (a + 8, b))
+                                .collect::<Vec<_>>(),
+                            colour.filled(),
+                        )
+                });
+        }
+    }
+    if let Some(errors) = &s.errors {
+        for (p, e) in s.points.iter().zip(errors) {
+            if *e > 0.0 && p.1.is_finite() {
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        vec![(p.0, bounded(c, p.1 - e)), (p.0, bounded(c, p.1 + e))],
+                        colour.stroke_width(1),
+                    )))
+                    .map_err(err)?;
+            }
+        }
+    }
+    if s.markers {
+        chart
+            .draw_series(
+                runs.iter().flatten().map(|&p| {
+                    EmptyElement::at(p) + Polygon::new(marker_shape(shape), colour.filled())
+                }),
+            )
+            .map_err(err)?;
+    }
     Ok(())
 }
 

@@ -140,10 +140,11 @@ pub fn run(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::contact::assignment::NewContacts;
     use crate::contact::flat_joint::{FlatJoint, FlatJointParams};
     use crate::contact::{Law, Mode};
     use crate::model::Balls;
-    use crate::solver::{Contact, NewContacts, Settings};
+    use crate::solver::{Contact, Settings};
 
     /// A vertical chain of four touching 1 mm balls bonded by flat joints, the end balls gripped,
     /// the middle joint the weakest (σ_c; the others 2σ_c): in pure tension every element carries

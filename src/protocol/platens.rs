@@ -62,6 +62,12 @@ pub struct Snapshot {
     pub cracks: usize,
     /// Mean of the two platen reactions, + compression [N/m].
     pub platen_force: f64,
+    /// Each ball's average stress [σ_xx, σ_yy, σ_xy], tension positive
+    /// ([`Solver::ball_stresses`]) [Pa].
+    pub ball_stresses: Vec<[f64; 3]>,
+    /// The walls (platens, Brazilian jaws) as they stood, with their velocity and the balls'
+    /// force on them.
+    pub walls: Vec<Wall>,
 }
 
 /// One ball–ball contact at a snapshot.
@@ -182,6 +188,8 @@ fn snapshot(s: &Solver) -> Snapshot {
             .collect(),
         cracks: s.breaks.len(),
         platen_force: 0.5 * (s.walls[TOP].force[1] - s.walls[BOTTOM].force[1]),
+        ball_stresses: s.ball_stresses(),
+        walls: s.walls.clone(),
     }
 }
 

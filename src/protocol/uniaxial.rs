@@ -10,9 +10,10 @@
 use super::platens::{self, LateralGauge, PlatenRun, StopReason};
 use crate::config::Loading;
 use crate::contact::assignment::MaterialTable;
+use crate::contact::assignment::NewContacts;
 use crate::error::Result;
 use crate::packing::AssembledSpecimen;
-use crate::solver::{NewContacts, Settings, Solver};
+use crate::solver::{Settings, Solver};
 use crate::units::THICKNESS;
 use serde::{Deserialize, Serialize};
 

@@ -3,7 +3,8 @@
 //! Each part runs in parallel and produces exactly what a serial pass in contact order would.
 
 use super::grid::Candidates;
-use super::{Contact, MIN_LEN, NewContacts, WallContact};
+use super::{Contact, MIN_LEN, WallContact};
+use crate::contact::assignment::NewContacts;
 use crate::geometry::polygon::segment_distance;
 use crate::model::{Balls, Wall};
 use rayon::prelude::*;
@@ -16,7 +17,7 @@ enum Slot {
 }
 
 /// Merge candidate pairs (grouped by i, sorted) into `contacts` (sorted by (i, j)). Contacts whose
-/// law [persists](Law::persists) are kept whatever the distance; the others (linear contacts, flat
+/// law [persists](crate::contact::Law::persists) are kept whatever the distance; the others (linear contacts, flat
 /// joints with every element broken) are kept with their state while they are candidates and
 /// deleted when they are not; a new candidate gets a fresh default contact. Tasks of `MIN_LEN`
 /// balls plan their part of the list; the plans, concatenated in ball order, are then filled in.
@@ -71,10 +72,18 @@ pub fn merge(
             Slot::New(i, j) => Contact {
                 i,
                 j,
-                law: new.ball_ball(balls, i as usize, j as usize),
+                law: detected(new, balls, i as usize, j as usize),
             },
         })
         .collect()
+}
+
+/// The fresh contact of a detected pair i, j ([`NewContacts::ball_ball`]).
+fn detected(new: &NewContacts, balls: &Balls, i: usize, j: usize) -> crate::contact::Law {
+    let (r1, r2) = (balls.radius[i], balls.radius[j]);
+    let gap = (balls.x[j] - balls.x[i]).hypot(balls.y[j] - balls.y[i]) - r1 - r2;
+    let minerals = [balls.mineral[i] as usize, balls.mineral[j] as usize];
+    new.ball_ball(minerals, [r1, r2], gap)
 }
 
 /// Per-ball contact lists in contact order: ball b's entries are `entries[start[b]..start[b + 1]]`,
@@ -174,12 +183,14 @@ pub fn wall_candidates(
             }
             let law = match old.peek() {
                 Some(c) if (c.wall, c.ball) == key => old.next().expect("peeked").law,
-                _ => new.ball_wall(balls, b as usize),
+                _ => new.ball_wall(balls.radius[b as usize]),
             };
             out.push(WallContact {
                 ball: b,
                 wall: w as u32,
                 law,
+                force: [0.0, 0.0],
+                point: [0.0, 0.0],
             });
         }
     }
@@ -255,7 +266,7 @@ mod tests {
             for &j in js {
                 expected
                     .entry((i as u32, j))
-                    .or_insert_with(|| new.ball_ball(&balls, i, j as usize));
+                    .or_insert_with(|| detected(&new, &balls, i, j as usize));
             }
         }
         let as_contacts = |m: BTreeMap<(u32, u32), Law>| -> Vec<Contact> {
@@ -309,72 +320,5 @@ mod tests {
             assert_eq!(lists.of(b), expected.as_slice(), "ball {b}");
         }
         assert!(serial[5].is_empty() && contacts.len() > 3 * n);
-    }
-}
-
-#[cfg(test)]
-mod new_contact_tests {
-    use crate::config::NewContactModel;
-    use crate::contact::{Body, ContactLaw, Law, single};
-    use crate::model::Balls;
-    use crate::solver::NewContacts;
-
-    /// With `default_contact.model = "flat_joint"` a contact found during a test is an unbonded
-    /// flat joint of the new-contact stiffness and friction whose surfaces start at the pair's
-    /// present gap: nothing while apart, compression once they touch, never tension.
-    #[test]
-    fn a_new_flat_joint_contact_starts_unbonded_at_the_pairs_present_gap() {
-        let (r, gap) = (1e-3, 3e-7);
-        let balls = Balls::new(&[[0.0, 0.0], [2.0 * r + gap, 0.0]], &[r, r], 2650.0);
-        let new = NewContacts {
-            model: NewContactModel::FlatJoint,
-            ..NewContacts::linear(60e9, 1.5, 0.5)
-        };
-        let mut law = new.ball_ball(&balls, 0, 1);
-        let Law::FlatJoint(fj) = &law else {
-            panic!("{law:?}")
-        };
-        assert_eq!(fj.bonded_elements(), 0);
-        assert!((fj.gap - gap).abs() < 1e-18, "{}", fj.gap);
-        assert_eq!(fj.params.kn, 60e9 / (2.0 * r));
-        assert_eq!(
-            (fj.params.ks, fj.params.friction),
-            (fj.params.kn / 1.5, 0.5)
-        );
-        let dt = 1e-6;
-        let b1 = Body {
-            radius: r,
-            ..Body::default()
-        };
-        let mut b2 = Body {
-            position: [2.0 * r + gap, 0.0],
-            velocity: [-1e-7 / dt, 0.0],
-            radius: r,
-            ..Body::default()
-        };
-        for k in 0..3 {
-            let (resp, _, _) = single(&mut law, &b1, &b2, dt);
-            // The third step closes the gap to within rounding.
-            assert!(
-                resp.normal_force.abs() <= if k < 2 { 0.0 } else { 1e-3 },
-                "{resp:?}"
-            );
-            b2.position[0] -= 1e-7;
-        }
-        // 3e-7 closed; one more step of 1e-7 compresses by K_n = k_n · 2r · t over 1e-7.
-        let (resp, _, _) = single(&mut law, &b1, &b2, dt);
-        let k = 60e9 / (2.0 * r) * 2.0 * r;
-        assert!(
-            (resp.normal_force + k * 1e-7).abs() < 1e-6 * k * 1e-7,
-            "{resp:?}"
-        );
-        b2.velocity = [1e-6 / dt, 0.0];
-        let (resp, _, _) = single(&mut law, &b1, &b2, dt);
-        assert_eq!((resp.normal_force, resp.broken), (0.0, 0));
-        // The linear default is unchanged.
-        assert!(matches!(
-            NewContacts::linear(60e9, 1.5, 0.5).ball_ball(&balls, 0, 1),
-            Law::Linear(_)
-        ));
     }
 }

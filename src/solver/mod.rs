@@ -16,7 +16,9 @@ pub mod meter;
 mod step;
 mod timestep;
 
+use crate::contact::assignment::NewContacts;
 use crate::contact::{Law, Linear};
+use crate::geometry::Point;
 use crate::model::{Balls, Wall};
 use crate::record::BreakEvent;
 
@@ -46,97 +48,10 @@ pub struct WallContact {
     pub wall: u32,
     /// Linear law and state.
     pub law: Linear,
-}
-
-/// How contacts created by detection are made.
-#[derive(Debug, Clone, PartialEq)]
-pub struct NewContacts {
-    /// Effective modulus per mineral; a new ball–ball contact uses the mean of its two balls' [Pa].
-    pub emod: Vec<f64>,
-    /// Normal-to-shear stiffness ratio [-].
-    pub kratio: f64,
-    /// Friction coefficient [-].
-    pub friction: f64,
-    /// Ball–wall effective modulus [Pa].
-    pub wall_emod: f64,
-    /// Ball–wall friction [-].
-    pub wall_friction: f64,
-    /// Law of new ball–ball contacts.
-    pub model: crate::config::NewContactModel,
-    /// Flat-joint elements per mineral; a new flat joint takes the fewer of its two balls' [-].
-    pub elements: Vec<u8>,
-}
-
-impl NewContacts {
-    /// From a material table: default contacts and frictionless platens (physics.md §5).
-    pub fn from_table(t: &crate::contact::assignment::MaterialTable) -> NewContacts {
-        NewContacts {
-            emod: t.minerals.iter().map(|m| m.emod).collect(),
-            kratio: t.default_kratio,
-            friction: t.default_friction,
-            wall_emod: t.platen_emod,
-            wall_friction: 0.0,
-            model: t.new_contacts,
-            elements: t.elements.clone(),
-        }
-    }
-
-    /// Linear contacts of modulus `emod` [Pa] for one mineral, with frictionless walls of the same
-    /// modulus (packing and engine tests).
-    pub fn linear(emod: f64, kratio: f64, friction: f64) -> NewContacts {
-        NewContacts {
-            emod: vec![emod],
-            kratio,
-            friction,
-            wall_emod: emod,
-            wall_friction: 0.0,
-            model: crate::config::NewContactModel::Linear,
-            elements: vec![crate::contact::flat_joint::MAX_ELEMENTS as u8],
-        }
-    }
-
-    /// A contact between balls i and j that detection has just found: linear, or an unbonded flat
-    /// joint whose notional surfaces start at the pair's present surface gap (so it pushes only
-    /// once they touch, as the linear law does).
-    fn ball_ball(&self, balls: &Balls, i: usize, j: usize) -> Law {
-        let (mi, mj) = (balls.mineral[i] as usize, balls.mineral[j] as usize);
-        let e = 0.5 * (self.emod[mi] + self.emod[mj]);
-        let (r1, r2) = (balls.radius[i], balls.radius[j]);
-        match self.model {
-            crate::config::NewContactModel::Linear => {
-                Law::Linear(Linear::ball_ball(r1, r2, e, self.kratio, self.friction))
-            }
-            crate::config::NewContactModel::FlatJoint => {
-                let kn = e / (r1 + r2);
-                let params = crate::contact::flat_joint::FlatJointParams {
-                    kn,
-                    ks: kn / self.kratio,
-                    tensile: 0.0,
-                    cohesion: 0.0,
-                    tan_friction_angle: 0.0,
-                    friction: self.friction,
-                };
-                let gap = (balls.x[j] - balls.x[i]).hypot(balls.y[j] - balls.y[i]) - r1 - r2;
-                Law::FlatJoint(crate::contact::FlatJoint::new(
-                    params,
-                    r1,
-                    r2,
-                    self.elements[mi].min(self.elements[mj]),
-                    1.0,
-                    crate::contact::flat_joint::Installation::Gapped(gap),
-                ))
-            }
-        }
-    }
-
-    fn ball_wall(&self, balls: &Balls, i: usize) -> Linear {
-        Linear::ball_wall(
-            balls.radius[i],
-            self.wall_emod,
-            self.kratio,
-            self.wall_friction,
-        )
-    }
+    /// Force on the wall from the last force update [N/m].
+    pub force: Point,
+    /// Contact point of the last force update [m].
+    pub point: Point,
 }
 
 /// Engine settings.

@@ -2,12 +2,11 @@
 
 use super::{Contact, MIN_LEN, Solver, contact_set, grid, timestep};
 use crate::contact::{
-    Body, ContactLaw, Kinematics, Law, Mode, clearly_apart, cross, kinematics,
-    moments_about_centres,
+    Body, ContactLaw, Kinematics, Law, LawKind, Mode, clearly_apart, cross, kinematics,
+    moments_about_centres, wall_kinematics,
 };
 use crate::error::{Error, Result};
 use crate::geometry::Point;
-use crate::geometry::polygon::segment_distance;
 use crate::record::BreakEvent;
 use rayon::prelude::*;
 use std::time::{Duration, Instant};
@@ -93,35 +92,6 @@ fn body(b: &crate::model::Balls, i: usize) -> Body {
         velocity: [b.vx[i], b.vy[i]],
         spin: b.spin[i],
         radius: b.radius[i],
-    }
-}
-
-/// Ball–facet kinematics (ball = piece 1, wall = piece 2).
-fn wall_kinematics(b: &Body, a: Point, e: Point, wall_velocity: Point, dt: f64) -> Kinematics {
-    let (dist, t) = segment_distance(a, e, b.position);
-    let p = [a[0] + t * (e[0] - a[0]), a[1] + t * (e[1] - a[1])];
-    let normal = if dist > 0.0 {
-        [(p[0] - b.position[0]) / dist, (p[1] - b.position[1]) / dist]
-    } else {
-        [0.0, 1.0]
-    };
-    let gap = dist - b.radius;
-    let arm = b.radius + 0.5 * gap;
-    let point = [
-        b.position[0] + arm * normal[0],
-        b.position[1] + arm * normal[1],
-    ];
-    let u1 = crate::contact::point_velocity(b, point);
-    Kinematics {
-        normal,
-        tangent: [-normal[1], normal[0]],
-        gap,
-        point,
-        increment: [
-            (wall_velocity[0] - u1[0]) * dt,
-            (wall_velocity[1] - u1[1]) * dt,
-        ],
-        bend_increment: -b.spin * dt,
     }
 }
 
@@ -448,6 +418,7 @@ impl Solver {
             b.moment[i] -= cross(arm, r.force);
             w.force[0] += r.force[0];
             w.force[1] += r.force[1];
+            (c.force, c.point) = (r.force, k.point);
         }
     }
 
@@ -473,43 +444,27 @@ impl Solver {
                 length: 0.0,
                 joint_normal: [0.0, 0.0],
                 minerals,
-                flat_boundary: matches!(c.law, Law::FlatJoint(_))
+                flat_boundary: c.law.kind() == LawKind::FlatJoint
                     && self.balls.grain[i] != self.balls.grain[j],
             };
-            match &c.law {
-                Law::FlatJoint(fj) => {
-                    for e in 0..fj.elements as usize {
-                        if o.elements & (1 << e) == 0 {
-                            continue;
-                        }
-                        let s = fj.element_offset(e);
-                        self.breaks.push(BreakEvent {
-                            mode: if o.in_shear & (1 << e) != 0 {
-                                Mode::Shear
-                            } else {
-                                Mode::Tension
-                            },
-                            element: e as u8,
-                            position: [
-                                k.point[0] + s * k.tangent[0],
-                                k.point[1] + s * k.tangent[1],
-                            ],
-                            length: fj.element_length(),
-                            ..base
-                        });
-                    }
-                }
-                Law::SmoothJoint(sj) => self.breaks.push(BreakEvent {
-                    mode: if o.in_shear != 0 {
-                        Mode::Shear
-                    } else {
-                        Mode::Tension
-                    },
-                    length: sj.area / crate::units::THICKNESS,
-                    joint_normal: sj.normal,
+            for e in c.law.breaks(o.elements, o.in_shear) {
+                // A smooth joint's break sits at the contact point itself (no offset).
+                let position = if c.law.kind() == LawKind::SmoothJoint {
+                    k.point
+                } else {
+                    [
+                        k.point[0] + e.offset * k.tangent[0],
+                        k.point[1] + e.offset * k.tangent[1],
+                    ]
+                };
+                self.breaks.push(BreakEvent {
+                    mode: e.mode,
+                    element: e.element,
+                    position,
+                    length: e.length,
+                    joint_normal: e.joint_normal,
                     ..base
-                }),
-                Law::Linear(_) => {}
+                });
             }
         }
     }
@@ -570,10 +525,10 @@ impl Solver {
     pub fn contacts_by_law(&self) -> [usize; 4] {
         let mut n = [0; 4];
         for c in &self.contacts {
-            let k = match &c.law {
-                Law::FlatJoint(_) => 0,
-                Law::SmoothJoint(_) => 1,
-                Law::Linear(_) => {
+            let k = match c.law.kind() {
+                LawKind::FlatJoint => 0,
+                LawKind::SmoothJoint => 1,
+                LawKind::Linear => {
                     let b = &self.balls;
                     let (i, j) = (c.i as usize, c.j as usize);
                     2 + clearly_apart(&body(b, i), &body(b, j)) as usize
@@ -584,14 +539,52 @@ impl Solver {
         n
     }
 
+    /// Each ball's average stress from the forces of the last update, σ = (1/πR²) Σ_c (x_c − x) ⊗ f_c
+    /// over its ball–ball and ball–wall contacts (x_c the contact point, f_c the force on the ball;
+    /// contact moments carry no stress here), symmetrised, tension positive: [σ_xx, σ_yy, σ_xy]
+    /// [Pa]. The balls' σ·πR² sum to the boundary's Σ x ⊗ t, so their area-weighted sum over the
+    /// specimen's area is its mean stress.
+    pub fn ball_stresses(&self) -> Vec<[f64; 3]> {
+        let b = &self.balls;
+        let mut s = vec![[0.0; 4]; b.len()];
+        let mut add = |ball: usize, point: Point, f: Point| {
+            let l = [point[0] - b.x[ball], point[1] - b.y[ball]];
+            let t = &mut s[ball];
+            t[0] += l[0] * f[0];
+            t[1] += l[1] * f[1];
+            t[2] += l[0] * f[1];
+            t[3] += l[1] * f[0];
+        };
+        for (c, o) in self.contacts.iter().zip(&self.state.out) {
+            if o.force == [0.0, 0.0] {
+                continue;
+            }
+            let (i, j) = (c.i as usize, c.j as usize);
+            let point = kinematics(&body(b, i), &body(b, j), 0.0).point;
+            add(i, point, [-o.force[0], -o.force[1]]);
+            add(j, point, o.force);
+        }
+        for c in &self.wall_contacts {
+            add(c.ball as usize, c.point, [-c.force[0], -c.force[1]]);
+        }
+        s.iter()
+            .zip(&b.radius)
+            .map(|(t, r)| {
+                let a = std::f64::consts::PI * r * r;
+                [t[0] / a, t[1] / a, 0.5 * (t[2] + t[3]) / a]
+            })
+            .collect()
+    }
+
     /// Number of intact bond elements by law (flat-joint elements, smooth joints).
     pub fn intact_bonds(&self) -> (u64, u64) {
         let (mut fj, mut sj) = (0, 0);
         for c in &self.contacts {
-            match &c.law {
-                Law::FlatJoint(l) => fj += l.bonded_elements() as u64,
-                Law::SmoothJoint(l) => sj += l.bonded_elements() as u64,
-                Law::Linear(_) => {}
+            let n = c.law.bonded_elements() as u64;
+            match c.law.kind() {
+                LawKind::FlatJoint => fj += n,
+                LawKind::SmoothJoint => sj += n,
+                LawKind::Linear => {}
             }
         }
         (fj, sj)

@@ -209,6 +209,10 @@ pub fn check_exports(root: &Path, label: &str) {
     );
     let boundary = stop.ints("CellData", "grain_boundary");
     check_section_equilibrium(&fig.join(format!("ucs_{label}_peak.vtp")));
+    check_ball_stresses(
+        &fig.join(format!("ucs_{label}_peak.vtp")),
+        &fig.join(format!("ucs_{label}_peak_platens.vtp")),
+    );
     let grain = stop.ints("PointData", "grain");
     let ends = stop.ints("Lines", "connectivity");
     for (k, pair) in ends.chunks(2).enumerate() {
@@ -378,6 +382,54 @@ fn check_section_equilibrium(path: &Path) {
         (section / platen - 1.0).abs() < 0.10,
         "section force {section} N/m against the platen reaction {platen} N/m ({crossing} contacts)"
     );
+}
+
+/// The balls' average stresses and the platens at the peak, read from the files alone. The
+/// platen file holds the two platens as lines whose y forces give the state's platen reaction
+/// (mean of the two, to the 7 digits vectors are written with). The balls' πR²·σ_yy add up to
+/// the boundary's Σ y·t_y = −(platen reaction)·(platen separation) in equilibrium (the internal
+/// contact forces cancel pairwise); the balls' inertia and damping carry the rest, as for the
+/// section force, so 10 % again. σ_xx is small against σ_yy (no lateral confinement).
+fn check_ball_stresses(state: &Path, platens: &Path) {
+    let v = Vtp::read(state);
+    let p = Vtp::read(platens);
+    p.check_sizes();
+    assert_eq!((p.points, p.lines, p.verts), (4, 2, 0));
+    let floats = |v: &Vtp, section: &str, name: &str| -> Vec<f64> {
+        v.arrays[&(section.to_string(), name.to_string())]
+            .1
+            .iter()
+            .map(|t| t.parse().unwrap())
+            .collect()
+    };
+    let wall_force = floats(&p, "CellData", "force_n_m");
+    let wall_y = floats(&p, "Points", "coordinates");
+    let platen = v.field["platen_force_n_m"];
+    // Bottom platen first, then the top one; each force is the balls' force on it.
+    let reaction = 0.5 * (wall_force[4] - wall_force[1]);
+    assert!(
+        (reaction / platen - 1.0).abs() < 1e-6,
+        "{reaction} against {platen}"
+    );
+    let height = wall_y[7] - wall_y[1];
+    assert!(height > 0.0, "{wall_y:?}");
+    let r = floats(&v, "PointData", "radius_m");
+    let (sxx, syy) = (
+        floats(&v, "PointData", "stress_xx_pa"),
+        floats(&v, "PointData", "stress_yy_pa"),
+    );
+    let weighted = |s: &[f64]| -> f64 {
+        s.iter()
+            .zip(&r)
+            .map(|(s, r)| std::f64::consts::PI * r * r * s)
+            .sum()
+    };
+    let axial = -weighted(&syy) / height;
+    assert!(
+        (axial / platen - 1.0).abs() < 0.10,
+        "balls' mean axial stress × width {axial} N/m against the platen reaction {platen} N/m"
+    );
+    assert!(weighted(&sxx).abs() < 0.2 * weighted(&syy).abs());
 }
 
 /// The system fonts, with "sans-serif" resolved as a browser on this machine would, through

@@ -1,11 +1,12 @@
 //! Physics checks of the contact laws and the engine (issue 4). Tolerances come from the equations:
 //! forces are linear in the displacements, so exact comparisons hold to rounding (1e-9 relative).
 
+use gbm2d::contact::assignment::NewContacts;
 use gbm2d::contact::flat_joint::{FlatJointParams, Installation};
 use gbm2d::contact::smooth_joint::SmoothJointParams;
 use gbm2d::contact::{Body, ContactLaw, FlatJoint, Law, Linear, SmoothJoint, kinematics, single};
 use gbm2d::model::Balls;
-use gbm2d::solver::{Contact, NewContacts, Settings, Solver};
+use gbm2d::solver::{Contact, Settings, Solver};
 
 const R: f64 = 1e-3;
 

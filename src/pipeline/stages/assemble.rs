@@ -32,7 +32,7 @@ pub struct Params {
 
 impl Stage for Assemble {
     const NAME: &'static str = "assemble";
-    const VERSION: u32 = 5;
+    const VERSION: u32 = 6;
     type Params = Params;
 
     fn params(study: &Study, at: &Instance) -> Params {

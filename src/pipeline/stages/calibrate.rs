@@ -7,6 +7,7 @@ use crate::calibration::{self, Calibrated, Measured, Outcome, Role, unmet, withi
 use crate::config::{Calibration, Loading, Study};
 use crate::contact::assignment::{MaterialTable, Materials, Multipliers};
 use crate::error::Result;
+use crate::packing::AssembledSpecimen;
 use crate::pipeline::artifact::{CALIBRATED, files};
 use crate::pipeline::cache::Outputs;
 use crate::pipeline::stage::{Context, Stage};
@@ -19,6 +20,9 @@ use serde::{Deserialize, Serialize};
 
 /// The stage.
 pub struct Calibrate;
+
+/// What one evaluation keeps besides its measurements: both tests' runs and summaries.
+type Evaluation = (PlatenRun, UcsSummary, PlatenRun, BrazilianSummary);
 
 /// What the stage reads of the study.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -52,46 +56,10 @@ impl Stage for Calibrate {
         let ucs_spec = ctx.calibration_specimen(SpecimenKind::Ucs)?;
         let braz_spec = ctx.calibration_specimen(SpecimenKind::Brazilian)?;
         let targets = &p.targets;
-        let (outcome, mut runs): (
-            Outcome,
-            Vec<(PlatenRun, UcsSummary, PlatenRun, BrazilianSummary)>,
-        ) = calibration::calibrate(targets, Multipliers::default(), |m, role| {
-            let what = match role {
-                Role::Start => "start".to_string(),
-                Role::Probe(p) => format!("probe {}", p.name()),
-                Role::Step(level) => format!("level-{level} step"),
-            };
-            let table = MaterialTable::new(&p.materials, m);
-            let bars = ["UCS", "Brazilian"].map(|test| {
-                let bar = ctx.progress.add(indicatif::ProgressBar::new_spinner());
-                bar.set_prefix(format!("calibrate ({what}): {test}"));
-                bar
-            });
-            // The two tests are independent and each is deterministic whatever the thread
-            // count, so running them side by side changes no result.
-            let account = meter::current();
-            let (ucs, braz) = rayon::join(
-                || {
-                    meter::charged(account, || {
-                        uniaxial::run(&ucs_spec, &table, &p.loading, p.density_kg_m3, 0, &bars[0])
-                    })
-                },
-                || {
-                    meter::charged(account, || {
-                        brazilian::run(&braz_spec, &table, &p.loading, p.density_kg_m3, &bars[1])
-                    })
-                },
-            );
-            bars.iter().for_each(|b| b.finish_and_clear());
-            let ((ucs_run, ucs, _), (braz_run, braz)) = (ucs?, braz?);
-            let measured = Measured {
-                young_modulus: ucs.young_modulus,
-                poisson_ratio: ucs.poisson_ratio,
-                ucs: ucs.peak_stress,
-                tensile_strength: braz.tensile_strength,
-            };
-            Ok((measured, (ucs_run, ucs, braz_run, braz)))
-        })?;
+        let (outcome, mut runs): (Outcome, Vec<Evaluation>) =
+            calibration::calibrate(targets, Multipliers::default(), |m, role| {
+                evaluate(p, ctx, [&ucs_spec, &braz_spec], m, role)
+            })?;
         let c = outcome.chosen;
         let (ucs_run, ucs, braz_run, braz) = runs.swap_remove(c);
         let chosen = outcome.trace[c];
@@ -108,41 +76,8 @@ impl Stage for Calibrate {
             trace: outcome.trace,
         };
         let width = uniaxial::spec_width(&ucs_spec);
-        let mut trace_csv = String::from(
-            "iteration,role,modulus,kratio,tensile,cohesion,slit,boundary_strength,young_modulus_pa,poisson_ratio,ucs_pa,tensile_strength_pa\n",
-        );
-        for s in &out.trace {
-            let (p, v) = (s.multipliers, s.measured);
-            let role = match s.role {
-                Role::Start => "start".to_string(),
-                Role::Probe(p) => format!("probe {:?}", p),
-                Role::Step(level) => format!("step level {level}"),
-            };
-            trace_csv.push_str(&format!(
-                "{},{},{},{},{},{},{},{},{:e},{},{:e},{:e}\n",
-                s.iteration,
-                role,
-                p.modulus,
-                p.kratio,
-                p.tensile,
-                p.cohesion,
-                p.slit,
-                p.boundary_strength,
-                v.young_modulus,
-                v.poisson_ratio,
-                v.ucs,
-                v.tensile_strength
-            ));
-        }
-        let mut sens_csv = String::from(
-            "parameter,probe,d_ln_young_modulus,d_poisson_ratio,d_ln_ucs,d_ln_tensile_strength,frozen\n",
-        );
-        for s in &out.sensitivities {
-            sens_csv.push_str(&format!(
-                "{:?},{},{},{},{},{},{}\n",
-                s.parameter, s.probe, s.effect[0], s.effect[1], s.effect[2], s.effect[3], s.frozen
-            ));
-        }
+        let trace_csv = trace_table(&out.trace);
+        let sens_csv = sensitivity_table(&out.sensitivities);
         let (ucs_csv, ucs_pq) = history_tables(
             &ucs_run.samples,
             &ucs_run.cracks,
@@ -173,4 +108,95 @@ impl Stage for Calibrate {
             ),
         ]))
     }
+}
+
+/// One calibration evaluation: the UCS and Brazilian tests of the specimens `[ucs, brazilian]`
+/// with the multipliers `m`, side by side.
+fn evaluate(
+    p: &Params,
+    ctx: &Context,
+    [ucs_spec, braz_spec]: [&AssembledSpecimen; 2],
+    m: &Multipliers,
+    role: Role,
+) -> Result<(Measured, Evaluation)> {
+    let what = match role {
+        Role::Start => "start".to_string(),
+        Role::Probe(p) => format!("probe {}", p.name()),
+        Role::Step(level) => format!("level-{level} step"),
+    };
+    let table = MaterialTable::new(&p.materials, m);
+    let bars = ["UCS", "Brazilian"].map(|test| {
+        let bar = ctx.progress.add(indicatif::ProgressBar::new_spinner());
+        bar.set_prefix(format!("calibrate ({what}): {test}"));
+        bar
+    });
+    // The two tests are independent and each is deterministic whatever the thread
+    // count, so running them side by side changes no result.
+    let account = meter::current();
+    let (ucs, braz) = rayon::join(
+        || {
+            meter::charged(account, || {
+                uniaxial::run(ucs_spec, &table, &p.loading, p.density_kg_m3, 0, &bars[0])
+            })
+        },
+        || {
+            meter::charged(account, || {
+                brazilian::run(braz_spec, &table, &p.loading, p.density_kg_m3, &bars[1])
+            })
+        },
+    );
+    bars.iter().for_each(|b| b.finish_and_clear());
+    let ((ucs_run, ucs, _), (braz_run, braz)) = (ucs?, braz?);
+    let measured = Measured {
+        young_modulus: ucs.young_modulus,
+        poisson_ratio: ucs.poisson_ratio,
+        ucs: ucs.peak_stress,
+        tensile_strength: braz.tensile_strength,
+    };
+    Ok((measured, (ucs_run, ucs, braz_run, braz)))
+}
+
+/// The evaluation trace as CSV: one row per evaluation, its multipliers and what it measured (SI).
+fn trace_table(trace: &[calibration::Step]) -> String {
+    let mut trace_csv = String::from(
+        "iteration,role,modulus,kratio,tensile,cohesion,slit,boundary_strength,young_modulus_pa,poisson_ratio,ucs_pa,tensile_strength_pa\n",
+    );
+    for s in trace {
+        let (p, v) = (s.multipliers, s.measured);
+        let role = match s.role {
+            Role::Start => "start".to_string(),
+            Role::Probe(p) => format!("probe {:?}", p),
+            Role::Step(level) => format!("step level {level}"),
+        };
+        trace_csv.push_str(&format!(
+            "{},{},{},{},{},{},{},{},{:e},{},{:e},{:e}\n",
+            s.iteration,
+            role,
+            p.modulus,
+            p.kratio,
+            p.tensile,
+            p.cohesion,
+            p.slit,
+            p.boundary_strength,
+            v.young_modulus,
+            v.poisson_ratio,
+            v.ucs,
+            v.tensile_strength
+        ));
+    }
+    trace_csv
+}
+
+/// The measured sensitivity matrix as CSV: one row per probed parameter.
+fn sensitivity_table(sensitivities: &[calibration::Sensitivity]) -> String {
+    let mut sens_csv = String::from(
+        "parameter,probe,d_ln_young_modulus,d_poisson_ratio,d_ln_ucs,d_ln_tensile_strength,frozen\n",
+    );
+    for s in sensitivities {
+        sens_csv.push_str(&format!(
+            "{:?},{},{},{},{},{},{}\n",
+            s.parameter, s.probe, s.effect[0], s.effect[1], s.effect[2], s.effect[3], s.frozen
+        ));
+    }
+    sens_csv
 }

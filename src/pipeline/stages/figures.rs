@@ -7,7 +7,7 @@
 
 use crate::error::Result;
 use crate::export::grains::{ExportGrain, GrainExport};
-use crate::export::{dxf, polygon_text};
+use crate::export::{dxf, polygon_text, vtk};
 use crate::geometry::mtm::{Grain, clip_all};
 use crate::geometry::polygon::rectangle;
 use crate::pipeline::artifact::{
@@ -16,7 +16,7 @@ use crate::pipeline::artifact::{
 };
 use crate::pipeline::cache::Outputs;
 use crate::pipeline::instance::confining_label;
-use crate::pipeline::stage::{Context, Stage, StageKind};
+use crate::pipeline::stage::{Context, Input, Stage, StageKind};
 use crate::pipeline::{Case, Instance, SpecimenKind};
 use crate::plot::figures::{CaseData, Inputs, MineralName, UcsData, draw};
 use crate::protocol::parse_history;
@@ -51,61 +51,7 @@ fn inputs(p: &Params, ctx: &Context, out: &mut Outputs) -> Result<Inputs> {
                 ctx.read(asm, files::SPECIMEN_VTP)?,
             );
             let ucs = match ctx.select(StageKind::Ucs, Some(c), Some(SpecimenKind::Ucs), Some(0)) {
-                Some(u) => {
-                    // The test itself: its states at the peak and at the stop and its load
-                    // history, so that any curve can be replotted and thresholds computed.
-                    let cracks_file = crate::export::vtk::cracks_file;
-                    for (file, name) in [
-                        (files::PEAK_VTP.into(), format!("ucs_{label}_peak.vtp")),
-                        (
-                            cracks_file(files::PEAK_VTP),
-                            format!("ucs_{label}_peak_cracks.vtp"),
-                        ),
-                        (files::STOP_VTP.into(), format!("ucs_{label}_stop.vtp")),
-                        (
-                            cracks_file(files::STOP_VTP),
-                            format!("ucs_{label}_stop_cracks.vtp"),
-                        ),
-                        (
-                            files::HISTORY_CSV.into(),
-                            format!("history_ucs_{label}.csv"),
-                        ),
-                        (
-                            files::HISTORY_PARQUET.into(),
-                            format!("history_ucs_{label}.parquet"),
-                        ),
-                    ] {
-                        out.insert(name, ctx.read(u, &file)?);
-                    }
-                    // Its time series, when the study asked for one: every state and a .pvd.
-                    if u.dir.join(SERIES.file).is_file() {
-                        let frames: Vec<SeriesFrame> = ctx.load(u, &SERIES)?;
-                        let (mut pvd, mut cracks_pvd) = (Vec::new(), Vec::new());
-                        for f in &frames {
-                            let cracks = crate::export::vtk::cracks_file(&f.file);
-                            let name = format!("ucs_{label}_{}", f.file);
-                            let cracks_name = format!("ucs_{label}_{cracks}");
-                            if f.file.starts_with("series_") {
-                                out.insert(name.clone(), ctx.read(u, &f.file)?);
-                                out.insert(cracks_name.clone(), ctx.read(u, &cracks)?);
-                            }
-                            pvd.push((f.time_s, name));
-                            cracks_pvd.push((f.time_s, cracks_name));
-                        }
-                        out.insert(
-                            format!("ucs_{label}_series.pvd"),
-                            crate::export::vtk::pvd(&pvd).into_bytes(),
-                        );
-                        out.insert(
-                            format!("ucs_{label}_cracks_series.pvd"),
-                            crate::export::vtk::pvd(&cracks_pvd).into_bytes(),
-                        );
-                    }
-                    Some(UcsData {
-                        history: parse_history(&ctx.read(u, files::HISTORY_CSV)?),
-                        cracks: ctx.load(u, &CRACKS)?,
-                    })
-                }
+                Some(u) => Some(ucs_exports(ctx, u, &label, out)?),
                 None => None,
             };
             let case = CaseData {
@@ -141,6 +87,69 @@ fn inputs(p: &Params, ctx: &Context, out: &mut Outputs) -> Result<Inputs> {
         fit: ctx.load(ctx.input(StageKind::Fit)?, &FIT)?,
         cases,
     })
+}
+
+/// A state file of a UCS test and the files beside it: its cracks and its platens.
+fn state_files(state: &str) -> [String; 3] {
+    [
+        state.to_string(),
+        vtk::cracks_file(state),
+        vtk::platens_file(state),
+    ]
+}
+
+/// The exported files of one case's UCS test, each named `ucs_<case>_<file>` (its states at the
+/// peak and at the stop with their cracks and platens) and its load history, so that any curve
+/// can be replotted and thresholds computed; and what the figures read of it.
+fn ucs_exports(ctx: &Context, u: &Input, label: &str, out: &mut Outputs) -> Result<UcsData> {
+    for state in [files::PEAK_VTP, files::STOP_VTP] {
+        for file in state_files(state) {
+            out.insert(format!("ucs_{label}_{file}"), ctx.read(u, &file)?);
+        }
+    }
+    for (file, name) in [
+        (files::HISTORY_CSV, format!("history_ucs_{label}.csv")),
+        (
+            files::HISTORY_PARQUET,
+            format!("history_ucs_{label}.parquet"),
+        ),
+    ] {
+        out.insert(name, ctx.read(u, file)?);
+    }
+    // Its time series, when the study asked for one: every state and a .pvd.
+    if u.dir.join(SERIES.file).is_file() {
+        series_exports(ctx, u, label, out)?;
+    }
+    Ok(UcsData {
+        history: parse_history(&ctx.read(u, files::HISTORY_CSV)?),
+        cracks: ctx.load(u, &CRACKS)?,
+    })
+}
+
+/// A UCS test's time series: every state it wrote (the peak and the stop are exported already)
+/// and one .pvd each for the balls, the cracks and the platens.
+fn series_exports(ctx: &Context, u: &Input, label: &str, out: &mut Outputs) -> Result<()> {
+    let frames: Vec<SeriesFrame> = ctx.load(u, &SERIES)?;
+    let mut pvds: [Vec<(f64, String)>; 3] = Default::default();
+    for f in &frames {
+        for (file, pvd) in state_files(&f.file).into_iter().zip(&mut pvds) {
+            let name = format!("ucs_{label}_{file}");
+            if f.file.starts_with("series_") {
+                out.insert(name.clone(), ctx.read(u, &file)?);
+            }
+            pvd.push((f.time_s, name));
+        }
+    }
+    for (what, pvd) in ["series", "cracks_series", "platens_series"]
+        .into_iter()
+        .zip(&pvds)
+    {
+        out.insert(
+            format!("ucs_{label}_{what}.pvd"),
+            vtk::pvd(pvd).into_bytes(),
+        );
+    }
+    Ok(())
 }
 
 /// The grains clipped to the UCS outline that hold a ball of `case`'s specimen, as text and DXF.

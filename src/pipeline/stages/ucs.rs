@@ -1,8 +1,9 @@
 //! ucs: one uniaxial compression test of one case with the calibrated micro-parameters. Outputs
 //! the stress–strain–lateral-strain history, the summary, the crack catalog and VTK states of
 //! balls and contacts at the peak and at the stop ([`crate::export::vtk::snapshot`]) with their
-//! cracks beside them (`peak_cracks.vtp`, [`crate::export::vtk::cracks`]); when the study asks
-//! (`[export] ucs_series_states`), states in between (`series_NN.vtp`, `series_NN_cracks.vtp`)
+//! cracks and platens beside them (`peak_cracks.vtp`, [`crate::export::vtk::cracks`];
+//! `peak_platens.vtp`, [`crate::export::vtk::platens`]); when the study asks
+//! (`[export] ucs_series_states`), states in between (`series_NN.vtp` and the two beside it)
 //! and the frame list of the whole series (`series.json`, [`SeriesFrame`]).
 
 use crate::config::{Loading, Study};
@@ -49,7 +50,7 @@ impl Params {
 
 impl Stage for Ucs {
     const NAME: &'static str = "ucs";
-    const VERSION: u32 = 7;
+    const VERSION: u32 = 8;
 
     type Params = Params;
 
@@ -88,6 +89,10 @@ impl Stage for Ucs {
                 out.insert(
                     vtk::cracks_file(&file),
                     vtk::cracks(state, &run.cracks, &meta).into_bytes(),
+                );
+                out.insert(
+                    vtk::platens_file(&file),
+                    vtk::platens(state, &meta).into_bytes(),
                 );
                 frames.push((file, state));
             }
@@ -128,6 +133,10 @@ impl Stage for Ucs {
             out.insert(
                 vtk::cracks_file(file),
                 vtk::cracks(state, &run.cracks, &meta).into_bytes(),
+            );
+            out.insert(
+                vtk::platens_file(file),
+                vtk::platens(state, &meta).into_bytes(),
             );
         }
         Ok(out)

@@ -190,22 +190,20 @@ pub fn fig08b_sensitivity(inp: &Inputs, out: &mut Files) -> Result<()> {
     Ok(())
 }
 
-/// Table 2: experiment vs calibrated model, with a verdict per property.
-pub fn table2_macro_properties(inp: &Inputs, out: &mut Files) -> Result<()> {
-    let cal = &inp.calibrated;
-    let t = &inp.params.calibration;
-    // Table 2: macro properties.
+/// One Table 2 row: target ± tolerance (with their digits), the paper's model value, ours.
+struct Row {
+    name: &'static str,
+    target: f64,
+    tolerance: f64,
+    digits: (usize, usize),
+    paper: &'static str,
+    ours: f64,
+    our_digits: usize,
+}
+
+/// Table 2's rows: each target of the calibration against what the chosen evaluation measured.
+fn table2_rows(cal: &crate::calibration::Calibrated, t: &crate::config::Calibration) -> [Row; 4] {
     let (u, b) = (&cal.ucs, &cal.brazilian);
-    /// One Table 2 row: target ± tolerance (with their digits), the paper's model value, ours.
-    struct Row {
-        name: &'static str,
-        target: f64,
-        tolerance: f64,
-        digits: (usize, usize),
-        paper: &'static str,
-        ours: f64,
-        our_digits: usize,
-    }
     let row = |name, target, tolerance, digits, paper, ours, our_digits| Row {
         name,
         target,
@@ -215,7 +213,7 @@ pub fn table2_macro_properties(inp: &Inputs, out: &mut Files) -> Result<()> {
         ours,
         our_digits,
     };
-    let rows = [
+    [
         row(
             "Young's modulus E (GPa)",
             to_gpa(t.young_modulus),
@@ -252,7 +250,13 @@ pub fn table2_macro_properties(inp: &Inputs, out: &mut Files) -> Result<()> {
             to_mpa(b.tensile_strength),
             2,
         ),
-    ];
+    ]
+}
+
+/// Table 2: experiment vs calibrated model, with a verdict per property.
+pub fn table2_macro_properties(inp: &Inputs, out: &mut Files) -> Result<()> {
+    let cal = &inp.calibrated;
+    let rows = table2_rows(cal, &inp.params.calibration);
     let table2 = Table {
         title: format!(
             "Table 2: macro properties, experiment vs calibrated model (iteration {})",

@@ -13,6 +13,25 @@ pub fn fig22_mohr_coulomb(inp: &Inputs, out: &mut Files) -> Result<()> {
         Some(p) => (p, "model's φ (biaxial tests)"),
         None => (45.0, "φ = 45°, the paper's 40–50° (no biaxial tests)"),
     };
+    let mc = mohr_panel(phi_deg, source);
+    let sketch = plane_panel(phi_deg);
+    out.insert(
+        "fig22_mohr_coulomb.svg".into(),
+        figure(
+            "Fig 22: Mohr–Coulomb failure plane under uniaxial compression",
+            &[mc, sketch],
+            2,
+            600,
+            460,
+        )?
+        .into_bytes(),
+    );
+    Ok(())
+}
+
+/// (a) The Mohr circle of uniaxial compression (σ1 = 1, σ3 = 0), the envelope of friction angle
+/// `phi_deg` [deg] tangent to it, and the failure point.
+fn mohr_panel(phi_deg: f64, source: &str) -> Chart {
     let phi = phi_deg.to_radians();
     let (s1, s3) = (1.0, 0.0);
     let (c0, r0) = (0.5 * (s1 + s3), 0.5 * (s1 - s3));
@@ -28,8 +47,8 @@ pub fn fig22_mohr_coulomb(inp: &Inputs, out: &mut Files) -> Result<()> {
         (-0.2, cohesion - 0.2 * phi.tan()),
         (1.1, cohesion + 1.1 * phi.tan()),
     ];
-    let mc = Chart {
-        title: format!("{source}: φ = {phi_deg:.1}°"),
+    Chart {
+        title: format!("(a) {source}: φ = {phi_deg:.1}°"),
         x_label: "normal stress σ / σ1 (-)".into(),
         y_label: "shear stress τ / σ1 (-)".into(),
         band: None,
@@ -44,9 +63,12 @@ pub fn fig22_mohr_coulomb(inp: &Inputs, out: &mut Files) -> Result<()> {
             Series::marked("failure point: 2α = 90° + φ", vec![tangent], palette(6)),
         ],
         ..Chart::default()
-    };
-    // (b) the specimen (width 1, height 2) under σ1 with the failure plane through its centre,
-    // at α = 45° − φ/2 from the σ1 axis.
+    }
+}
+
+/// (b) The specimen (width 1, height 2) under σ1 with the failure plane through its centre, at
+/// α = 45° − φ/2 from the σ1 axis.
+fn plane_panel(phi_deg: f64) -> Chart {
     let alpha = (45.0 - 0.5 * phi_deg).to_radians();
     let (px, py) = (0.9 * alpha.sin(), 0.9 * alpha.cos());
     let arrow = |y0: f64, dir: f64| {
@@ -58,7 +80,7 @@ pub fn fig22_mohr_coulomb(inp: &Inputs, out: &mut Files) -> Result<()> {
             (0.08, y0 + 0.12 * dir),
         ]
     };
-    let sketch = Chart {
+    Chart {
         title: format!(
             "(b) failure plane at 45° − φ/2 = {:.1}° from σ1",
             45.0 - 0.5 * phi_deg
@@ -83,21 +105,5 @@ pub fn fig22_mohr_coulomb(inp: &Inputs, out: &mut Files) -> Result<()> {
         ],
         equal_axes: true,
         ..Chart::default()
-    };
-    let mc = Chart {
-        title: format!("(a) {}", mc.title),
-        ..mc
-    };
-    out.insert(
-        "fig22_mohr_coulomb.svg".into(),
-        figure(
-            "Fig 22: Mohr–Coulomb failure plane under uniaxial compression",
-            &[mc, sketch],
-            2,
-            600,
-            460,
-        )?
-        .into_bytes(),
-    );
-    Ok(())
+    }
 }
