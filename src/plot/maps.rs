@@ -100,31 +100,13 @@ fn shade(v: f64) -> RGBColor {
     )
 }
 
-fn draw_panel(area: &DrawingArea<SVGBackend, Shift>, p: &Panel) -> Result<()> {
+/// The chart a map panel draws on, in mm.
+type MapChart<'a, 'b> =
+    ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// A panel's shaded cells and its grains (filled by mineral unless outlines only).
+fn draw_regions(chart: &mut MapChart, p: &Panel) -> Result<()> {
     let mm = |v: f64| v * 1e3;
-    let (x0, x1, y0, y1) = equal_scale(
-        area.dim_in_pixel(),
-        &p.title,
-        (
-            mm(p.window.0),
-            mm(p.window.1),
-            mm(p.window.2),
-            mm(p.window.3),
-        ),
-    )?;
-    let mut chart = layout(area, &p.title, (x0, x1), (y0, y1))?;
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_desc("x (mm)")
-        .y_desc("y (mm)")
-        .x_labels(5)
-        .y_labels(7)
-        .x_label_formatter(&|v| format!("{v:.0}"))
-        .y_label_formatter(&|v| format!("{v:.0}"))
-        .label_style((FONT, LABEL_SIZE))
-        .draw()
-        .map_err(err)?;
     for (cell, v) in &p.shaded {
         let colour = shade(*v);
         let pts: Vec<(f64, f64)> = cell.iter().map(|q| (mm(q[0]), mm(q[1]))).collect();
@@ -151,9 +133,16 @@ fn draw_panel(area: &DrawingArea<SVGBackend, Shift>, p: &Panel) -> Result<()> {
             )))
             .map_err(err)?;
     }
+    Ok(())
+}
+
+/// A panel's discs (true size on a window `width_mm` wide), the specimen outline and the crack
+/// or contact segments.
+fn draw_marks(chart: &mut MapChart, p: &Panel, width_mm: f64) -> Result<()> {
+    let mm = |v: f64| v * 1e3;
     let xr = chart.plotting_area().get_pixel_range().0;
     let (px0, px1) = (xr.start, xr.end);
-    let px_per_mm = (px1 - px0) as f64 / (x1 - x0);
+    let px_per_mm = (px1 - px0) as f64 / width_mm;
     for (c, r, m) in &p.discs {
         let colour = m
             .map(|m| mineral_colour(m as usize))
@@ -197,6 +186,36 @@ fn draw_panel(area: &DrawingArea<SVGBackend, Shift>, p: &Panel) -> Result<()> {
     Ok(())
 }
 
+fn draw_panel(area: &DrawingArea<SVGBackend, Shift>, p: &Panel) -> Result<()> {
+    let mm = |v: f64| v * 1e3;
+    let (x0, x1, y0, y1) = equal_scale(
+        area.dim_in_pixel(),
+        &p.title,
+        (
+            mm(p.window.0),
+            mm(p.window.1),
+            mm(p.window.2),
+            mm(p.window.3),
+        ),
+    )?;
+    let mut chart = layout(area, &p.title, (x0, x1), (y0, y1))?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("x (mm)")
+        .y_desc("y (mm)")
+        .x_labels(5)
+        .y_labels(7)
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| format!("{v:.0}"))
+        .label_style((FONT, LABEL_SIZE))
+        .draw()
+        .map_err(err)?;
+    draw_regions(&mut chart, p)?;
+    draw_marks(&mut chart, p, x1 - x0)?;
+    Ok(())
+}
+
 /// Draw panels in a grid of `cols` columns with a title and legend; returns the SVG text.
 pub fn figure(title: &str, panels: &[Panel], cols: usize, legend: &Legend) -> Result<String> {
     let cols = cols.max(1);
@@ -210,30 +229,9 @@ pub fn figure(title: &str, panels: &[Panel], cols: usize, legend: &Legend) -> Re
     let pw = PANEL_WIDTH;
     let ph = ((pw - 52) as f64 * aspect) as u32 + 82;
     let w = pw * cols as u32;
-    let mut entries: Vec<(String, Option<RGBColor>, Option<RGBColor>)> = legend
-        .minerals
-        .iter()
-        .enumerate()
-        .map(|(k, n)| (n.clone(), Some(mineral_colour(k)), None))
-        .collect();
-    if legend.contacts {
-        entries.push(("flat joint (intra-granular)".into(), None, Some(INTRA)));
-        entries.push(("smooth joint (grain boundary)".into(), None, Some(INTER)));
-    }
     // Legend entries flow left to right and wrap at the figure's edge: place them first, so the
     // foot is as tall as its rows.
-    let limit = w as i32 - 10;
-    let mut placed = Vec::new();
-    let (mut x, mut y) = (10, 8);
-    for (label, fill, line) in entries {
-        let len = 40 + 8 * label.chars().count() as i32;
-        if x + len > limit && x > 10 {
-            x = 10;
-            y += 22;
-        }
-        placed.push(((x, y), label, fill, line));
-        x += len;
-    }
+    let (placed, y) = place_legend(legend, w);
     let bar_y = if placed.is_empty() { 8 } else { y + 24 };
     let foot_height = (if legend.shading.is_some() {
         bar_y + 22
@@ -253,44 +251,93 @@ pub fn figure(title: &str, panels: &[Panel], cols: usize, legend: &Legend) -> Re
             draw_panel(a, p)?;
         }
         if let Some((max, what)) = legend.shading {
-            // Ten steps of the panels' shading, 0 → max, labelled at both ends.
-            for k in 0..10 {
-                let v = (k as f64 + 0.5) / 10.0;
-                let x = 10 + 18 * k;
-                foot.draw(&Rectangle::new(
-                    [(x, bar_y), (x + 18, bar_y + 14)],
-                    shade(v).filled(),
-                ))
-                .map_err(err)?;
-            }
-            foot.draw(&Rectangle::new(
-                [(10, bar_y), (190, bar_y + 14)],
-                RGBColor(120, 120, 120),
-            ))
-            .map_err(err)?;
-            foot.draw(&Text::new(
-                format!("0 … {max:.0} {what} (same scale in every panel)"),
-                (200, bar_y),
-                (FONT, LABEL_SIZE),
-            ))
-            .map_err(err)?;
+            draw_shading_bar(&foot, bar_y, max, what)?;
         }
-        for ((x, y), label, fill, line) in placed {
-            if let Some(c) = fill {
-                foot.draw(&Rectangle::new([(x, y), (x + 14, y + 14)], c.filled()))
-                    .map_err(err)?;
-            }
-            if let Some(c) = line {
-                foot.draw(&PathElement::new(
-                    vec![(x, y + 7), (x + 20, y + 7)],
-                    c.stroke_width(2),
-                ))
-                .map_err(err)?;
-            }
-            foot.draw(&Text::new(label, (x + 24, y), (FONT, LABEL_SIZE)))
-                .map_err(err)?;
-        }
+        draw_legend(&foot, placed)?;
         root.present().map_err(err)?;
     }
     Ok(svg)
+}
+
+/// A legend entry placed in the figure's foot: top-left corner [px], label, fill swatch, line
+/// swatch.
+type Placed = ((i32, i32), String, Option<RGBColor>, Option<RGBColor>);
+
+/// The legend's entries (minerals, then the contact kinds when shown) flowed left to right in a
+/// figure `w` px wide, and the top of their last row [px].
+fn place_legend(legend: &Legend, w: u32) -> (Vec<Placed>, i32) {
+    let mut entries: Vec<(String, Option<RGBColor>, Option<RGBColor>)> = legend
+        .minerals
+        .iter()
+        .enumerate()
+        .map(|(k, n)| (n.clone(), Some(mineral_colour(k)), None))
+        .collect();
+    if legend.contacts {
+        entries.push(("flat joint (intra-granular)".into(), None, Some(INTRA)));
+        entries.push(("smooth joint (grain boundary)".into(), None, Some(INTER)));
+    }
+    let limit = w as i32 - 10;
+    let mut placed = Vec::new();
+    let (mut x, mut y) = (10, 8);
+    for (label, fill, line) in entries {
+        let len = 40 + 8 * label.chars().count() as i32;
+        if x + len > limit && x > 10 {
+            x = 10;
+            y += 22;
+        }
+        placed.push(((x, y), label, fill, line));
+        x += len;
+    }
+    (placed, y)
+}
+
+/// The shading scale at height `bar_y` [px] of the foot: ten steps from 0 to `max` `what`.
+fn draw_shading_bar(
+    foot: &DrawingArea<SVGBackend, Shift>,
+    bar_y: i32,
+    max: f64,
+    what: &str,
+) -> Result<()> {
+    // Ten steps of the panels' shading, 0 → max, labelled at both ends.
+    for k in 0..10 {
+        let v = (k as f64 + 0.5) / 10.0;
+        let x = 10 + 18 * k;
+        foot.draw(&Rectangle::new(
+            [(x, bar_y), (x + 18, bar_y + 14)],
+            shade(v).filled(),
+        ))
+        .map_err(err)?;
+    }
+    foot.draw(&Rectangle::new(
+        [(10, bar_y), (190, bar_y + 14)],
+        RGBColor(120, 120, 120),
+    ))
+    .map_err(err)?;
+    foot.draw(&Text::new(
+        format!("0 … {max:.0} {what} (same scale in every panel)"),
+        (200, bar_y),
+        (FONT, LABEL_SIZE),
+    ))
+    .map_err(err)?;
+    Ok(())
+}
+
+/// The placed legend entries: swatch or line, then the label.
+fn draw_legend(foot: &DrawingArea<SVGBackend, Shift>, placed: Vec<Placed>) -> Result<()> {
+    for ((x, y), label, fill, line) in placed {
+        if let Some(c) = fill {
+            foot.draw(&Rectangle::new([(x, y), (x + 14, y + 14)], c.filled()))
+                .map_err(err)?;
+        }
+        if let Some(c) = line {
+            foot.draw(&PathElement::new(
+                vec![(x, y + 7), (x + 20, y + 7)],
+                c.stroke_width(2),
+            ))
+            .map_err(err)?;
+        }
+        foot.draw(&Text::new(label, (x + 24, y), (FONT, LABEL_SIZE)))
+            .map_err(err)?;
+    }
+    Ok(())
 }

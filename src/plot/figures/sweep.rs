@@ -15,48 +15,9 @@ use crate::units::to_mpa;
 pub fn fig12_ucs_vs_orientation_and_aspect_ratio(inp: &Inputs, out: &mut Files) -> Result<()> {
     let fit = &inp.fit;
     // Fig 12: (a) UCS vs θ per R, (b) UCS vs R per θ; error bars ± 1 sd over replicas.
-    let a: Vec<Series> = fit
-        .per_aspect_ratio
-        .iter()
-        .enumerate()
-        .map(|(k, p)| Series {
-            errors: Some(p.ucs_sd.iter().map(|v| to_mpa(*v)).collect()),
-            ..Series::marked(
-                format!("R = {}", p.aspect_ratio),
-                p.orientations_deg
-                    .iter()
-                    .zip(&p.ucs_mean)
-                    .map(|(t, u)| (*t, to_mpa(*u)))
-                    .collect(),
-                palette(k),
-            )
-        })
-        .collect();
+    let a = ucs_vs_orientation(fit);
     let thetas = inp.tested_orientations();
-    let b: Vec<Series> = thetas
-        .iter()
-        .enumerate()
-        .map(|(k, &t)| {
-            let pts: Vec<(f64, f64, f64)> = fit
-                .per_aspect_ratio
-                .iter()
-                .filter_map(|p| {
-                    p.orientations_deg
-                        .iter()
-                        .position(|&x| x == t)
-                        .map(|i| (p.aspect_ratio, to_mpa(p.ucs_mean[i]), to_mpa(p.ucs_sd[i])))
-                })
-                .collect();
-            Series {
-                errors: Some(pts.iter().map(|p| p.2).collect()),
-                ..Series::marked(
-                    format!("θ = {t}°"),
-                    pts.iter().map(|p| (p.0, p.1)).collect(),
-                    ordered(k, thetas.len()),
-                )
-            }
-        })
-        .collect();
+    let b = ucs_vs_aspect_ratio(fit, &thetas);
     // The isotropic reference: the calibrated R = 1 specimen's UCS (replica 0).
     let iso = &inp.calibrated;
     let iso_ucs = to_mpa(iso.ucs.peak_stress);
@@ -115,6 +76,54 @@ pub fn fig12_ucs_vs_orientation_and_aspect_ratio(inp: &Inputs, out: &mut Files) 
         .into_bytes(),
     );
     Ok(())
+}
+
+/// Fig 12a's series: per R, the mean UCS against θ with ± 1 sd [MPa].
+fn ucs_vs_orientation(fit: &crate::analysis::sweep::FitResult) -> Vec<Series> {
+    fit.per_aspect_ratio
+        .iter()
+        .enumerate()
+        .map(|(k, p)| Series {
+            errors: Some(p.ucs_sd.iter().map(|v| to_mpa(*v)).collect()),
+            ..Series::marked(
+                format!("R = {}", p.aspect_ratio),
+                p.orientations_deg
+                    .iter()
+                    .zip(&p.ucs_mean)
+                    .map(|(t, u)| (*t, to_mpa(*u)))
+                    .collect(),
+                palette(k),
+            )
+        })
+        .collect()
+}
+
+/// Fig 12b's series: per tested θ, the mean UCS against R with ± 1 sd [MPa].
+fn ucs_vs_aspect_ratio(fit: &crate::analysis::sweep::FitResult, thetas: &[f64]) -> Vec<Series> {
+    thetas
+        .iter()
+        .enumerate()
+        .map(|(k, &t)| {
+            let pts: Vec<(f64, f64, f64)> = fit
+                .per_aspect_ratio
+                .iter()
+                .filter_map(|p| {
+                    p.orientations_deg
+                        .iter()
+                        .position(|&x| x == t)
+                        .map(|i| (p.aspect_ratio, to_mpa(p.ucs_mean[i]), to_mpa(p.ucs_sd[i])))
+                })
+                .collect();
+            Series {
+                errors: Some(pts.iter().map(|p| p.2).collect()),
+                ..Series::marked(
+                    format!("θ = {t}°"),
+                    pts.iter().map(|p| (p.0, p.1)).collect(),
+                    ordered(k, thetas.len()),
+                )
+            }
+        })
+        .collect()
 }
 
 /// Fig 14: UCS for θ in 0–30° with the critical angle of each R.
