@@ -448,19 +448,13 @@ impl Solver {
                     && self.balls.grain[i] != self.balls.grain[j],
             };
             for e in c.law.breaks(o.elements, o.in_shear) {
-                // A smooth joint's break sits at the contact point itself (no offset).
-                let position = if c.law.kind() == LawKind::SmoothJoint {
-                    k.point
-                } else {
-                    [
-                        k.point[0] + e.offset * k.tangent[0],
-                        k.point[1] + e.offset * k.tangent[1],
-                    ]
-                };
                 self.breaks.push(BreakEvent {
                     mode: e.mode,
                     element: e.element,
-                    position,
+                    position: [
+                        k.point[0] + e.offset * k.tangent[0],
+                        k.point[1] + e.offset * k.tangent[1],
+                    ],
                     length: e.length,
                     joint_normal: e.joint_normal,
                     ..base
