@@ -58,11 +58,7 @@ pub fn kinematics(b1: &Body, b2: &Body, dt: f64) -> Kinematics {
         [1.0, 0.0]
     };
     let gap = d - b1.radius - b2.radius;
-    let a = b1.radius + 0.5 * gap;
-    let point = [
-        b1.position[0] + a * normal[0],
-        b1.position[1] + a * normal[1],
-    ];
+    let point = contact_point(b1, normal, gap);
     let u1 = point_velocity(b1, point);
     let u2 = point_velocity(b2, point);
     Kinematics {
@@ -94,6 +90,17 @@ pub fn point_velocity(b: &Body, p: Point) -> Point {
     [b.velocity[0] - b.spin * ry, b.velocity[1] + b.spin * rx]
 }
 
+/// The contact point: halfway across the gap `gap` [m] from the surface of `b` (piece 1) along
+/// the unit normal `normal` (physics.md §0).
+#[inline]
+fn contact_point(b: &Body, normal: Point, gap: f64) -> Point {
+    let arm = b.radius + 0.5 * gap;
+    [
+        b.position[0] + arm * normal[0],
+        b.position[1] + arm * normal[1],
+    ]
+}
+
 /// Ball–facet kinematics (ball = piece 1, wall = piece 2).
 pub fn wall_kinematics(b: &Body, a: Point, e: Point, wall_velocity: Point, dt: f64) -> Kinematics {
     let (dist, t) = segment_distance(a, e, b.position);
@@ -104,11 +111,7 @@ pub fn wall_kinematics(b: &Body, a: Point, e: Point, wall_velocity: Point, dt: f
         [0.0, 1.0]
     };
     let gap = dist - b.radius;
-    let arm = b.radius + 0.5 * gap;
-    let point = [
-        b.position[0] + arm * normal[0],
-        b.position[1] + arm * normal[1],
-    ];
+    let point = contact_point(b, normal, gap);
     let u1 = point_velocity(b, point);
     Kinematics {
         normal,
