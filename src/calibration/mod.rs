@@ -30,6 +30,7 @@
 //! unreachable target cannot pull the others out. [`explain`] says, per target, whether it was
 //! reached and, when not, what the sensitivities say about why.
 
+pub mod table2;
 pub mod variant;
 
 use crate::config::Calibration as Targets;
@@ -683,6 +684,18 @@ pub struct Calibrated {
     pub brazilian: crate::protocol::brazilian::BrazilianSummary,
     /// Every evaluation.
     pub trace: Vec<Step>,
+}
+
+impl Calibrated {
+    /// What the chosen evaluation measured.
+    pub fn measured(&self) -> Measured {
+        Measured {
+            young_modulus: self.ucs.young_modulus,
+            poisson_ratio: self.ucs.poisson_ratio,
+            ucs: self.ucs.peak_stress,
+            tensile_strength: self.brazilian.tensile_strength,
+        }
+    }
 }
 
 #[cfg(test)]

@@ -190,73 +190,10 @@ pub fn fig08b_sensitivity(inp: &Inputs, out: &mut Files) -> Result<()> {
     Ok(())
 }
 
-/// One Table 2 row: target ± tolerance (with their digits), the paper's model value, ours.
-struct Row {
-    name: &'static str,
-    target: f64,
-    tolerance: f64,
-    digits: (usize, usize),
-    paper: &'static str,
-    ours: f64,
-    our_digits: usize,
-}
-
-/// Table 2's rows: each target of the calibration against what the chosen evaluation measured.
-fn table2_rows(cal: &crate::calibration::Calibrated, t: &crate::config::Calibration) -> [Row; 4] {
-    let (u, b) = (&cal.ucs, &cal.brazilian);
-    let row = |name, target, tolerance, digits, paper, ours, our_digits| Row {
-        name,
-        target,
-        tolerance,
-        digits,
-        paper,
-        ours,
-        our_digits,
-    };
-    [
-        row(
-            "Young's modulus E (GPa)",
-            to_gpa(t.young_modulus),
-            to_gpa(t.young_modulus_tolerance),
-            (1, 1),
-            "69.84",
-            to_gpa(u.young_modulus),
-            2,
-        ),
-        row(
-            "Poisson's ratio ν (-)",
-            t.poisson_ratio,
-            t.poisson_ratio_tolerance,
-            (2, 2),
-            "0.25",
-            u.poisson_ratio,
-            3,
-        ),
-        row(
-            "UCS (MPa)",
-            to_mpa(t.ucs),
-            to_mpa(t.ucs_tolerance),
-            (0, 0),
-            "199.08",
-            to_mpa(u.peak_stress),
-            1,
-        ),
-        row(
-            "tensile strength σt (MPa)",
-            to_mpa(t.tensile_strength),
-            to_mpa(t.tensile_strength_tolerance),
-            (1, 2),
-            "7.43",
-            to_mpa(b.tensile_strength),
-            2,
-        ),
-    ]
-}
-
 /// Table 2: experiment vs calibrated model, with a verdict per property.
 pub fn table2_macro_properties(inp: &Inputs, out: &mut Files) -> Result<()> {
     let cal = &inp.calibrated;
-    let rows = table2_rows(cal, &inp.params.calibration);
+    let rows = crate::calibration::table2::rows(&cal.measured(), &inp.params.calibration);
     let table2 = Table {
         title: format!(
             "Table 2: macro properties, experiment vs calibrated model (iteration {})",
@@ -276,17 +213,12 @@ pub fn table2_macro_properties(inp: &Inputs, out: &mut Files) -> Result<()> {
             .iter()
             .map(|r| {
                 vec![
-                    r.name.to_string(),
-                    fmt(r.target, r.digits.0),
-                    fmt(r.tolerance, r.digits.1),
+                    r.property.to_string(),
+                    fmt(r.target, r.target_digits.0),
+                    fmt(r.tolerance, r.target_digits.1),
                     r.paper.to_string(),
                     fmt(r.ours, r.our_digits),
-                    if (r.ours - r.target).abs() <= r.tolerance {
-                        "within ±"
-                    } else {
-                        "outside ±"
-                    }
-                    .to_string(),
+                    r.verdict().to_string(),
                 ]
             })
             .collect(),
