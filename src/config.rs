@@ -821,7 +821,8 @@ pub struct Study {
 #[derive(Debug, Clone, Copy, Default, Serialize, Deserialize, PartialEq, Eq)]
 pub struct Export {
     /// States of each UCS test written between its start and its stop, besides the peak and the
-    /// stop, for a ParaView `.pvd` time series (0: none) [-].
+    /// stop, for a ParaView `.pvd` time series: at least this many, at most twice as many (the
+    /// test's length is not known in advance; 0: none) [-].
     pub ucs_series_states: u32,
 }
 
@@ -1410,7 +1411,7 @@ mod tests {
 
     #[test]
     fn each_rule_names_its_field() {
-        let e = bad(|s| format!("{s}\n[export]\nucs_series_states = 51\n"));
+        let e = bad(|s| s.replace("ucs_series_states = 4 ", "ucs_series_states = 51 "));
         assert!(e.contains("export.ucs_series_states = 51"), "{e}");
         let e = bad(|s| s.replace("area_fraction = 0.48", "area_fraction = -0.1"));
         assert!(e.contains("minerals[0].area_fraction = -0.1"), "{e}");

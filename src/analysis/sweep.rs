@@ -92,32 +92,30 @@ fn sorted(mut v: Vec<f64>) -> Vec<f64> {
     v
 }
 
-/// Fit a set of case rows and biaxial tests.
-pub fn fit(
-    cases: Vec<CaseRow>,
-    biaxial: Vec<crate::protocol::biaxial::BiaxialSummary>,
-) -> FitResult {
-    let env = crate::protocol::biaxial::envelope(&biaxial);
-    let rs = sorted(cases.iter().map(|c| c.aspect_ratio).collect());
-    let ths = sorted(cases.iter().map(|c| c.orientation_deg).collect());
-    let replicas = sorted(cases.iter().map(|c| c.replica as f64).collect());
-    let ucs_of = |r: f64, t: f64, rep: Option<u32>| -> Vec<f64> {
-        cases
+/// The peaks of a sweep's cases, looked up by (R, θ, replica).
+struct Peaks<'a>(&'a [CaseRow]);
+
+impl Peaks<'_> {
+    /// The peak stresses of the cases at (r, t) and, when given, of replica `rep` only [Pa].
+    fn of(&self, r: f64, t: f64, rep: Option<u32>) -> Vec<f64> {
+        self.0
             .iter()
             .filter(|c| {
                 c.aspect_ratio == r && c.orientation_deg == t && rep.is_none_or(|k| c.replica == k)
             })
             .map(|c| c.ucs.peak_stress)
             .collect()
-    };
-    let mut per = Vec::new();
-    for &r in &rs {
+    }
+
+    /// One aspect ratio's UCS(θ) over the orientations it has, its extremes and its critical
+    /// angle (from the replica means, and its scatter over the replicas' own fits).
+    fn per_aspect_ratio(&self, r: f64, ths: &[f64], replicas: &[f64]) -> PerAspectRatio {
         let t: Vec<f64> = ths
             .iter()
             .copied()
-            .filter(|&t| !ucs_of(r, t, None).is_empty())
+            .filter(|&t| !self.of(r, t, None).is_empty())
             .collect();
-        let stats: Vec<(f64, f64)> = t.iter().map(|&t| mean_sd(&ucs_of(r, t, None))).collect();
+        let stats: Vec<(f64, f64)> = t.iter().map(|&t| mean_sd(&self.of(r, t, None))).collect();
         let mean: Vec<f64> = stats.iter().map(|s| s.0).collect();
         let per_rep: Vec<f64> = replicas
             .iter()
@@ -125,7 +123,7 @@ pub fn fit(
                 let u: Vec<f64> = t
                     .iter()
                     .map(|&t| {
-                        ucs_of(r, t, Some(k as u32))
+                        self.of(r, t, Some(k as u32))
                             .first()
                             .copied()
                             .unwrap_or(f64::NAN)
@@ -146,7 +144,7 @@ pub fn fit(
                 t.get(k).copied().unwrap_or(f64::NAN),
             )
         };
-        per.push(PerAspectRatio {
+        PerAspectRatio {
             aspect_ratio: r,
             critical_angle_deg: critical_angle(&t, &mean),
             critical_angle_sd_deg: (per_rep.len() > 1).then(|| mean_sd(&per_rep).1),
@@ -155,32 +153,52 @@ pub fn fit(
             ucs_sd: stats.iter().map(|s| s.1).collect(),
             ucs_mean: mean,
             orientations_deg: t,
-        });
+        }
     }
+
+    /// Per orientation: the linear fit of the mean UCS against R.
+    fn ucs_vs_r(&self, rs: &[f64], ths: &[f64]) -> Vec<(f64, Option<LinearFit>)> {
+        ths.iter()
+            .map(|&t| {
+                let pts: Vec<(f64, f64)> = rs
+                    .iter()
+                    .filter_map(|&r| {
+                        let u = self.of(r, t, None);
+                        (!u.is_empty()).then(|| (r, mean_sd(&u).0))
+                    })
+                    .collect();
+                (
+                    t,
+                    linear(
+                        &pts.iter().map(|p| p.0).collect::<Vec<_>>(),
+                        &pts.iter().map(|p| p.1).collect::<Vec<_>>(),
+                    ),
+                )
+            })
+            .collect()
+    }
+}
+
+/// Fit a set of case rows and biaxial tests.
+pub fn fit(
+    cases: Vec<CaseRow>,
+    biaxial: Vec<crate::protocol::biaxial::BiaxialSummary>,
+) -> FitResult {
+    let env = crate::protocol::biaxial::envelope(&biaxial);
+    let rs = sorted(cases.iter().map(|c| c.aspect_ratio).collect());
+    let ths = sorted(cases.iter().map(|c| c.orientation_deg).collect());
+    let replicas = sorted(cases.iter().map(|c| c.replica as f64).collect());
+    let peaks = Peaks(&cases);
+    let per: Vec<PerAspectRatio> = rs
+        .iter()
+        .map(|&r| peaks.per_aspect_ratio(r, &ths, &replicas))
+        .collect();
+    let ucs_vs_r = peaks.ucs_vs_r(&rs, &ths);
     let crit: Vec<(f64, f64)> = per
         .iter()
         .filter_map(|p| p.critical_angle_deg.map(|c| (p.aspect_ratio, c)))
         .collect();
     let xs: Vec<f64> = per.iter().map(|p| p.aspect_ratio).collect();
-    let ucs_vs_r = ths
-        .iter()
-        .map(|&t| {
-            let pts: Vec<(f64, f64)> = rs
-                .iter()
-                .filter_map(|&r| {
-                    let u = ucs_of(r, t, None);
-                    (!u.is_empty()).then(|| (r, mean_sd(&u).0))
-                })
-                .collect();
-            (
-                t,
-                linear(
-                    &pts.iter().map(|p| p.0).collect::<Vec<_>>(),
-                    &pts.iter().map(|p| p.1).collect::<Vec<_>>(),
-                ),
-            )
-        })
-        .collect();
     FitResult {
         critical_angle_vs_r: quadratic(
             &crit.iter().map(|p| p.0).collect::<Vec<_>>(),

@@ -3,6 +3,7 @@
 
 pub mod dxf;
 pub mod grains;
+pub mod names;
 pub mod polygon_text;
 pub mod table;
 pub mod vtk;

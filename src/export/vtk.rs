@@ -1,4 +1,8 @@
-//! VTK XML PolyData (.vtp, ASCII, for ParaView or any VTK 9 reader).
+//! VTK XML PolyData (.vtp, for ParaView or any VTK 9 reader), binary: every array is appended
+//! raw and zlib-compressed (`vtkZLibDataCompressor`, UInt64 block headers, one block per array;
+//! floats as Float64 bit for bit), while the XML header — array names, types, FieldData, the
+//! integer codes — stays readable text. ASCII made a UCS state 3–4× larger, too large to commit a
+//! time series of one test.
 //!
 //! Points are the balls; cells are one vertex per ball, then one line per contact (the assembled
 //! specimen: per installed bond). A test state's balls carry their average stress
@@ -85,31 +89,76 @@ struct PolyData {
     cell_data: Vec<(&'static str, Values)>,
 }
 
-fn array(o: &mut String, name: &str, v: &Values) {
-    let (ty, comps) = match v {
-        Values::Float(_) => ("Float64", 1),
-        Values::Int(_) => ("Int32", 1),
-        Values::Vector(_) => ("Float64", 3),
+/// The appended-data section under construction: each array's compressed block, in order.
+#[derive(Default)]
+struct Appended {
+    bytes: Vec<u8>,
+}
+
+impl Appended {
+    /// Append one array's little-endian bytes as a compressed block and return the
+    /// `format="appended" offset="…"` attributes that point at it.
+    fn push(&mut self, raw: &[u8]) -> String {
+        let offset = self.bytes.len();
+        // Level 6 (zlib's default); miniz_oxide is pure Rust without CPU dispatch, so the bytes
+        // are the same on every machine.
+        let z = miniz_oxide::deflate::compress_to_vec_zlib(raw, 6);
+        let header: [u64; 4] = if raw.is_empty() {
+            [0; 4]
+        } else {
+            // One block: its uncompressed size, the last (= only) block's size, its compressed size.
+            [1, raw.len() as u64, raw.len() as u64, z.len() as u64]
+        };
+        let blocks = if raw.is_empty() { 3 } else { 4 };
+        for h in &header[..blocks] {
+            self.bytes.extend_from_slice(&h.to_le_bytes());
+        }
+        if !raw.is_empty() {
+            self.bytes.extend_from_slice(&z);
+        }
+        format!("format=\"appended\" offset=\"{offset}\"")
+    }
+}
+
+fn f64_bytes(v: impl IntoIterator<Item = f64>) -> Vec<u8> {
+    v.into_iter().flat_map(f64::to_le_bytes).collect()
+}
+
+fn i32_bytes(v: impl IntoIterator<Item = i64>) -> Vec<u8> {
+    v.into_iter()
+        .flat_map(|x| {
+            i32::try_from(x)
+                .expect("VTK integer arrays fit Int32")
+                .to_le_bytes()
+        })
+        .collect()
+}
+
+/// Planar vectors as 3-component Float64 tuples (z = 0).
+fn vector_bytes(v: &[Point]) -> Vec<u8> {
+    f64_bytes(v.iter().flat_map(|p| [p[0], p[1], 0.0]))
+}
+
+fn array(o: &mut String, data: &mut Appended, name: &str, v: &Values) {
+    let (ty, comps, raw) = match v {
+        Values::Float(x) => ("Float64", 1, f64_bytes(x.iter().copied())),
+        Values::Int(x) => ("Int32", 1, i32_bytes(x.iter().copied())),
+        Values::Vector(x) => ("Float64", 3, vector_bytes(x)),
     };
+    let at = data.push(&raw);
     let _ = writeln!(
         o,
-        "<DataArray type=\"{ty}\" Name=\"{name}\" NumberOfComponents=\"{comps}\" format=\"ascii\">"
+        "<DataArray type=\"{ty}\" Name=\"{name}\" NumberOfComponents=\"{comps}\" {at}/>"
     );
-    // Writing into a String cannot fail.
-    let _ = match v {
-        Values::Float(x) => x.iter().try_for_each(|x| writeln!(o, "{x:e}")),
-        Values::Int(x) => x.iter().try_for_each(|x| writeln!(o, "{x}")),
-        Values::Vector(x) => x
-            .iter()
-            .try_for_each(|x| writeln!(o, "{:.6e} {:.6e} 0", x[0], x[1])),
-    };
-    o.push_str("</DataArray>\n");
 }
 
 impl PolyData {
-    fn write(&self) -> String {
+    fn write(&self) -> Vec<u8> {
+        let mut data = Appended::default();
         let mut o = String::from(
-            "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\">\n",
+            "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" \
+             byte_order=\"LittleEndian\" header_type=\"UInt64\" \
+             compressor=\"vtkZLibDataCompressor\">\n",
         );
         let _ = writeln!(o, "<!-- gbm2d; integer codes: {} -->", CODES_JSON.trim());
         o.push_str("<PolyData>\n<FieldData>\n");
@@ -127,32 +176,43 @@ impl PolyData {
             self.verts,
             self.lines.len()
         );
-        o.push_str(
-            "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n",
+        let at = data.push(&vector_bytes(&self.points));
+        let _ = writeln!(
+            o,
+            "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" {at}/></Points>"
         );
-        for c in &self.points {
-            let _ = writeln!(o, "{:e} {:e} 0", c[0], c[1]);
-        }
-        o.push_str("</DataArray></Points>\n<PointData>\n");
+        o.push_str("<PointData>\n");
         for (name, v) in &self.point_data {
-            array(&mut o, name, v);
+            array(&mut o, &mut data, name, v);
         }
         o.push_str("</PointData>\n<CellData>\n");
         for (name, v) in &self.cell_data {
-            array(&mut o, name, v);
+            array(&mut o, &mut data, name, v);
         }
-        o.push_str("</CellData>\n<Verts><DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n");
-        let _ = (0..self.verts).try_for_each(|k| writeln!(o, "{k}"));
-        o.push_str("</DataArray><DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n");
-        let _ = (1..=self.verts).try_for_each(|k| writeln!(o, "{k}"));
-        o.push_str("</DataArray></Verts>\n<Lines><DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n");
-        for (a, b) in &self.lines {
-            let _ = writeln!(o, "{a} {b}");
+        o.push_str("</CellData>\n");
+        let n = self.verts as i64;
+        let lines = self.lines.len() as i64;
+        let topology = [
+            ("Verts", i32_bytes(0..n), i32_bytes(1..=n)),
+            (
+                "Lines",
+                i32_bytes(self.lines.iter().flat_map(|&(a, b)| [a as i64, b as i64])),
+                i32_bytes((1..=lines).map(|k| 2 * k)),
+            ),
+        ];
+        for (cells, connectivity, offsets) in topology {
+            let (c, f) = (data.push(&connectivity), data.push(&offsets));
+            let _ = writeln!(
+                o,
+                "<{cells}><DataArray type=\"Int32\" Name=\"connectivity\" {c}/>\
+                 <DataArray type=\"Int32\" Name=\"offsets\" {f}/></{cells}>"
+            );
         }
-        o.push_str("</DataArray><DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n");
-        let _ = (1..=self.lines.len()).try_for_each(|k| writeln!(o, "{}", 2 * k));
-        o.push_str("</DataArray></Lines>\n</Piece>\n</PolyData>\n</VTKFile>\n");
-        o
+        o.push_str("</Piece>\n</PolyData>\n<AppendedData encoding=\"raw\">\n_");
+        let mut bytes = o.into_bytes();
+        bytes.extend_from_slice(&data.bytes);
+        bytes.extend_from_slice(b"\n</AppendedData>\n</VTKFile>\n");
+        bytes
     }
 }
 
@@ -194,7 +254,7 @@ fn padded<T: Clone>(head: impl IntoIterator<Item = T>, fill: T, n: usize) -> Vec
 
 /// The assembled, unloaded specimen: balls with radius, grain and mineral; every installed bond
 /// as a joint line with its law.
-pub fn specimen(s: &AssembledSpecimen, case: &CaseMeta) -> String {
+pub fn specimen(s: &AssembledSpecimen, case: &CaseMeta) -> Vec<u8> {
     let n = s.centres.len();
     let m = s.bonds.len();
     let law = |b: &BondSpec| match b.kind {
@@ -271,7 +331,7 @@ pub fn snapshot(
     snap: &Snapshot,
     catalog: &[BreakEvent],
     case: &CaseMeta,
-) -> String {
+) -> Vec<u8> {
     let gone: Vec<&BondSpec> = {
         let present: BTreeSet<(u32, u32)> = snap.contacts.iter().map(|c| (c.i, c.j)).collect();
         spec.bonds
@@ -424,7 +484,7 @@ fn contact_arrays(
 /// A test state's cracks: every crack so far as a line segment ([`BreakEvent::segment`]:
 /// inter-granular cracks along their joint plane) with its law, grain-boundary flag, mode, the
 /// step it formed (`crack_step`), orientation and length. Points are the segments' ends only.
-pub fn cracks(snap: &Snapshot, catalog: &[BreakEvent], case: &CaseMeta) -> String {
+pub fn cracks(snap: &Snapshot, catalog: &[BreakEvent], case: &CaseMeta) -> Vec<u8> {
     let cracks = &catalog[..snap.cracks.min(catalog.len())];
     let ints = |f: &dyn Fn(&BreakEvent) -> i64| Values::Int(cracks.iter().map(f).collect());
     let floats = |f: &dyn Fn(&BreakEvent) -> f64| Values::Float(cracks.iter().map(f).collect());
@@ -454,7 +514,7 @@ pub fn cracks(snap: &Snapshot, catalog: &[BreakEvent], case: &CaseMeta) -> Strin
 
 /// A test state's walls (the platens, or the Brazilian test's jaws): one line per wall between
 /// its ends, with the balls' force on it (`force_n_m`) and its velocity (`velocity_m_s`).
-pub fn platens(snap: &Snapshot, case: &CaseMeta) -> String {
+pub fn platens(snap: &Snapshot, case: &CaseMeta) -> Vec<u8> {
     let walls = &snap.walls;
     PolyData {
         field: state_field(snap, case),

@@ -39,6 +39,72 @@ pub struct Targets<'a> {
     pub tolerance: f64,
 }
 
+/// The fixed data of one balancing: the grains' areas per outline and seed diameters, the
+/// targets, each outline's total area.
+struct Problem<'a> {
+    diameters: &'a [f64],
+    areas: &'a [Vec<f64>],
+    targets: &'a Targets<'a>,
+    totals: Vec<f64>,
+}
+
+impl Problem<'_> {
+    /// Outline o's term of J for mineral k holding area a.
+    fn term(&self, o: usize, k: usize, a: f64) -> f64 {
+        let t = self.targets.fractions[k];
+        ((a / self.totals[o] - t) / t).powi(2)
+    }
+
+    /// Whether grain g's seed size fits mineral k's seed-diameter range.
+    fn fits(&self, g: usize, k: usize) -> bool {
+        let (lo, hi) = self.targets.diameter_ranges[k];
+        // Seed diameters are drawn inside the range; allow for rounding at its ends.
+        self.diameters[g] >= lo * (1.0 - 1e-9) && self.diameters[g] <= hi * (1.0 + 1e-9)
+    }
+
+    /// Every mineral fraction of every outline within tolerance.
+    fn within(&self, per_mineral: &[Vec<f64>]) -> bool {
+        per_mineral.iter().enumerate().all(|(o, m)| {
+            m.iter().enumerate().all(|(k, &a)| {
+                let t = self.targets.fractions[k];
+                ((a / self.totals[o] - t) / t).abs() <= self.targets.tolerance
+            })
+        })
+    }
+
+    /// The relabelling (grain, mineral) that lowers J most, preferring size-compatible ones.
+    fn best_move(&self, minerals: &[u8], per_mineral: &[Vec<f64>]) -> Option<(usize, usize)> {
+        let n = self.targets.fractions.len();
+        // Best (ΔJ, grain, mineral) among size-compatible moves and among all moves.
+        let mut best: [Option<(f64, usize, usize)>; 2] = [None, None];
+        for g in 0..minerals.len() {
+            let from = minerals[g] as usize;
+            if self.areas.iter().all(|a| a[g] == 0.0) {
+                continue;
+            }
+            for to in (0..n).filter(|&k| k != from) {
+                let dj: f64 = (0..self.areas.len())
+                    .map(|o| {
+                        let (a, pm) = (self.areas[o][g], &per_mineral[o]);
+                        self.term(o, from, pm[from] - a) + self.term(o, to, pm[to] + a)
+                            - self.term(o, from, pm[from])
+                            - self.term(o, to, pm[to])
+                    })
+                    .sum();
+                if dj >= 0.0 {
+                    continue;
+                }
+                for (slot, ok) in best.iter_mut().zip([self.fits(g, to), true]) {
+                    if ok && slot.is_none_or(|(b, _, _)| dj < b) {
+                        *slot = Some((dj, g, to));
+                    }
+                }
+            }
+        }
+        best[0].or(best[1]).map(|(_, g, to)| (g, to))
+    }
+}
+
 /// Relabel grains in place. `areas[o][g]` is the area of grain g inside outline o [m²];
 /// `diameters[g]` is the diameter of grain g's seed [m].
 pub fn balance(
@@ -48,7 +114,12 @@ pub fn balance(
     targets: &Targets,
 ) -> Balanced {
     let n = targets.fractions.len();
-    let totals: Vec<f64> = areas.iter().map(|a| a.iter().sum()).collect();
+    let problem = Problem {
+        diameters,
+        areas,
+        targets,
+        totals: areas.iter().map(|a| a.iter().sum()).collect(),
+    };
     let mut per_mineral: Vec<Vec<f64>> = areas
         .iter()
         .map(|a| {
@@ -61,59 +132,18 @@ pub fn balance(
         .collect();
     let fractions = |pm: &[Vec<f64>]| -> Vec<Vec<f64>> {
         pm.iter()
-            .zip(&totals)
+            .zip(&problem.totals)
             .map(|(m, t)| m.iter().map(|x| x / t).collect())
             .collect()
     };
     let before = fractions(&per_mineral);
-    let term = |o: usize, k: usize, a: f64| {
-        let t = targets.fractions[k];
-        ((a / totals[o] - t) / t).powi(2)
-    };
-    let fits = |g: usize, k: usize| {
-        let (lo, hi) = targets.diameter_ranges[k];
-        // Seed diameters are drawn inside the range; allow for rounding at its ends.
-        diameters[g] >= lo * (1.0 - 1e-9) && diameters[g] <= hi * (1.0 + 1e-9)
-    };
     let mut relabelled = vec![false; minerals.len()];
     // Each accepted move lowers J strictly, so this terminates; the bound is a guard.
     for _ in 0..minerals.len() {
-        let within = per_mineral.iter().enumerate().all(|(o, m)| {
-            m.iter().enumerate().all(|(k, &a)| {
-                let t = targets.fractions[k];
-                ((a / totals[o] - t) / t).abs() <= targets.tolerance
-            })
-        });
-        if within {
+        if problem.within(&per_mineral) {
             break;
         }
-        // Best (ΔJ, grain, mineral) among size-compatible moves and among all moves.
-        let mut best: [Option<(f64, usize, usize)>; 2] = [None, None];
-        for g in 0..minerals.len() {
-            let from = minerals[g] as usize;
-            if areas.iter().all(|a| a[g] == 0.0) {
-                continue;
-            }
-            for to in (0..n).filter(|&k| k != from) {
-                let dj: f64 = (0..areas.len())
-                    .map(|o| {
-                        let (a, pm) = (areas[o][g], &per_mineral[o]);
-                        term(o, from, pm[from] - a) + term(o, to, pm[to] + a)
-                            - term(o, from, pm[from])
-                            - term(o, to, pm[to])
-                    })
-                    .sum();
-                if dj >= 0.0 {
-                    continue;
-                }
-                for (slot, ok) in best.iter_mut().zip([fits(g, to), true]) {
-                    if ok && slot.is_none_or(|(b, _, _)| dj < b) {
-                        *slot = Some((dj, g, to));
-                    }
-                }
-            }
-        }
-        let Some((_, g, to)) = best[0].or(best[1]) else {
+        let Some((g, to)) = problem.best_move(minerals, &per_mineral) else {
             break;
         };
         let from = minerals[g] as usize;

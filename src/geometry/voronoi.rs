@@ -20,8 +20,9 @@ pub struct Cell {
     pub neighbours: Vec<Option<u32>>,
 }
 
-/// Voronoi cells of `sites` inside the rectangle `[-hx, hx] × [-hy, hy]`; sites must lie inside.
-pub fn cells(sites: &[Point], hx: f64, hy: f64) -> Result<Vec<Cell>> {
+/// The Delaunay triangulation of `sites` and their mirror images across the four sides of
+/// `[-hx, hx] × [-hy, hy]`; the first `sites.len()` vertices are the sites.
+fn mirrored(sites: &[Point], hx: f64, hy: f64) -> Result<DelaunayTriangulation<Point2<f64>>> {
     let n = sites.len();
     let mut pts = Vec::with_capacity(5 * n);
     pts.extend(sites.iter().map(|p| Point2::new(p[0], p[1])));
@@ -46,6 +47,39 @@ pub fn cells(sites: &[Point], hx: f64, hy: f64) -> Result<Vec<Cell>> {
             ),
         });
     }
+    Ok(dt)
+}
+
+/// Mirrored seeds are cocircular in pairs, which creates zero-length edges. Dropping the start
+/// vertex and the neighbour of each such edge keeps every remaining edge paired with its cell.
+fn without_zero_edges(
+    vertices: Vec<Point>,
+    neighbours: Vec<Option<u32>>,
+    scale: f64,
+) -> (Vec<Point>, Vec<Option<u32>>) {
+    let m = vertices.len();
+    let keep: Vec<bool> = (0..m)
+        .map(|k| {
+            let (a, b) = (vertices[k], vertices[(k + 1) % m]);
+            (a[0] - b[0]).abs() + (a[1] - b[1]).abs() >= 1e-12 * scale
+        })
+        .collect();
+    (kept(vertices, &keep), kept(neighbours, &keep))
+}
+
+/// The items of `v` whose `keep` flag is set.
+fn kept<T>(v: Vec<T>, keep: &[bool]) -> Vec<T> {
+    v.into_iter()
+        .zip(keep)
+        .filter(|(_, k)| **k)
+        .map(|(v, _)| v)
+        .collect()
+}
+
+/// Voronoi cells of `sites` inside the rectangle `[-hx, hx] × [-hy, hy]`; sites must lie inside.
+pub fn cells(sites: &[Point], hx: f64, hy: f64) -> Result<Vec<Cell>> {
+    let n = sites.len();
+    let dt = mirrored(sites, hx, hy)?;
     let scale = hx.max(hy);
     let mut out = Vec::with_capacity(n);
     for v in dt.vertices().take(n) {
@@ -74,26 +108,7 @@ pub fn cells(sites: &[Point], hx: f64, hy: f64) -> Result<Vec<Cell>> {
             vertices.push(fan[k].2);
             neighbours.push(if next < n { Some(next as u32) } else { None });
         }
-        // Mirrored seeds are cocircular in pairs, which creates zero-length edges. Dropping the start
-        // vertex and the neighbour of each such edge keeps every remaining edge paired with its cell.
-        let keep: Vec<bool> = (0..m)
-            .map(|k| {
-                let (a, b) = (vertices[k], vertices[(k + 1) % m]);
-                (a[0] - b[0]).abs() + (a[1] - b[1]).abs() >= 1e-12 * scale
-            })
-            .collect();
-        let vertices: Vec<Point> = vertices
-            .into_iter()
-            .zip(&keep)
-            .filter(|(_, k)| **k)
-            .map(|(v, _)| v)
-            .collect();
-        let neighbours: Vec<Option<u32>> = neighbours
-            .into_iter()
-            .zip(&keep)
-            .filter(|(_, k)| **k)
-            .map(|(v, _)| v)
-            .collect();
+        let (vertices, neighbours) = without_zero_edges(vertices, neighbours, scale);
         out.push(Cell {
             site: [s.x, s.y],
             vertices,

@@ -6,6 +6,7 @@ use crate::analysis::sweep::FitResult;
 use crate::analysis::trends::{Evidence, evaluate};
 use crate::calibration::{Calibrated, Measured, table2};
 use crate::config::{Calibration as Targets, Study};
+use crate::export::{names, vtk};
 use crate::geometry::balance::BALANCE_TOLERANCE;
 use crate::geometry::mtm::TransformStats;
 use crate::packing::assemble::AssemblyStats;
@@ -201,66 +202,117 @@ pub fn results(fit: &FitResult) -> serde_json::Value {
     })
 }
 
-/// Links to the figures stage's data files (`files`: its output names; `dir`: their folder as
-/// the report sees it): one row per UCS case with its load history, its VTK states and its
-/// grains, and one row per other table or history.
-pub fn raw_data<'a>(dir: &str, files: impl IntoIterator<Item = &'a str>) -> serde_json::Value {
-    let files: BTreeSet<&str> = files.into_iter().filter(|n| !n.ends_with(".svg")).collect();
-    let link = |label: &str, name: &str| {
-        if files.contains(name) {
-            format!("[{label}]({dir}/{name})")
-        } else {
-            "–".to_string()
-        }
-    };
-    let links = |pairs: &[(&str, String)]| {
-        pairs
+/// Markdown links to those of the given files that exist in one folder, joined by " · ".
+struct Links<'a> {
+    dir: &'a str,
+    files: BTreeSet<&'a str>,
+}
+
+impl Links<'_> {
+    /// "–" when none of them exists.
+    fn join(&self, pairs: &[(&str, String)]) -> String {
+        let links: Vec<String> = pairs
             .iter()
-            .map(|(label, name)| link(label, name))
-            .filter(|l| l != "–")
-            .collect::<Vec<_>>()
-            .join(" · ")
+            .filter(|(_, name)| self.files.contains(name.as_str()))
+            .map(|(label, name)| format!("[{label}]({}/{name})", self.dir))
+            .collect();
+        if links.is_empty() {
+            "–".to_string()
+        } else {
+            links.join(" · ")
+        }
+    }
+}
+
+/// Links to the figures stage's data files (`files`: its output names; `dir`: their folder as
+/// the report sees it; `states`: the names of a UCS test's exported states, e.g. `peak.vtp`): one
+/// row per UCS case with its load history, its VTK states, its time series and its grains, and
+/// one row per other table or history.
+pub fn raw_data<'a>(
+    dir: &'a str,
+    files: impl IntoIterator<Item = &'a str>,
+    states: [&str; 2],
+) -> serde_json::Value {
+    let links = Links {
+        dir,
+        files: files.into_iter().filter(|n| !n.ends_with(".svg")).collect(),
     };
-    let cases: Vec<&str> = files
+    let labels: Vec<&str> = links
+        .files
         .iter()
-        .filter_map(|n| n.strip_prefix("history_ucs_")?.strip_suffix(".csv"))
+        .filter_map(|n| names::label_of_history_csv(n))
         .collect();
     let mut used: BTreeSet<String> = BTreeSet::new();
-    let per_case: Vec<serde_json::Value> = cases
+    let cases: Vec<serde_json::Value> = labels
         .iter()
-        .map(|c| {
-            let state = |at: &str| {
-                [
-                    ("balls, joints", ""),
-                    ("cracks", "_cracks"),
-                    ("platens", "_platens"),
-                ]
-                .map(|(label, part)| (label, format!("ucs_{c}_{at}{part}.vtp")))
-            };
-            let cells = [
-                vec![
-                    ("CSV", format!("history_ucs_{c}.csv")),
-                    ("Parquet", format!("history_ucs_{c}.parquet")),
-                ],
-                vec![("VTK", format!("specimen_{c}.vtp"))],
-                state("peak").to_vec(),
-                state("stop").to_vec(),
-                vec![
-                    ("DXF", format!("grains_{c}.dxf")),
-                    ("text", format!("grains_{c}.txt")),
-                ],
-            ];
-            used.extend(cells.iter().flatten().map(|(_, n)| n.clone()));
-            json!({
-                "case": c, "history": links(&cells[0]), "initial": links(&cells[1]),
-                "peak": links(&cells[2]), "stop": links(&cells[3]), "grains": links(&cells[4]),
-            })
-        })
+        .map(|c| case_row(&links, c, states, &mut used))
         .collect();
-    // Everything else, by stem: the calibration's and biaxial tests' histories, the tables, the
-    // VTK codes.
-    let mut others: BTreeMap<&str, Vec<(String, String)>> = BTreeMap::new();
-    for n in files.iter().filter(|n| !used.contains(**n)) {
+    // A series' states are reached through its .pvd files.
+    let series_states = |n: &str| {
+        labels
+            .iter()
+            .any(|c| n.starts_with(&names::ucs_file(c, "series_")))
+    };
+    let rest = links
+        .files
+        .iter()
+        .filter(|n| !used.contains(**n) && !series_states(n));
+    json!({"cases": cases, "others": other_rows(&links, rest)})
+}
+
+/// One UCS case's links; every file it links is added to `used`.
+fn case_row(
+    links: &Links,
+    c: &str,
+    states: [&str; 2],
+    used: &mut BTreeSet<String>,
+) -> serde_json::Value {
+    let three = |label: &str, what: [String; 3]| {
+        ["balls, joints", "cracks", "platens"]
+            .into_iter()
+            .zip(what)
+            .map(|(part, file)| (part, names::ucs_file(label, &file)))
+            .collect::<Vec<_>>()
+    };
+    let state = |s: &str| {
+        three(
+            c,
+            [s.to_string(), vtk::cracks_file(s), vtk::platens_file(s)],
+        )
+    };
+    let cells = [
+        vec![
+            ("CSV", names::history_csv(c)),
+            ("Parquet", names::history_parquet(c)),
+        ],
+        vec![("VTK", names::specimen_vtp(c))],
+        state(states[0]),
+        state(states[1]),
+        three(
+            c,
+            ["series.pvd", "cracks_series.pvd", "platens_series.pvd"].map(String::from),
+        ),
+        vec![
+            ("DXF", names::grains_dxf(c)),
+            ("text", names::grains_txt(c)),
+        ],
+    ];
+    used.extend(cells.iter().flatten().map(|(_, n)| n.clone()));
+    json!({
+        "case": c, "history": links.join(&cells[0]), "initial": links.join(&cells[1]),
+        "peak": links.join(&cells[2]), "stop": links.join(&cells[3]),
+        "series": links.join(&cells[4]), "grains": links.join(&cells[5]),
+    })
+}
+
+/// Every other file, one row per stem: the calibration's and the biaxial tests' histories, the
+/// tables, the VTK codes.
+fn other_rows<'a>(
+    links: &Links,
+    files: impl Iterator<Item = &'a &'a str>,
+) -> Vec<serde_json::Value> {
+    let mut by_stem: BTreeMap<&str, Vec<(&str, String)>> = BTreeMap::new();
+    for n in files {
         let (stem, ext) = n.rsplit_once('.').unwrap_or((n, ""));
         let label = match ext {
             "csv" => "CSV",
@@ -270,17 +322,52 @@ pub fn raw_data<'a>(dir: &str, files: impl IntoIterator<Item = &'a str>) -> serd
             "dxf" => "DXF",
             _ => "text",
         };
-        others
+        by_stem
             .entry(stem)
             .or_default()
-            .push((label.to_string(), n.to_string()));
+            .push((label, n.to_string()));
     }
-    let others: Vec<serde_json::Value> = others
+    by_stem
         .into_iter()
-        .map(|(stem, v)| {
-            let v: Vec<(&str, String)> = v.iter().map(|(l, n)| (l.as_str(), n.clone())).collect();
-            json!({"name": stem, "links": links(&v)})
-        })
-        .collect();
-    json!({"cases": per_case, "others": others})
+        .map(|(stem, v)| json!({"name": stem, "links": links.join(&v)}))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn raw_data_links_each_case_and_every_other_file_once_and_only_files_that_exist() {
+        let files = [
+            "history_ucs_R2.00-th000.csv",
+            "history_ucs_R2.00-th000.parquet",
+            "ucs_R2.00-th000_peak.vtp",
+            "ucs_R2.00-th000_peak_cracks.vtp",
+            "ucs_R2.00-th000_series.pvd",
+            "ucs_R2.00-th000_series_00.vtp",
+            "table_sweep.csv",
+            "table_sweep.parquet",
+            "fig12_ucs.svg",
+        ];
+        let v = raw_data("../f", files, ["peak.vtp", "stop.vtp"]);
+        let case = &v["cases"][0];
+        assert_eq!(v["cases"].as_array().unwrap().len(), 1);
+        assert_eq!(
+            case["history"],
+            "[CSV](../f/history_ucs_R2.00-th000.csv) · [Parquet](../f/history_ucs_R2.00-th000.parquet)"
+        );
+        assert_eq!(
+            case["peak"],
+            "[balls, joints](../f/ucs_R2.00-th000_peak.vtp) · [cracks](../f/ucs_R2.00-th000_peak_cracks.vtp)"
+        );
+        assert_eq!(case["stop"], "–");
+        assert_eq!(
+            case["series"],
+            "[balls, joints](../f/ucs_R2.00-th000_series.pvd)"
+        );
+        let others = v["others"].as_array().unwrap();
+        assert_eq!(others.len(), 1, "{others:?}");
+        assert_eq!(others[0]["name"], "table_sweep");
+    }
 }

@@ -1,5 +1,5 @@
 //! The exported files read back the way other tools read them: VTK XML PolyData by a reader
-//! written against the format (quick-xml events, no gbm2d code), grain polygons as text and DXF
+//! written against the format (quick-xml events and zlib, no gbm2d code), grain polygons as text and DXF
 //! group-code pairs, histories as CSV and Parquet (polars, with the units metadata).
 
 use std::collections::{BTreeMap, BTreeSet};
@@ -16,11 +16,26 @@ pub struct Vtp {
 }
 
 impl Vtp {
+    /// Read a .vtp file: FieldData as ASCII text, every other array from the appended raw data
+    /// (zlib blocks behind UInt64 headers, as `header_type` and `compressor` declare).
     pub fn read(path: &Path) -> Vtp {
         use quick_xml::events::Event;
-        let text = std::fs::read_to_string(path).unwrap();
-        let mut r = quick_xml::Reader::from_str(&text);
-        let (mut section, mut current) = (String::new(), None::<(String, usize)>);
+        let bytes = std::fs::read(path).unwrap();
+        let marker = b"<AppendedData encoding=\"raw\">\n_";
+        let at = bytes
+            .windows(marker.len())
+            .position(|w| w == marker)
+            .unwrap_or_else(|| panic!("{}: no appended raw data", path.display()));
+        let text = std::str::from_utf8(&bytes[..at]).unwrap();
+        assert!(
+            text.contains("header_type=\"UInt64\" compressor=\"vtkZLibDataCompressor\""),
+            "{}",
+            path.display()
+        );
+        let appended = &bytes[at + marker.len()..];
+        let mut r = quick_xml::Reader::from_str(text);
+        let mut section = String::new();
+        let mut field: Option<String> = None;
         let mut v = Vtp {
             points: 0,
             verts: 0,
@@ -35,43 +50,45 @@ impl Vtp {
         };
         loop {
             match r.read_event().unwrap() {
+                Event::Start(e) if e.name().as_ref() == b"DataArray" => {
+                    assert_eq!(section, "FieldData", "only FieldData is ASCII");
+                    field = attr(&e, "Name");
+                }
+                Event::Empty(e) if e.name().as_ref() == b"DataArray" => {
+                    let name = attr(&e, "Name").unwrap_or_else(|| "coordinates".into());
+                    let comps = attr(&e, "NumberOfComponents").map_or(1, |c| c.parse().unwrap());
+                    assert_eq!(attr(&e, "format").as_deref(), Some("appended"));
+                    let offset: usize = attr(&e, "offset").unwrap().parse().unwrap();
+                    let raw = appended_block(&appended[offset..]);
+                    let tokens: Vec<String> = match attr(&e, "type").unwrap().as_str() {
+                        "Float64" => raw
+                            .chunks_exact(8)
+                            .map(|b| f64::from_le_bytes(b.try_into().unwrap()).to_string())
+                            .collect(),
+                        "Int32" => raw
+                            .chunks_exact(4)
+                            .map(|b| i32::from_le_bytes(b.try_into().unwrap()).to_string())
+                            .collect(),
+                        t => panic!("unexpected type {t}"),
+                    };
+                    v.arrays.insert((section.clone(), name), (comps, tokens));
+                }
                 Event::Start(e) => {
                     let tag = String::from_utf8(e.name().as_ref().to_vec()).unwrap();
-                    match tag.as_str() {
-                        "Piece" => {
-                            let n = |k| attr(&e, k).unwrap().parse().unwrap();
-                            (v.points, v.verts, v.lines) =
-                                (n("NumberOfPoints"), n("NumberOfVerts"), n("NumberOfLines"));
-                        }
-                        "DataArray" => {
-                            let name = attr(&e, "Name").unwrap_or_else(|| "coordinates".into());
-                            let comps =
-                                attr(&e, "NumberOfComponents").map_or(1, |c| c.parse().unwrap());
-                            current = Some((name, comps));
-                        }
-                        _ => section = tag,
+                    if tag == "Piece" {
+                        let n = |k| attr(&e, k).unwrap().parse().unwrap();
+                        (v.points, v.verts, v.lines) =
+                            (n("NumberOfPoints"), n("NumberOfVerts"), n("NumberOfLines"));
+                    } else {
+                        section = tag;
                     }
                 }
                 Event::Text(t) => {
-                    if let Some((name, comps)) = &current {
-                        let tokens: Vec<String> = t
-                            .decode()
-                            .unwrap()
-                            .split_whitespace()
-                            .map(String::from)
-                            .collect();
-                        if section == "FieldData" {
-                            v.field.insert(name.clone(), tokens[0].parse().unwrap());
-                        } else {
-                            v.arrays
-                                .entry((section.clone(), name.clone()))
-                                .or_insert((*comps, Vec::new()))
-                                .1
-                                .extend(tokens);
-                        }
+                    if let Some(name) = field.take() {
+                        v.field
+                            .insert(name, t.decode().unwrap().trim().parse().unwrap());
                     }
                 }
-                Event::End(e) if e.name().as_ref() == b"DataArray" => current = None,
                 Event::Eof => break,
                 _ => {}
             }
@@ -105,6 +122,28 @@ impl Vtp {
             assert!((0..self.points as i64).contains(&p));
         }
     }
+}
+
+/// One appended array: a UInt64 header (blocks, block size, last block's size, each block's
+/// compressed size), then the zlib blocks; their inflated bytes, concatenated.
+fn appended_block(data: &[u8]) -> Vec<u8> {
+    let word = |k: usize| u64::from_le_bytes(data[8 * k..8 * k + 8].try_into().unwrap()) as usize;
+    let blocks = word(0);
+    let mut start = 8 * (3 + blocks);
+    let mut raw = Vec::new();
+    for b in 0..blocks {
+        let size = word(3 + b);
+        raw.extend(
+            miniz_oxide::inflate::decompress_to_vec_zlib(&data[start..start + size]).unwrap(),
+        );
+        start += size;
+    }
+    let expected = match blocks {
+        0 => 0,
+        n => (n - 1) * word(1) + if word(2) == 0 { word(1) } else { word(2) },
+    };
+    assert_eq!(raw.len(), expected, "inflated size against the header");
+    raw
 }
 
 /// Grain ids of a grains_<case>.txt file.
@@ -246,7 +285,7 @@ pub fn check_exports(root: &Path, label: &str) {
         assert!(units.contains_key(*n), "no unit for {n}");
     }
     assert_eq!(df.column("cracks").unwrap().dtype(), &DataType::UInt64);
-    check_series(&fig, label, &stop);
+    check_series(&fig, label, &stop, 3);
     check_table_copy(&fig, "table3_micro_parameters", "E* (GPa)", "GPa");
     check_table_copy(&fig, "table_geometry", "measured_orientation_deg", "deg");
 }
@@ -288,10 +327,11 @@ fn check_table_copy(fig: &Path, stem: &str, column: &str, unit: &str) {
     assert_eq!(units[column], unit, "{stem}");
 }
 
-/// The UCS time series of `label` (the tiny study asks for 3 states in between): the .pvd lists
-/// valid states of one specimen in time order, the peak among them, ending at the stop, with
-/// cracks that only accumulate.
-fn check_series(fig: &Path, label: &str, stop: &Vtp) {
+/// The UCS time series of `label` (`wanted`: the states in between the study asks for; the test
+/// keeps at least that many and at most twice as many): the .pvd lists valid states of one
+/// specimen in time order, the peak among them, ending at the stop, with cracks that only
+/// accumulate.
+fn check_series(fig: &Path, label: &str, stop: &Vtp, wanted: usize) {
     use quick_xml::events::Event;
     let text = std::fs::read_to_string(fig.join(format!("ucs_{label}_series.pvd"))).unwrap();
     let mut r = quick_xml::Reader::from_str(&text);
@@ -310,7 +350,7 @@ fn check_series(fig: &Path, label: &str, stop: &Vtp) {
         }
     }
     let between = frames.iter().filter(|f| f.1.contains("_series_")).count();
-    assert!((1..=6).contains(&between), "{frames:?}");
+    assert!((wanted..=2 * wanted).contains(&between), "{frames:?}");
     assert!(
         frames
             .iter()
@@ -336,6 +376,19 @@ fn check_series(fig: &Path, label: &str, stop: &Vtp) {
         last = (*time, v.field["state_step"], cracks);
     }
     assert_eq!(last.2, stop.field["state_cracks"]);
+}
+
+/// The committed quick study's VTK time series reads back: binary arrays of the right sizes, the
+/// frames in time order ending at the stop, cracks that only accumulate.
+#[test]
+fn the_committed_quick_series_reads_back() {
+    let fig = Path::new(env!("CARGO_MANIFEST_DIR")).join("figures/quick");
+    for label in ["R2.00-th000", "R2.00-th060"] {
+        let stop = Vtp::read(&fig.join(format!("ucs_{label}_stop.vtp")));
+        stop.check_sizes();
+        let wanted = gbm2d::config::Study::quick().export.ucs_series_states as usize;
+        check_series(&fig, label, &stop, wanted);
+    }
 }
 
 /// Equilibrium at the peak, read from the file alone: the forces of the contacts that cross the
@@ -386,7 +439,7 @@ fn check_section_equilibrium(path: &Path) {
 
 /// The balls' average stresses and the platens at the peak, read from the files alone. The
 /// platen file holds the two platens as lines whose y forces give the state's platen reaction
-/// (mean of the two, to the 7 digits vectors are written with). The balls' πR²·σ_yy add up to
+/// (mean of the two, to rounding: the arrays hold the f64 bits). The balls' πR²·σ_yy add up to
 /// the boundary's Σ y·t_y = −(platen reaction)·(platen separation) in equilibrium (the internal
 /// contact forces cancel pairwise); the balls' inertia and damping carry the rest, as for the
 /// section force, so 10 % again. σ_xx is small against σ_yy (no lateral confinement).
@@ -408,7 +461,7 @@ fn check_ball_stresses(state: &Path, platens: &Path) {
     // Bottom platen first, then the top one; each force is the balls' force on it.
     let reaction = 0.5 * (wall_force[4] - wall_force[1]);
     assert!(
-        (reaction / platen - 1.0).abs() < 1e-6,
+        (reaction / platen - 1.0).abs() < 1e-12,
         "{reaction} against {platen}"
     );
     let height = wall_y[7] - wall_y[1];

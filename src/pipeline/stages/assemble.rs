@@ -32,7 +32,7 @@ pub struct Params {
 
 impl Stage for Assemble {
     const NAME: &'static str = "assemble";
-    const VERSION: u32 = 6;
+    const VERSION: u32 = 7;
     type Params = Params;
 
     fn params(study: &Study, at: &Instance) -> Params {
@@ -69,7 +69,7 @@ impl Stage for Assemble {
             ASSEMBLY_STATS.output(&s.stats)?,
             (
                 files::SPECIMEN_VTP.to_string(),
-                vtk::specimen(&s, &ctx.case_meta()).into_bytes(),
+                vtk::specimen(&s, &ctx.case_meta()),
             ),
             SPECIMEN.output(&s)?,
         ]))

@@ -7,7 +7,7 @@
 
 use crate::error::Result;
 use crate::export::grains::{ExportGrain, GrainExport};
-use crate::export::{dxf, polygon_text, vtk};
+use crate::export::{dxf, names, polygon_text, vtk};
 use crate::geometry::mtm::{Grain, clip_all};
 use crate::geometry::polygon::rectangle;
 use crate::pipeline::artifact::{
@@ -47,7 +47,7 @@ fn inputs(p: &Params, ctx: &Context, out: &mut Outputs) -> Result<Inputs> {
                 Some(0),
             )?;
             out.insert(
-                format!("specimen_{label}.vtp"),
+                names::specimen_vtp(&label),
                 ctx.read(asm, files::SPECIMEN_VTP)?,
             );
             let ucs = match ctx.select(StageKind::Ucs, Some(c), Some(SpecimenKind::Ucs), Some(0)) {
@@ -63,8 +63,8 @@ fn inputs(p: &Params, ctx: &Context, out: &mut Outputs) -> Result<Inputs> {
                 ucs,
             };
             let (text, dxf) = grain_files(p, &case.grains, &case.specimen.grain);
-            out.insert(format!("grains_{label}.txt"), text);
-            out.insert(format!("grains_{label}.dxf"), dxf);
+            out.insert(names::grains_txt(&label), text);
+            out.insert(names::grains_dxf(&label), dxf);
             cases.push(case);
         }
     }
@@ -104,15 +104,12 @@ fn state_files(state: &str) -> [String; 3] {
 fn ucs_exports(ctx: &Context, u: &Input, label: &str, out: &mut Outputs) -> Result<UcsData> {
     for state in [files::PEAK_VTP, files::STOP_VTP] {
         for file in state_files(state) {
-            out.insert(format!("ucs_{label}_{file}"), ctx.read(u, &file)?);
+            out.insert(names::ucs_file(label, &file), ctx.read(u, &file)?);
         }
     }
     for (file, name) in [
-        (files::HISTORY_CSV, format!("history_ucs_{label}.csv")),
-        (
-            files::HISTORY_PARQUET,
-            format!("history_ucs_{label}.parquet"),
-        ),
+        (files::HISTORY_CSV, names::history_csv(label)),
+        (files::HISTORY_PARQUET, names::history_parquet(label)),
     ] {
         out.insert(name, ctx.read(u, file)?);
     }
@@ -133,7 +130,7 @@ fn series_exports(ctx: &Context, u: &Input, label: &str, out: &mut Outputs) -> R
     let mut pvds: [Vec<(f64, String)>; 3] = Default::default();
     for f in &frames {
         for (file, pvd) in state_files(&f.file).into_iter().zip(&mut pvds) {
-            let name = format!("ucs_{label}_{file}");
+            let name = names::ucs_file(label, &file);
             if f.file.starts_with("series_") {
                 out.insert(name.clone(), ctx.read(u, &file)?);
             }
@@ -145,7 +142,7 @@ fn series_exports(ctx: &Context, u: &Input, label: &str, out: &mut Outputs) -> R
         .zip(&pvds)
     {
         out.insert(
-            format!("ucs_{label}_{what}.pvd"),
+            names::ucs_file(label, &format!("{what}.pvd")),
             vtk::pvd(pvd).into_bytes(),
         );
     }

@@ -13,6 +13,7 @@ use crate::pipeline::cache::{Manifest, Outputs};
 use crate::pipeline::key::hex_digest;
 use crate::pipeline::stage::{Context, Stage, StageKind};
 use crate::pipeline::{Instance, SpecimenKind};
+use crate::plot::figures::calibration;
 use crate::protocol::rate::RateCheckResult;
 use crate::report::sections;
 use serde::{Deserialize, Serialize};
@@ -110,7 +111,11 @@ impl Stage for Report {
             "results": sections::results(&fit),
             "trends": sections::trends(&fit, &cal),
             "tables": figures.tables,
-            "raw": sections::raw_data(&figures.dir, figures.files.iter().map(String::as_str)),
+            "raw": sections::raw_data(
+                &figures.dir,
+                figures.files.iter().map(String::as_str),
+                [files::PEAK_VTP, files::STOP_VTP],
+            ),
             "figures": figures.paths,
             "provenance": {
                 "tool_version": p.tool_version, "study_digest": study_digest(s),
@@ -141,7 +146,7 @@ struct FigureSection {
 }
 
 /// The figure tables the report also prints as Markdown tables.
-const MARKDOWN_TABLES: [&str; 2] = ["table3_micro_parameters", "table_rate_check"];
+const MARKDOWN_TABLES: [&str; 2] = [calibration::TABLE3, calibration::RATE_TABLE];
 
 fn figures_section(s: &Study, ctx: &Context) -> Result<FigureSection> {
     let figures = ctx.input(StageKind::Figures)?;

@@ -50,7 +50,7 @@ impl Params {
 
 impl Stage for Ucs {
     const NAME: &'static str = "ucs";
-    const VERSION: u32 = 8;
+    const VERSION: u32 = 9;
 
     type Params = Params;
 
@@ -84,16 +84,13 @@ impl Stage for Ucs {
                 let file = format!("series_{k:02}.vtp");
                 out.insert(
                     file.clone(),
-                    vtk::snapshot(&spec, state, &run.cracks, &meta).into_bytes(),
+                    vtk::snapshot(&spec, state, &run.cracks, &meta),
                 );
                 out.insert(
                     vtk::cracks_file(&file),
-                    vtk::cracks(state, &run.cracks, &meta).into_bytes(),
+                    vtk::cracks(state, &run.cracks, &meta),
                 );
-                out.insert(
-                    vtk::platens_file(&file),
-                    vtk::platens(state, &meta).into_bytes(),
-                );
+                out.insert(vtk::platens_file(&file), vtk::platens(state, &meta));
                 frames.push((file, state));
             }
             frames.extend([
@@ -128,16 +125,13 @@ impl Stage for Ucs {
         ] {
             out.insert(
                 file.to_string(),
-                vtk::snapshot(&spec, state, &run.cracks, &meta).into_bytes(),
+                vtk::snapshot(&spec, state, &run.cracks, &meta),
             );
             out.insert(
                 vtk::cracks_file(file),
-                vtk::cracks(state, &run.cracks, &meta).into_bytes(),
+                vtk::cracks(state, &run.cracks, &meta),
             );
-            out.insert(
-                vtk::platens_file(file),
-                vtk::platens(state, &meta).into_bytes(),
-            );
+            out.insert(vtk::platens_file(file), vtk::platens(state, &meta));
         }
         Ok(out)
     }

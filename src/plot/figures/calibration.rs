@@ -9,6 +9,12 @@ use crate::plot::curves::{Chart, Series, figure, palette};
 use crate::plot::table::Table;
 use crate::units::{to_gpa, to_mpa};
 
+/// File stem of Table 3 (`.svg`, `.csv`, `.parquet`; the report prints the CSV as a table).
+pub const TABLE3: &str = "table3_micro_parameters";
+
+/// File stem of the rate-check table (as [`TABLE3`]).
+pub const RATE_TABLE: &str = "table_rate_check";
+
 fn fmt(v: f64, digits: usize) -> String {
     format!("{v:.digits$}")
 }
@@ -295,7 +301,7 @@ pub fn table3_micro_parameters(inp: &Inputs, out: &mut Files) -> Result<()> {
         ]),
         rows,
     };
-    table3.insert_into(out, "table3_micro_parameters")?;
+    table3.insert_into(out, TABLE3)?;
     Ok(())
 }
 
@@ -341,7 +347,7 @@ pub fn table_rate_check(inp: &Inputs, out: &mut Files) -> Result<()> {
             })
             .collect(),
     };
-    rate.insert_into(out, "table_rate_check")?;
+    rate.insert_into(out, RATE_TABLE)?;
     Ok(())
 }
 
