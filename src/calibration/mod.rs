@@ -345,6 +345,101 @@ pub(crate) fn best_by_deviations<const N: usize>(rows: &[[f64; N]]) -> usize {
         .unwrap_or(0)
 }
 
+/// The state of one calibration run: the evaluations so far and what they taught.
+struct Run<'a, T, E> {
+    t: &'a Targets,
+    evaluate: E,
+    budget: usize,
+    trace: Vec<Step>,
+    kept: Vec<T>,
+    sensitivities: Vec<Sensitivity>,
+    /// Sensitivity columns dz/dx, by parameter (Broyden-updated).
+    columns: Vec<(Parameter, [f64; 4])>,
+    /// Targets the steps aim at; one the linearised model cannot meet with the others is dropped.
+    active: [bool; 4],
+    given_up: Vec<GivenUp>,
+}
+
+impl<T: Send, E: Fn(&Multipliers, Role) -> Result<(Measured, T)> + Sync> Run<'_, T, E> {
+    fn record(&mut self, m: Multipliers, role: Role, (measured, extra): (Measured, T)) -> Measured {
+        self.trace.push(Step {
+            iteration: self.trace.len() as u32,
+            role,
+            multipliers: m,
+            measured,
+        });
+        self.kept.push(extra);
+        measured
+    }
+
+    fn best(&self) -> Step {
+        self.trace[choose(&self.trace, self.t)]
+    }
+
+    /// Probe `level`'s parameters from the best point so far, side by side, and keep the
+    /// sensitivity column of each one that moved a target.
+    fn probe(&mut self, level: u8) -> Result<()> {
+        let best = self.best();
+        let probes = probes(
+            level,
+            &best.multipliers,
+            self.budget.saturating_sub(self.trace.len()),
+        );
+        let account = crate::solver::meter::current();
+        let evaluate = &self.evaluate;
+        let results: Vec<Result<(Measured, T)>> = probes
+            .par_iter()
+            .map(|(p, _, m)| {
+                crate::solver::meter::charged(account, || evaluate(m, Role::Probe(*p)))
+            })
+            .collect();
+        for ((p, h, m), result) in probes.into_iter().zip(results) {
+            let y = self.record(m, Role::Probe(p), result?);
+            let s = sensitivity(p, h, &best.measured, &y);
+            if !s.frozen {
+                self.columns
+                    .push((p, std::array::from_fn(|i| s.effect[i] / h)));
+            }
+            self.sensitivities.push(s);
+        }
+        Ok(())
+    }
+
+    /// Up to `steps` damped Gauss–Newton steps of `level` from the best point so far.
+    fn step(&mut self, level: u8, steps: usize) -> Result<()> {
+        let (zt, tol) = z_target(self.t);
+        for _ in 0..steps {
+            let best = self.best();
+            if self.trace.len() >= self.budget
+                || within(&best.measured, self.t)
+                || self.columns.is_empty()
+            {
+                break;
+            }
+            let zb = z(&best.measured);
+            let r: [f64; 4] = std::array::from_fn(|i| (zb[i] - zt[i]) / tol[i]);
+            let dx = step(
+                &self.columns,
+                &r,
+                &tol,
+                &mut self.active,
+                self.trace.len(),
+                &mut self.given_up,
+            );
+            let (m, taken) = moved(&best.multipliers, &self.columns, &dx);
+            if taken.iter().all(|d| d.abs() < 1e-9) {
+                break;
+            }
+            let y = (self.evaluate)(&m, Role::Step(level))?;
+            let y = self.record(m, Role::Step(level), y);
+            if usable(&y) {
+                broyden(&mut self.columns, &taken, &zb, &z(&y));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Run the calibration with `evaluate` (one UCS and one Brazilian test for a parameter set, and
 /// whatever else the caller keeps of them, `T`). Returns the outcome and each evaluation's `T` in
 /// trace order. The probes of a level are independent, so they are evaluated side by side; the
@@ -355,93 +450,43 @@ pub fn calibrate<T: Send>(
     start: Multipliers,
     evaluate: impl Fn(&Multipliers, Role) -> Result<(Measured, T)> + Sync,
 ) -> Result<(Outcome, Vec<T>)> {
-    let budget = t.max_iterations as usize;
-    let (zt, tol) = z_target(t);
-    let mut trace: Vec<Step> = Vec::new();
-    let mut kept: Vec<T> = Vec::new();
-    let mut record =
-        |m: Multipliers, role: Role, (measured, extra): (Measured, T), trace: &mut Vec<Step>| {
-            trace.push(Step {
-                iteration: trace.len() as u32,
-                role,
-                multipliers: m,
-                measured,
-            });
-            kept.push(extra);
-            measured
-        };
-    record(
-        start,
-        Role::Start,
-        evaluate(&start, Role::Start)?,
-        &mut trace,
-    );
-    let mut sensitivities: Vec<Sensitivity> = Vec::new();
-    // Sensitivity columns dz/dx, by parameter (Broyden-updated).
-    let mut columns: Vec<(Parameter, [f64; 4])> = Vec::new();
-    // Targets the steps aim at; one the linearised model cannot meet with the others is dropped.
-    let mut active = [true; 4];
-    let mut given_up: Vec<GivenUp> = Vec::new();
+    let mut run = Run {
+        t,
+        budget: t.max_iterations as usize,
+        trace: Vec::new(),
+        kept: Vec::new(),
+        sensitivities: Vec::new(),
+        columns: Vec::new(),
+        active: [true; 4],
+        given_up: Vec::new(),
+        evaluate,
+    };
+    let first = (run.evaluate)(&start, Role::Start)?;
+    run.record(start, Role::Start, first);
     for level in [1u8, 2] {
-        let best = trace[choose(&trace, t)];
+        let best = run.best();
         if within(&best.measured, t) || !usable(&best.measured) {
             break;
         }
-        let probes = probes(level, &best.multipliers, budget.saturating_sub(trace.len()));
-        let account = crate::solver::meter::current();
-        let results: Vec<Result<(Measured, T)>> = probes
-            .par_iter()
-            .map(|(p, _, m)| {
-                crate::solver::meter::charged(account, || evaluate(m, Role::Probe(*p)))
-            })
-            .collect();
-        for ((p, h, m), result) in probes.into_iter().zip(results) {
-            let y = record(m, Role::Probe(p), result?, &mut trace);
-            let s = sensitivity(p, h, &best.measured, &y);
-            if !s.frozen {
-                columns.push((p, std::array::from_fn(|i| s.effect[i] / h)));
-            }
-            sensitivities.push(s);
-        }
+        run.probe(level)?;
         // Leave room for the next level's probes and at least one step there.
         let reserve = if level == 1 {
             Parameter::ALL.iter().filter(|p| p.level() == 2).count() + 1
         } else {
             0
         };
-        let steps_here = budget.saturating_sub(trace.len() + reserve).max(1);
-        for _ in 0..steps_here {
-            let best = trace[choose(&trace, t)];
-            if trace.len() >= budget || within(&best.measured, t) || columns.is_empty() {
-                break;
-            }
-            let zb = z(&best.measured);
-            let r: [f64; 4] = std::array::from_fn(|i| (zb[i] - zt[i]) / tol[i]);
-            let dx = step(&columns, &r, &tol, &mut active, trace.len(), &mut given_up);
-            let (m, taken) = moved(&best.multipliers, &columns, &dx);
-            if taken.iter().all(|d| d.abs() < 1e-9) {
-                break;
-            }
-            let y = record(
-                m,
-                Role::Step(level),
-                evaluate(&m, Role::Step(level))?,
-                &mut trace,
-            );
-            if usable(&y) {
-                broyden(&mut columns, &taken, &zb, &z(&y));
-            }
-        }
+        let steps_here = run.budget.saturating_sub(run.trace.len() + reserve).max(1);
+        run.step(level, steps_here)?;
     }
-    let chosen = choose(&trace, t);
+    let chosen = choose(&run.trace, t);
     Ok((
         Outcome {
-            trace,
-            sensitivities,
-            given_up,
+            trace: run.trace,
+            sensitivities: run.sensitivities,
+            given_up: run.given_up,
             chosen,
         },
-        kept,
+        run.kept,
     ))
 }
 

@@ -79,14 +79,14 @@ impl From<&Particles> for SizeLaw {
     }
 }
 
-/// Pack a `width` × `height` vessel [m].
-pub fn pack(width: f64, height: f64, p: &SizeLaw, rng: &mut ChaCha8Rng) -> Result<Packing> {
-    let (rmin, rmax) = (p.radius_min_m, p.radius_max_m);
+/// Radii drawn until the discs cover the solid fraction of the vessel, and their first centres
+/// (uniform, inside the vessel at the first stage's scaled radius).
+fn seed(width: f64, height: f64, p: &SizeLaw, rng: &mut ChaCha8Rng) -> (Vec<f64>, Vec<Point>) {
     let target = (1.0 - p.porosity) * width * height;
     let mut radii = Vec::new();
     let mut area = 0.0;
     while area < target {
-        let r = uniform(rng, rmin, rmax);
+        let r = uniform(rng, p.radius_min_m, p.radius_max_m);
         area += std::f64::consts::PI * r * r;
         radii.push(r);
     }
@@ -98,6 +98,50 @@ pub fn pack(width: f64, height: f64, p: &SizeLaw, rng: &mut ChaCha8Rng) -> Resul
             [uniform(rng, -hx + s, hx - s), uniform(rng, -hy + s, hy - s)]
         })
         .collect();
+    (radii, centres)
+}
+
+/// Grow the discs through [`STAGES`] to their radii `radii`, each stage cycled to its unbalanced
+/// ratio; returns the cycles run and the last ratio.
+fn grow(s: &mut Solver, radii: &[f64], density: f64) -> Result<(u64, f64)> {
+    let mut cycles = 0;
+    let mut ratio = f64::INFINITY;
+    for (k, &f) in STAGES.iter().enumerate() {
+        for (r, r0) in s.balls.radius.iter_mut().zip(radii) {
+            *r = r0 * f;
+        }
+        let n = s.balls.len();
+        for i in 0..n {
+            let r = s.balls.radius[i];
+            s.balls.mass[i] = density * std::f64::consts::PI * r * r;
+            s.balls.inertia[i] = 0.5 * s.balls.mass[i] * r * r;
+        }
+        s.rebuild();
+        s.compute_forces(0.0);
+        let goal = if k + 1 == STAGES.len() {
+            RATIO_TARGET
+        } else {
+            1e-2
+        };
+        let mut steps = 0;
+        loop {
+            s.run(50)?;
+            steps += 50;
+            ratio = s.unbalanced_ratio();
+            if ratio <= goal || steps >= MAX_STEPS_PER_STAGE {
+                break;
+            }
+        }
+        cycles += steps;
+    }
+    Ok((cycles, ratio))
+}
+
+/// Pack a `width` × `height` vessel [m].
+pub fn pack(width: f64, height: f64, p: &SizeLaw, rng: &mut ChaCha8Rng) -> Result<Packing> {
+    let (rmin, rmax) = (p.radius_min_m, p.radius_max_m);
+    let (radii, centres) = seed(width, height, p, rng);
+    let (hx, hy) = (0.5 * width, 0.5 * height);
     let walls = vec![
         Wall::new([-hx, -hy], [hx, -hy]),
         Wall::new([hx, -hy], [hx, hy]),
@@ -121,36 +165,7 @@ pub fn pack(width: f64, height: f64, p: &SizeLaw, rng: &mut ChaCha8Rng) -> Resul
         new,
         settings,
     );
-    let mut cycles = 0;
-    let mut ratio = f64::INFINITY;
-    for (k, &f) in STAGES.iter().enumerate() {
-        for (r, r0) in s.balls.radius.iter_mut().zip(&radii) {
-            *r = r0 * f;
-        }
-        let n = s.balls.len();
-        for i in 0..n {
-            let r = s.balls.radius[i];
-            s.balls.mass[i] = p.density_kg_m3 * std::f64::consts::PI * r * r;
-            s.balls.inertia[i] = 0.5 * s.balls.mass[i] * r * r;
-        }
-        s.rebuild();
-        s.compute_forces(0.0);
-        let goal = if k + 1 == STAGES.len() {
-            RATIO_TARGET
-        } else {
-            1e-2
-        };
-        let mut steps = 0;
-        loop {
-            s.run(50)?;
-            steps += 50;
-            ratio = s.unbalanced_ratio();
-            if ratio <= goal || steps >= MAX_STEPS_PER_STAGE {
-                break;
-            }
-        }
-        cycles += steps;
-    }
+    let (cycles, ratio) = grow(&mut s, &radii, p.density_kg_m3)?;
     if ratio > 10.0 * RATIO_TARGET {
         return Err(Error::Geometry {
             stage: "pack",

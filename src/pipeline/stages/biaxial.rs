@@ -7,8 +7,8 @@ use crate::pipeline::Instance;
 use crate::pipeline::artifact::{BIAXIAL, files};
 use crate::pipeline::cache::Outputs;
 use crate::pipeline::stage::{Context, Stage};
+use crate::protocol::History;
 use crate::protocol::biaxial;
-use crate::protocol::history_tables;
 use serde::{Deserialize, Serialize};
 
 /// The stage.
@@ -53,13 +53,13 @@ impl Stage for Biaxial {
         )?;
         bar.finish_and_clear();
         let width = crate::protocol::uniaxial::spec_width(&spec);
-        let (csv, pq) = history_tables(
+        let (csv, pq) = History::of(
             &run.samples,
             &run.cracks,
             width,
             Some(p.confining_stress_pa),
-            "biaxial history",
-        )?;
+        )
+        .tables("biaxial history")?;
         Ok(Outputs::from([
             BIAXIAL.output(&summary)?,
             (files::HISTORY_CSV.to_string(), csv),

@@ -14,7 +14,7 @@ use crate::pipeline::stage::{Context, Stage};
 use crate::pipeline::{Instance, SpecimenKind};
 use crate::protocol::brazilian::{self, BrazilianSummary};
 use crate::protocol::uniaxial::{self, UcsSummary};
-use crate::protocol::{PlatenRun, history_tables};
+use crate::protocol::{History, PlatenRun};
 use crate::solver::meter;
 use serde::{Deserialize, Serialize};
 
@@ -78,20 +78,15 @@ impl Stage for Calibrate {
         let width = uniaxial::spec_width(&ucs_spec);
         let trace_csv = trace_table(&out.trace);
         let sens_csv = sensitivity_table(&out.sensitivities);
-        let (ucs_csv, ucs_pq) = history_tables(
-            &ucs_run.samples,
-            &ucs_run.cracks,
-            width,
-            None,
-            "calibration ucs history",
-        )?;
-        let (braz_csv, braz_pq) = history_tables(
+        let (ucs_csv, ucs_pq) = History::of(&ucs_run.samples, &ucs_run.cracks, width, None)
+            .tables("calibration ucs history")?;
+        let (braz_csv, braz_pq) = History::of(
             &braz_run.samples,
             &braz_run.cracks,
             uniaxial::spec_width(&braz_spec),
             None,
-            "calibration brazilian history",
-        )?;
+        )
+        .tables("calibration brazilian history")?;
         Ok(Outputs::from([
             CALIBRATED.output(&out)?,
             (files::TRACE_CSV.to_string(), trace_csv.into_bytes()),

@@ -19,7 +19,7 @@ use crate::pipeline::instance::confining_label;
 use crate::pipeline::stage::{Context, Input, Stage, StageKind};
 use crate::pipeline::{Case, Instance, SpecimenKind};
 use crate::plot::figures::{CaseData, Inputs, MineralName, UcsData, draw};
-use crate::protocol::parse_history;
+use crate::protocol::History;
 
 pub use crate::plot::figures::Params;
 
@@ -82,7 +82,10 @@ fn inputs(p: &Params, ctx: &Context, out: &mut Outputs) -> Result<Inputs> {
         calibration_ucs: ctx.calibration_specimen(SpecimenKind::Ucs)?,
         calibration_brazilian: ctx.calibration_specimen(SpecimenKind::Brazilian)?,
         calibrated: ctx.load(cal, &CALIBRATED)?,
-        calibration_history: parse_history(&ctx.read(cal, files::CALIBRATION_UCS_HISTORY_CSV)?),
+        calibration_history: History::curve_from_csv(
+            &ctx.read(cal, files::CALIBRATION_UCS_HISTORY_CSV)?,
+            files::CALIBRATION_UCS_HISTORY_CSV,
+        )?,
         rate_check: ctx.load(ctx.input(StageKind::RateCheck)?, &RATE_CHECK)?,
         fit: ctx.load(ctx.input(StageKind::Fit)?, &FIT)?,
         cases,
@@ -118,7 +121,7 @@ fn ucs_exports(ctx: &Context, u: &Input, label: &str, out: &mut Outputs) -> Resu
         series_exports(ctx, u, label, out)?;
     }
     Ok(UcsData {
-        history: parse_history(&ctx.read(u, files::HISTORY_CSV)?),
+        history: History::curve_from_csv(&ctx.read(u, files::HISTORY_CSV)?, files::HISTORY_CSV)?,
         cracks: ctx.load(u, &CRACKS)?,
     })
 }

@@ -13,7 +13,7 @@ use crate::pipeline::Instance;
 use crate::pipeline::artifact::{CRACKS, SERIES, SeriesFrame, UCS_SUMMARY, files};
 use crate::pipeline::cache::Outputs;
 use crate::pipeline::stage::{Context, Stage};
-use crate::protocol::history_tables;
+use crate::protocol::History;
 use crate::protocol::uniaxial;
 use serde::{Deserialize, Serialize};
 
@@ -76,7 +76,8 @@ impl Stage for Ucs {
         bar.finish_and_clear();
         let width = uniaxial::spec_width(&spec);
         let meta = ctx.case_meta();
-        let (csv, pq) = history_tables(&run.samples, &run.cracks, width, None, "ucs history")?;
+        let (csv, pq) =
+            History::of(&run.samples, &run.cracks, width, None).tables("ucs history")?;
         let mut out = Outputs::new();
         if p.series_states > 0 {
             let mut frames = Vec::new();
