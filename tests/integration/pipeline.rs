@@ -540,12 +540,14 @@ fn status_after_a_run_is_all_hits_and_force_recomputes_one_stage() {
     crate::formats::check_exports(d.path(), "R2.00-th030");
     crate::formats::check_svgs_inside_canvas(&d.path().join("figures/tiny"));
     // And the committed figures of the quick study (CI checks they are current) and of the
-    // design studies (consistent with their reports, checked in formats; made before the
-    // swatch check existed, their known defects are listed until they are regenerated).
+    // design and variant studies (consistent with their reports, checked in formats; the design
+    // studies' were made before the swatch check existed, their known defects are listed until
+    // they are regenerated).
     for (study, known) in [
         ("quick", &[][..]),
         ("design", crate::formats::DESIGN_STALE),
         ("design35", crate::formats::DESIGN35_STALE),
+        ("variant25", &[][..]),
     ] {
         crate::formats::check_svgs(
             &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
