@@ -536,6 +536,11 @@ pub fn platens(snap: &Snapshot, case: &CaseMeta) -> Vec<u8> {
     .write()
 }
 
+/// A state file and the files beside it: its cracks and its platens.
+pub fn state_files(state: &str) -> [String; 3] {
+    [state.to_string(), cracks_file(state), platens_file(state)]
+}
+
 /// The crack file beside a state file: `peak.vtp` → `peak_cracks.vtp`.
 pub fn cracks_file(state_file: &str) -> String {
     beside(state_file, "cracks")

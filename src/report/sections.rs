@@ -274,12 +274,7 @@ fn case_row(
             .map(|(part, file)| (part, names::ucs_file(label, &file)))
             .collect::<Vec<_>>()
     };
-    let state = |s: &str| {
-        three(
-            c,
-            [s.to_string(), vtk::cracks_file(s), vtk::platens_file(s)],
-        )
-    };
+    let state = |s: &str| three(c, vtk::state_files(s));
     let cells = [
         vec![
             ("CSV", names::history_csv(c)),

@@ -92,21 +92,12 @@ fn inputs(p: &Params, ctx: &Context, out: &mut Outputs) -> Result<Inputs> {
     })
 }
 
-/// A state file of a UCS test and the files beside it: its cracks and its platens.
-fn state_files(state: &str) -> [String; 3] {
-    [
-        state.to_string(),
-        vtk::cracks_file(state),
-        vtk::platens_file(state),
-    ]
-}
-
 /// The exported files of one case's UCS test, each named `ucs_<case>_<file>` (its states at the
 /// peak and at the stop with their cracks and platens) and its load history, so that any curve
 /// can be replotted and thresholds computed; and what the figures read of it.
 fn ucs_exports(ctx: &Context, u: &Input, label: &str, out: &mut Outputs) -> Result<UcsData> {
     for state in [files::PEAK_VTP, files::STOP_VTP] {
-        for file in state_files(state) {
+        for file in vtk::state_files(state) {
             out.insert(names::ucs_file(label, &file), ctx.read(u, &file)?);
         }
     }
@@ -132,7 +123,7 @@ fn series_exports(ctx: &Context, u: &Input, label: &str, out: &mut Outputs) -> R
     let frames: Vec<SeriesFrame> = ctx.load(u, &SERIES)?;
     let mut pvds: [Vec<(f64, String)>; 3] = Default::default();
     for f in &frames {
-        for (file, pvd) in state_files(&f.file).into_iter().zip(&mut pvds) {
+        for (file, pvd) in vtk::state_files(&f.file).into_iter().zip(&mut pvds) {
             let name = names::ucs_file(label, &file);
             if f.file.starts_with("series_") {
                 out.insert(name.clone(), ctx.read(u, &file)?);
