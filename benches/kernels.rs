@@ -4,9 +4,8 @@
 //! one wrote), and *throughput* — 4096 independent contacts evaluated in turn, as the engine's
 //! force loop does.
 
-use gbm2d::contact::flat_joint::FlatJointParams;
 use gbm2d::contact::smooth_joint::SmoothJointParams;
-use gbm2d::contact::{Body, FlatJoint, Law, Linear, SmoothJoint, single};
+use gbm2d::contact::{Body, FlatJoint, JointParams, Law, Linear, SmoothJoint, single};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -71,7 +70,7 @@ fn main() {
         "linear",
         Law::Linear(Linear::ball_ball(2e-4, 2e-4, 60e9, 1.5, 0.5)),
     );
-    let fj = FlatJointParams {
+    let fj = JointParams {
         kn,
         ks: kn / 1.5,
         tensile: 1e12,
@@ -84,12 +83,10 @@ fn main() {
         Law::FlatJoint(FlatJoint::bonded(fj, 2e-4, 2e-4, 4)),
     );
     let sj = SmoothJointParams {
-        kn,
-        ks: kn / 3.75,
-        tensile: 1e12,
-        cohesion: 1e12,
-        tan_friction_angle: 0.2,
-        friction: 0.5,
+        joint: JointParams {
+            ks: kn / 3.75,
+            ..fj
+        },
         tan_dilation: 0.0,
     };
     time(

@@ -26,7 +26,7 @@ use gbm2d::contact::assignment::MaterialTable;
 use gbm2d::contact::{LawKind, Mode};
 use gbm2d::packing::AssembledSpecimen;
 use gbm2d::pipeline::{Options, run_with_upstream};
-use gbm2d::protocol::{biaxial, brazilian, uniaxial};
+use gbm2d::protocol::{Rig, biaxial, brazilian, uniaxial};
 
 /// One ingredient changed from the calibrated state.
 #[derive(Clone, Copy)]
@@ -148,7 +148,8 @@ fn friction_angle(
     let bar = indicatif::ProgressBar::hidden();
     let mut tests = Vec::new();
     for &s3 in &study.confining_stresses {
-        let (_, t) = biaxial::run(spec, table, loading, study.particles.density, s3, &bar)?;
+        let rig = Rig::of(study, table, &bar).with_loading(loading);
+        let (_, t) = biaxial::run(spec, &rig, s3)?;
         tests.push(t);
     }
     let peaked = tests
@@ -347,9 +348,9 @@ fn main() -> anyhow::Result<()> {
             );
             let t = std::time::Instant::now();
             let bar = indicatif::ProgressBar::hidden();
-            let (run, u, _) =
-                uniaxial::run(&ucs_spec, &table, &loading, s.particles.density, 0, &bar)?;
-            let (_, b) = brazilian::run(&braz_spec, &table, &loading, s.particles.density, &bar)?;
+            let rig = Rig::of(&s, &table, &bar).with_loading(&loading);
+            let (run, u, _) = uniaxial::run(&ucs_spec, &rig, 0)?;
+            let (_, b) = brazilian::run(&braz_spec, &rig)?;
             let cracks = &run.cracks[..u.cracks_at_stop.min(run.cracks.len())];
             let share = |f: &dyn Fn(&gbm2d::record::BreakEvent) -> bool| {
                 cracks.iter().filter(|c| f(c)).count() as f64 / cracks.len().max(1) as f64

@@ -17,6 +17,7 @@
 //! cargo run --release --example factorial -- sweep CACHE_DIR STUDY FACTORIAL.csv OUT.csv CELL REPLICAS R THETA_DEG ...
 //! cargo run --release --example factorial -- biaxial CACHE_DIR STUDY FACTORIAL.csv OUT.csv CELL REPLICAS SIGMA3_MPA ...
 //! cargo run --release --example factorial -- sweep-summary OUT_DIR TITLE SWEEP.csv [BIAXIAL.csv]
+//! cargo run --release --example factorial -- side-by-side OUT_DIR TITLE R (LABEL SWEEP.csv RUN.csv|- CELL BIAXIAL.csv|-)...
 //! ```
 //!
 //! `run` needs nothing in the cache beforehand: it computes the study's calibrate entry (the
@@ -34,7 +35,9 @@
 //! recalibrated replicas as UCS specimens at aspect ratio R and each θ (the orientation sweep of a
 //! variant: peak, E, ν and the crack mix at the stop), `biaxial` their isotropic specimens at each
 //! σ3 (the variant's own φ), and `sweep-summary` turns those files into `sweep.md` and
-//! `sweep.svg`.
+//! `sweep.svg`. `side-by-side` sets models beside the paper: each a sweep file (of `sweep`, or a
+//! study's `table_sweep.csv`), optionally the cell's `run` rows (R = 1) and a `biaxial` file;
+//! it writes `side_by_side.md` and `side_by_side.svg`.
 
 #[path = "common/assembled.rs"]
 mod assembled;
@@ -48,7 +51,7 @@ use gbm2d::contact::LawKind;
 use gbm2d::contact::assignment::{MaterialTable, Materials, Multipliers};
 use gbm2d::contact::{ContactLaw, Mode};
 use gbm2d::pipeline::{Options, run_with_upstream};
-use gbm2d::protocol::{biaxial, brazilian, direct_tension, uniaxial};
+use gbm2d::protocol::{Rig, biaxial, brazilian, direct_tension, uniaxial};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -155,9 +158,8 @@ fn run_cell(
         budget,
         |m| {
             let table = MaterialTable::new(&materials, m);
-            let (run, u, _) =
-                uniaxial::run(&ucs_spec, &table, &s.loading, s.particles.density, 0, &bar)?;
-            let (_, b) = brazilian::run(&braz_spec, &table, &s.loading, s.particles.density, &bar)?;
+            let (run, u, _) = uniaxial::run(&ucs_spec, &Rig::of(&s, &table, &bar), 0)?;
+            let (_, b) = brazilian::run(&braz_spec, &Rig::of(&s, &table, &bar))?;
             let cracks = &run.cracks[..u.cracks_at_stop.min(run.cracks.len())];
             let share = |f: &dyn Fn(&gbm2d::record::BreakEvent) -> bool| {
                 cracks.iter().filter(|c| f(c)).count() as f64 / cracks.len().max(1) as f64
@@ -192,7 +194,7 @@ fn run_cell(
     let m = chosen.measured;
     let x = &extras[outcome.chosen];
     let table = MaterialTable::new(&materials, &chosen.multipliers);
-    let (_, dt, _) = direct_tension::run(&ucs_spec, &table, &s.loading, s.particles.density, &bar)?;
+    let (_, dt, _) = direct_tension::run(&ucs_spec, &Rig::of(&s, &table, &bar))?;
     let bonded = ucs_spec
         .contacts(&table)
         .iter()
@@ -530,11 +532,12 @@ fn pairs(args: &[String]) -> anyhow::Result<()> {
         let table = MaterialTable::new(&Materials::of(&s), &m);
         let bar = indicatif::ProgressBar::hidden();
         let t = std::time::Instant::now();
-        let (_, at_v, _) = uniaxial::run(&spec, &table, &s.loading, s.particles.density, 0, &bar)?;
+        let (_, at_v, _) = uniaxial::run(&spec, &Rig::of(&s, &table, &bar), 0)?;
         let mut half = s.loading;
         half.platen_velocity *= 0.5;
         half.ramp_steps *= 2;
-        let (_, at_half, _) = uniaxial::run(&spec, &table, &half, s.particles.density, 0, &bar)?;
+        let (_, at_half, _) =
+            uniaxial::run(&spec, &Rig::of(&s, &table, &bar).with_loading(&half), 0)?;
         let line = format!(
             "{},{replica},{},{:.3},{:.3},{:.5},{:.2},{:.2},{:.4},{:.4},{},{},{},{},{:.0}\n",
             cell.name(),
@@ -616,8 +619,7 @@ fn sweep(args: &[String]) -> anyhow::Result<()> {
             let table = MaterialTable::new(&Materials::of(&s), &m);
             let bar = indicatif::ProgressBar::hidden();
             let t = std::time::Instant::now();
-            let (run, u, _) =
-                uniaxial::run(&spec, &table, &s.loading, s.particles.density, 0, &bar)?;
+            let (run, u, _) = uniaxial::run(&spec, &Rig::of(&s, &table, &bar), 0)?;
             let cracks = &run.cracks[..u.cracks_at_stop.min(run.cracks.len())];
             let share = |f: &dyn Fn(&gbm2d::record::BreakEvent) -> bool| {
                 cracks.iter().filter(|c| f(c)).count() as f64 / cracks.len().max(1) as f64
@@ -661,14 +663,7 @@ fn biaxial_tests(args: &[String]) -> anyhow::Result<()> {
             let table = MaterialTable::new(&Materials::of(&s), &m);
             let bar = indicatif::ProgressBar::hidden();
             let t = std::time::Instant::now();
-            let (_, b) = biaxial::run(
-                &spec,
-                &table,
-                &s.loading,
-                s.particles.density,
-                s3 * 1e6,
-                &bar,
-            )?;
+            let (_, b) = biaxial::run(&spec, &Rig::of(&s, &table, &bar), s3 * 1e6)?;
             let line = format!(
                 "{prefix}{:.3},{},{:.6},{},{:.0}\n",
                 b.peak_axial_stress * 1e-6,
@@ -694,16 +689,229 @@ fn csv_rows(path: &str) -> anyhow::Result<Vec<Vec<String>>> {
         .collect())
 }
 
-/// A two-panel SVG of the sweep: UCS and the shear-crack share against θ, each replica's value
-/// as a small dot and the replica mean ± 1 sd as a line with bars.
-fn sweep_figure(title: &str, by_theta: &[(f64, Vec<(f64, f64)>)]) -> String {
+/// One UCS test of an orientation sweep: peak [MPa], E [GPa], ν [-], cracks at the stop and
+/// their mix (shares [-]).
+struct SweepTest {
+    replica: u32,
+    theta: f64,
+    ucs: f64,
+    young: f64,
+    poisson: f64,
+    cracks: f64,
+    shear: f64,
+    inter: f64,
+    inter_shear: f64,
+}
+
+/// The tests at aspect ratio `r` of a `sweep` file of this example, or of a study's
+/// `table_sweep.csv` (its four crack counts at the stop turned into the same mix).
+fn sweep_tests(path: &str, r: f64) -> anyhow::Result<Vec<SweepTest>> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {path}"))?;
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
+    let study = header.first() == Some(&"aspect_ratio");
+    let mut tests = Vec::new();
+    for l in lines.filter(|l| !l.is_empty()) {
+        let f: Vec<&str> = l.split(',').collect();
+        let num = |name: &str| -> anyhow::Result<f64> {
+            let k = header
+                .iter()
+                .position(|h| *h == name)
+                .with_context(|| format!("{path}: no column {name}"))?;
+            f.get(k)
+                .and_then(|v| v.parse().ok())
+                .with_context(|| format!("{path}: bad {name} in {l:?}"))
+        };
+        if num("aspect_ratio")? != r {
+            continue;
+        }
+        let (cracks, shear, inter, inter_shear) = if study {
+            let [it, is, et, es] = [
+                "intra_tension_at_stop",
+                "intra_shear_at_stop",
+                "inter_tension_at_stop",
+                "inter_shear_at_stop",
+            ]
+            .map(num);
+            let (it, is, et, es) = (it?, is?, et?, es?);
+            let n = (it + is + et + es).max(1.0);
+            (it + is + et + es, (is + es) / n, (et + es) / n, es / n)
+        } else {
+            (
+                num("cracks_at_stop")?,
+                num("shear_share")?,
+                num("inter_share")?,
+                num("inter_shear_share")?,
+            )
+        };
+        tests.push(SweepTest {
+            replica: num("replica")? as u32,
+            theta: num("orientation_deg")?,
+            ucs: num("ucs_mpa")?,
+            young: num(if study {
+                "young_modulus_gpa"
+            } else {
+                "young_gpa"
+            })?,
+            poisson: num(if study { "poisson_ratio" } else { "poisson" })?,
+            cracks,
+            shear,
+            inter,
+            inter_shear,
+        });
+    }
+    anyhow::ensure!(!tests.is_empty(), "{path}: no test at R = {r}");
+    Ok(tests)
+}
+
+/// The tests grouped by θ, ascending.
+fn by_theta(tests: &[SweepTest]) -> Vec<(f64, Vec<&SweepTest>)> {
+    let mut thetas: Vec<f64> = tests.iter().map(|t| t.theta).collect();
+    thetas.sort_by(f64::total_cmp);
+    thetas.dedup();
+    thetas
+        .into_iter()
+        .map(|th| (th, tests.iter().filter(|t| t.theta == th).collect()))
+        .collect()
+}
+
+/// "mean ± sd" of a field over tests, scaled.
+fn mean_sd_text(
+    tests: &[&SweepTest],
+    field: fn(&SweepTest) -> f64,
+    scale: f64,
+    d: usize,
+) -> String {
+    let v: Vec<f64> = tests.iter().map(|t| scale * field(t)).collect();
+    let (m, sd) = gbm2d::analysis::fit::mean_sd(&v);
+    format!("{m:.d$} ± {sd:.d$}")
+}
+
+/// Where a sweep's UCS is lowest: the mean curve's lowest θ and critical angle, each replica's
+/// critical angle, and whether the minimum is interior and by how many standard errors.
+struct Minimum {
+    theta: f64,
+    ucs: f64,
+    critical: Option<f64>,
+    per_replica: Vec<(u32, Option<f64>)>,
+    /// (UCS at the lower end [MPa], its θ, standard error of the difference [MPa]) when the
+    /// minimum is interior.
+    interior: Option<(f64, f64, f64)>,
+}
+
+fn minimum(tests: &[SweepTest]) -> Minimum {
+    let groups = by_theta(tests);
+    let thetas: Vec<f64> = groups.iter().map(|g| g.0).collect();
+    let means: Vec<(f64, f64)> = groups
+        .iter()
+        .map(|(_, g)| gbm2d::analysis::fit::mean_sd(&g.iter().map(|t| t.ucs).collect::<Vec<_>>()))
+        .collect();
+    let mut replicas: Vec<u32> = tests.iter().map(|t| t.replica).collect();
+    replicas.sort_unstable();
+    replicas.dedup();
+    let per_replica = replicas
+        .iter()
+        .map(|&r| {
+            let (t, u): (Vec<f64>, Vec<f64>) = groups
+                .iter()
+                .filter_map(|(th, g)| Some((*th, g.iter().find(|t| t.replica == r)?.ucs)))
+                .unzip();
+            (r, gbm2d::analysis::fit::critical_angle(&t, &u))
+        })
+        .collect();
+    let k = (0..means.len())
+        .min_by(|&a, &b| means[a].0.total_cmp(&means[b].0))
+        .unwrap_or(0);
+    let last = means.len() - 1;
+    let end = if means[0].0 <= means[last].0 { 0 } else { last };
+    let n = replicas.len().max(1) as f64;
+    let se = ((means[k].1.powi(2) + means[end].1.powi(2)) / n).sqrt();
+    Minimum {
+        theta: thetas[k],
+        ucs: means[k].0,
+        critical: gbm2d::analysis::fit::critical_angle(
+            &thetas,
+            &means.iter().map(|m| m.0).collect::<Vec<_>>(),
+        ),
+        per_replica,
+        interior: (k != 0 && k != last).then_some((means[end].0, thetas[end], se)),
+    }
+}
+
+fn angle_text(a: Option<f64>) -> String {
+    a.map_or("—".into(), |c| format!("{c:.1}°"))
+}
+
+/// The biaxial tests of a `biaxial` file of this example, per replica.
+fn biaxial_by_replica(
+    path: &str,
+) -> anyhow::Result<Vec<(u32, Vec<gbm2d::protocol::biaxial::BiaxialSummary>)>> {
+    let mut out: Vec<(u32, Vec<_>)> = Vec::new();
+    for f in csv_rows(path)? {
+        let num = |k: usize| -> anyhow::Result<f64> {
+            f.get(k)
+                .and_then(|v| v.parse().ok())
+                .with_context(|| format!("{path}: bad field {k} in {f:?}"))
+        };
+        let test = gbm2d::protocol::biaxial::BiaxialSummary {
+            confining_stress: num(2)? * 1e6,
+            peak_axial_stress: num(3)? * 1e6,
+            peak_strain: num(5)?,
+            stop: if f[4] == "true" {
+                gbm2d::protocol::platens::StopReason::PostPeak
+            } else {
+                gbm2d::protocol::platens::StopReason::StrainLimit
+            },
+            steps: num(6)? as u64,
+        };
+        let r = num(1)? as u32;
+        match out.iter_mut().find(|(k, _)| *k == r) {
+            Some((_, v)) => v.push(test),
+            None => out.push((r, vec![test])),
+        }
+    }
+    Ok(out)
+}
+
+/// A series of a sweep figure: its legend label, colour and, per θ, each replica's (UCS [MPa],
+/// shear share [-]).
+struct Series<'a> {
+    label: &'a str,
+    colour: &'a str,
+    by_theta: Vec<(f64, Vec<(f64, f64)>)>,
+}
+
+impl<'a> Series<'a> {
+    fn of(label: &'a str, colour: &'a str, tests: &[SweepTest]) -> Self {
+        let by_theta = by_theta(tests)
+            .into_iter()
+            .map(|(th, g)| (th, g.iter().map(|t| (t.ucs, t.shear)).collect()))
+            .collect();
+        Series {
+            label,
+            colour,
+            by_theta,
+        }
+    }
+}
+
+/// A two-panel SVG of one or more sweeps: UCS and the shear-crack share against θ, each
+/// replica's value as a small dot and the replica mean ± 1 sd as a line with bars.
+fn sweep_figure(title: &str, series: &[Series]) -> String {
     let (w, left, pw, ph, gap) = (760.0, 80.0, 600.0, 260.0, 90.0);
+    let legend = 18.0 * series.len() as f64;
     let mut s = format!(
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{:.0}\" font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"10\" y=\"24\" font-size=\"14\">{}</text>\n",
-        60.0 + 2.0 * ph + gap + 50.0,
+        60.0 + 2.0 * ph + gap + 40.0 + legend,
         title.replace('&', "&amp;").replace('<', "&lt;")
     );
-    let tmax = by_theta.iter().map(|t| t.0).fold(1.0, f64::max);
+    let mut thetas: Vec<f64> = series
+        .iter()
+        .flat_map(|s| s.by_theta.iter().map(|t| t.0))
+        .collect();
+    thetas.sort_by(f64::total_cmp);
+    thetas.dedup();
+    let tmax = thetas.iter().copied().fold(1.0, f64::max);
     let x = |t: f64| left + pw * t / tmax;
     for (panel, (label, pick)) in [("UCS (MPa)", 0usize), ("shear cracks at the stop (%)", 1)]
         .iter()
@@ -711,9 +919,9 @@ fn sweep_figure(title: &str, by_theta: &[(f64, Vec<(f64, f64)>)]) -> String {
     {
         let top = 50.0 + panel as f64 * (ph + gap);
         let vals = |v: &(f64, f64)| if *pick == 0 { v.0 } else { 100.0 * v.1 };
-        let top_value = by_theta
+        let top_value = series
             .iter()
-            .flat_map(|(_, r)| r.iter().map(vals))
+            .flat_map(|s| s.by_theta.iter().flat_map(|(_, r)| r.iter().map(vals)))
             .fold(if *pick == 0 { 10.0 } else { 1.0 }, f64::max)
             * 1.1;
         // At most six ticks on a round step (1, 2 or 5 × 10^k).
@@ -745,7 +953,7 @@ fn sweep_figure(title: &str, by_theta: &[(f64, Vec<(f64, f64)>)]) -> String {
                 }
             ));
         }
-        for (t, _) in by_theta {
+        for t in &thetas {
             s.push_str(&format!(
                 "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"11\" text-anchor=\"middle\">{t}</text>\n",
                 x(*t),
@@ -757,34 +965,63 @@ fn sweep_figure(title: &str, by_theta: &[(f64, Vec<(f64, f64)>)]) -> String {
             left + 0.5 * pw,
             top + ph + 34.0
         ));
-        let mut line = String::new();
-        for (t, reps) in by_theta {
-            let v: Vec<f64> = reps.iter().map(vals).collect();
-            let (m, sd) = gbm2d::analysis::fit::mean_sd(&v);
-            // Beside the bar, inside the frame.
-            let dx = if *t < tmax { 6.0 } else { -6.0 };
-            for r in &v {
+        for (k, ser) in series.iter().enumerate() {
+            // Series side by side at each θ (inside the frame at its ends), the replicas' dots
+            // beside their bar.
+            let n = series.len() as f64;
+            let mut line = String::new();
+            for (t, reps) in &ser.by_theta {
+                let v: Vec<f64> = reps.iter().map(vals).collect();
+                let (m, sd) = gbm2d::analysis::fit::mean_sd(&v);
+                let slot = if *t <= 0.0 {
+                    k as f64
+                } else if *t >= tmax {
+                    k as f64 - (n - 1.0)
+                } else {
+                    k as f64 - 0.5 * (n - 1.0)
+                };
+                let xt = x(*t) + 8.0 * slot;
+                let dx = if *t < tmax { 4.0 } else { -4.0 };
+                for r in &v {
+                    s.push_str(&format!(
+                        "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"2.5\" fill=\"{}\" fill-opacity=\"0.45\"/>\n",
+                        xt + dx,
+                        y(*r),
+                        ser.colour
+                    ));
+                }
                 s.push_str(&format!(
-                    "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"2.5\" fill=\"#999999\"/>\n",
-                    x(*t) + dx,
-                    y(*r)
+                    "<line x1=\"{0:.1}\" y1=\"{1:.1}\" x2=\"{0:.1}\" y2=\"{2:.1}\" stroke=\"{3}\"/>\n",
+                    xt,
+                    y(m - sd),
+                    y(m + sd),
+                    ser.colour
                 ));
+                line.push_str(&format!("{xt:.1},{:.1} ", y(m)));
             }
             s.push_str(&format!(
-                "<line x1=\"{0:.1}\" y1=\"{1:.1}\" x2=\"{0:.1}\" y2=\"{2:.1}\" stroke=\"#0072b2\"/>\n",
-                x(*t),
-                y(m - sd),
-                y(m + sd)
+                "<polyline points=\"{line}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2\"/>\n",
+                ser.colour
             ));
-            line.push_str(&format!("{:.1},{:.1} ", x(*t), y(m)));
         }
+    }
+    let base = 60.0 + 2.0 * ph + gap + 30.0;
+    for (k, ser) in series.iter().enumerate() {
+        let yl = base + 18.0 * k as f64;
         s.push_str(&format!(
-            "<polyline points=\"{line}\" fill=\"none\" stroke=\"#0072b2\" stroke-width=\"2\"/>\n"
+            "<line x1=\"{left}\" y1=\"{:.1}\" x2=\"{:.1}\" y2=\"{:.1}\" stroke=\"{}\" stroke-width=\"2\"/>\n<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"11\">{}</text>\n",
+            yl - 4.0,
+            left + 24.0,
+            yl - 4.0,
+            ser.colour,
+            left + 30.0,
+            yl,
+            ser.label.replace('&', "&amp;").replace('<', "&lt;")
         ));
     }
     s.push_str(&format!(
-        "<text x=\"{left}\" y=\"{:.1}\" font-size=\"11\">blue: replica mean ± 1 sd; grey dots: each replica (its own recalibration)</text>\n</svg>\n",
-        60.0 + 2.0 * ph + gap + 40.0
+        "<text x=\"{left}\" y=\"{:.1}\" font-size=\"11\">lines: replica mean ± 1 sd; dots: each replica</text>\n</svg>\n",
+        base + legend
     ));
     s
 }
@@ -796,129 +1033,52 @@ fn sweep_summary(args: &[String]) -> anyhow::Result<()> {
     let usage = "usage: factorial sweep-summary OUT_DIR TITLE SWEEP.csv [BIAXIAL.csv]";
     anyhow::ensure!(args.len() == 3 || args.len() == 4, "{usage}");
     let out = PathBuf::from(&args[0]);
-    let rows = csv_rows(&args[2])?;
-    let num = |f: &[String], k: usize| -> anyhow::Result<f64> {
-        f[k].parse::<f64>()
-            .with_context(|| format!("{}: bad number {:?}", args[2], f[k]))
-    };
-    // (θ, rows) in ascending θ; columns: 1 replica, 3 θ, 4 UCS, 5 E, 6 ν, 7 cracks, 8 shear,
-    // 9 inter, 10 inter shear.
-    let mut thetas: Vec<f64> = rows
-        .iter()
-        .map(|f| num(f, 3))
-        .collect::<anyhow::Result<_>>()?;
-    thetas.sort_by(f64::total_cmp);
-    thetas.dedup();
+    let tests = sweep_tests(&args[2], 2.0)?;
     let mut md = String::from(
         "| θ (°) | n | UCS (MPa) | UCS per replica (MPa) | E (GPa) | ν | cracks at the stop | shear (%) | inter-granular (%) | inter-granular shear (%) |\n|---|---|---|---|---|---|---|---|---|---|\n",
     );
-    let mut by_theta = Vec::new();
-    let mut means = Vec::new();
-    let replicas: Vec<u32> = {
-        let mut r: Vec<u32> = rows.iter().map(|f| f[1].parse().unwrap_or(0)).collect();
-        r.sort_unstable();
-        r.dedup();
-        r
-    };
-    for &t in &thetas {
-        let at: Vec<&Vec<String>> = rows
-            .iter()
-            .filter(|f| f[3].parse::<f64>().ok() == Some(t))
-            .collect();
-        let col = |k: usize| -> Vec<f64> { at.iter().filter_map(|f| f[k].parse().ok()).collect() };
-        let ms = |k: usize, scale: f64, d: usize| {
-            let (m, sd) = gbm2d::analysis::fit::mean_sd(&col(k));
-            format!("{:.d$} ± {:.d$}", scale * m, scale * sd)
-        };
-        let ucs = col(4);
-        means.push(gbm2d::analysis::fit::mean_sd(&ucs));
+    for (t, at) in by_theta(&tests) {
         md.push_str(&format!(
             "| {t} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
             at.len(),
-            ms(4, 1.0, 1),
-            ucs.iter()
-                .map(|v| format!("{v:.1}"))
+            mean_sd_text(&at, |t| t.ucs, 1.0, 1),
+            at.iter()
+                .map(|t| format!("{:.1}", t.ucs))
                 .collect::<Vec<_>>()
                 .join(", "),
-            ms(5, 1.0, 1),
-            ms(6, 1.0, 3),
-            ms(7, 1.0, 0),
-            ms(8, 100.0, 2),
-            ms(9, 100.0, 1),
-            ms(10, 100.0, 2),
+            mean_sd_text(&at, |t| t.young, 1.0, 1),
+            mean_sd_text(&at, |t| t.poisson, 1.0, 3),
+            mean_sd_text(&at, |t| t.cracks, 1.0, 0),
+            mean_sd_text(&at, |t| t.shear, 100.0, 2),
+            mean_sd_text(&at, |t| t.inter, 100.0, 1),
+            mean_sd_text(&at, |t| t.inter_shear, 100.0, 2),
         ));
-        by_theta.push((t, col(4).into_iter().zip(col(8)).collect::<Vec<_>>()));
     }
-    let crit = gbm2d::analysis::fit::critical_angle(
-        &thetas,
-        &means.iter().map(|m| m.0).collect::<Vec<_>>(),
-    );
-    let per_replica: Vec<String> = replicas
-        .iter()
-        .map(|r| {
-            let mut pts: Vec<(f64, f64)> = rows
-                .iter()
-                .filter(|f| f[1].parse::<u32>().ok() == Some(*r))
-                .filter_map(|f| Some((f[3].parse().ok()?, f[4].parse().ok()?)))
-                .collect();
-            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let (t, u): (Vec<f64>, Vec<f64>) = pts.into_iter().unzip();
-            let c = gbm2d::analysis::fit::critical_angle(&t, &u);
-            format!("r{r}: {}", c.map_or("—".into(), |c| format!("{c:.1}°")))
-        })
-        .collect();
-    let (kmin, &(mmin, sdmin)) = means
-        .iter()
-        .enumerate()
-        .min_by(|a, b| a.1.0.total_cmp(&b.1.0))
-        .context("empty sweep")?;
-    let n = replicas.len().max(1) as f64;
-    let ends = [0, means.len() - 1];
-    let lower_end = *ends
-        .iter()
-        .min_by(|&&a, &&b| means[a].0.total_cmp(&means[b].0))
-        .unwrap_or(&0);
-    let (me, sde) = means[lower_end];
-    let se = ((sdmin * sdmin + sde * sde) / n).sqrt();
+    let m = minimum(&tests);
     md.push_str(&format!(
-        "\nMean curve: lowest mean UCS {mmin:.1} MPa at θ = {}°; critical angle (local quadratic through the minimum of the means) {}; per replica: {}.\n",
-        thetas[kmin],
-        crit.map_or("—".into(), |c| format!("{c:.1}°")),
-        per_replica.join(", ")
+        "\nMean curve: lowest mean UCS {:.1} MPa at θ = {}°; critical angle (local quadratic through the minimum of the means) {}; per replica: {}.\n",
+        m.ucs,
+        m.theta,
+        angle_text(m.critical),
+        m.per_replica
+            .iter()
+            .map(|(r, c)| format!("r{r}: {}", angle_text(*c)))
+            .collect::<Vec<_>>()
+            .join(", ")
     ));
-    if kmin != 0 && kmin + 1 != means.len() {
-        md.push_str(&format!(
-            "Interior minimum: {mmin:.1} MPa against {me:.1} MPa at θ = {}° (the lower end): difference {:.1} MPa, standard error of the difference {se:.1} MPa ({:.1} SE).\n",
-            thetas[lower_end],
-            me - mmin,
-            (me - mmin) / se.max(1e-12)
-        ));
-    } else {
-        md.push_str("The lowest mean is at an end of the swept range: no interior minimum.\n");
+    match m.interior {
+        Some((end, at, se)) => md.push_str(&format!(
+            "Interior minimum: {:.1} MPa against {end:.1} MPa at θ = {at}° (the lower end): difference {:.1} MPa, standard error of the difference {se:.1} MPa ({:.1} SE).\n",
+            m.ucs,
+            end - m.ucs,
+            (end - m.ucs) / se.max(1e-12)
+        )),
+        None => {
+            md.push_str("The lowest mean is at an end of the swept range: no interior minimum.\n")
+        }
     }
     if let Some(path) = args.get(3) {
-        let b = csv_rows(path)?;
-        for r in &replicas {
-            let tests: Vec<gbm2d::protocol::biaxial::BiaxialSummary> = b
-                .iter()
-                .filter(|f| f[1].parse::<u32>().ok() == Some(*r))
-                .filter_map(|f| {
-                    Some(gbm2d::protocol::biaxial::BiaxialSummary {
-                        confining_stress: f[2].parse::<f64>().ok()? * 1e6,
-                        peak_axial_stress: f[3].parse::<f64>().ok()? * 1e6,
-                        peak_strain: f[5].parse().ok()?,
-                        stop: if f[4] == "true" {
-                            gbm2d::protocol::platens::StopReason::PostPeak
-                        } else {
-                            gbm2d::protocol::platens::StopReason::StrainLimit
-                        },
-                        steps: f[6].parse().ok()?,
-                    })
-                })
-                .collect();
-            if tests.is_empty() {
-                continue;
-            }
+        for (r, tests) in biaxial_by_replica(path)? {
             let peaks: Vec<String> = tests
                 .iter()
                 .map(|t| {
@@ -947,7 +1107,291 @@ fn sweep_summary(args: &[String]) -> anyhow::Result<()> {
     }
     std::fs::create_dir_all(&out)?;
     std::fs::write(out.join("sweep.md"), &md)?;
-    std::fs::write(out.join("sweep.svg"), sweep_figure(&args[1], &by_theta))?;
+    let series = [Series::of("the sweep", "#0072b2", &tests)];
+    std::fs::write(out.join("sweep.svg"), sweep_figure(&args[1], &series))?;
+    println!("{md}");
+    Ok(())
+}
+
+/// One model of a side-by-side comparison.
+struct Model {
+    label: String,
+    /// R = 1 specimens of a `run` file: the cell's rows.
+    isotropic: Vec<Vec<(String, f64)>>,
+    sweep: Vec<SweepTest>,
+    /// φ [°] from the first replica's biaxial envelope.
+    phi: Option<f64>,
+}
+
+impl Model {
+    /// `LABEL SWEEP.csv RUN.csv|- CELL BIAXIAL.csv|-` at aspect ratio `r`.
+    fn load(a: &[String], r: f64) -> anyhow::Result<Self> {
+        let isotropic = if a[2] == "-" {
+            Vec::new()
+        } else {
+            let text =
+                std::fs::read_to_string(&a[2]).with_context(|| format!("cannot read {}", a[2]))?;
+            let header: Vec<&str> = text.lines().next().unwrap_or_default().split(',').collect();
+            text.lines()
+                .skip(1)
+                .filter(|l| l.split(',').next() == Some(a[3].as_str()))
+                .map(|l| {
+                    header
+                        .iter()
+                        .zip(l.split(','))
+                        .filter_map(|(h, v)| Some((h.to_string(), v.parse().ok()?)))
+                        .collect()
+                })
+                .collect()
+        };
+        anyhow::ensure!(
+            a[2] == "-" || !isotropic.is_empty(),
+            "{}: no row of cell {:?}",
+            a[2],
+            a[3]
+        );
+        let phi = if a[4] == "-" {
+            None
+        } else {
+            biaxial_by_replica(&a[4])?
+                .first()
+                .and_then(|(_, t)| biaxial::envelope(t))
+                .map(|(phi, _, _)| phi.to_degrees())
+        };
+        Ok(Model {
+            label: a[0].clone(),
+            isotropic,
+            sweep: sweep_tests(&a[1], r)?,
+            phi,
+        })
+    }
+
+    /// "mean ± sd" of a column of the R = 1 rows, "—" without them.
+    fn isotropic_text(&self, column: &str, scale: f64, d: usize) -> String {
+        let v: Vec<f64> = self
+            .isotropic
+            .iter()
+            .filter_map(|row| row.iter().find(|(h, _)| h == column).map(|c| scale * c.1))
+            .collect();
+        if v.is_empty() {
+            return "—".into();
+        }
+        let (m, sd) = gbm2d::analysis::fit::mean_sd(&v);
+        format!("{m:.d$} ± {sd:.d$}")
+    }
+}
+
+/// Models side by side with the paper: their R = 1 properties (Table 2's targets beside them),
+/// φ and 45° − φ/2, UCS(θ) and the shear share per θ, and where UCS is lowest; a figure of the
+/// sweeps on one set of axes.
+fn side_by_side(args: &[String]) -> anyhow::Result<()> {
+    let usage = "usage: factorial side-by-side OUT_DIR TITLE R (LABEL SWEEP.csv RUN.csv|- CELL BIAXIAL.csv|-)...";
+    anyhow::ensure!(
+        args.len() > 3 && (args.len() - 3).is_multiple_of(5),
+        "{usage}"
+    );
+    let out = PathBuf::from(&args[0]);
+    let r: f64 = args[2].parse().context(usage)?;
+    let models: Vec<Model> = args[3..]
+        .chunks(5)
+        .map(|a| Model::load(a, r))
+        .collect::<anyhow::Result<_>>()?;
+    let t2 = Study::quick().calibration;
+    let cols = models.len() + 1;
+    let mut md = format!(
+        "# {}\n\nMade by `cargo run --release --example factorial -- side-by-side {}` (columns: models; \
+         rows: the R = 1 specimens' properties where a run file is given, φ from replica 0's \
+         biaxial envelope where a biaxial file is given, the R = {r} sweep's replica mean ± sample sd \
+         per θ, where UCS is lowest).\n\n![the sweeps side by side](side_by_side.svg)\n\n\
+         | | paper |{}\n|---|{}\n",
+        args[1],
+        args.iter()
+            .map(|a| if a.contains(' ') {
+                format!("{a:?}")
+            } else {
+                a.clone()
+            })
+            .collect::<Vec<_>>()
+            .join(" "),
+        models
+            .iter()
+            .map(|m| format!(" {} |", m.label))
+            .collect::<String>(),
+        "---|".repeat(cols)
+    );
+    let mut row = |name: &str, paper: String, cells: Vec<String>| {
+        md.push_str(&format!("| {name} | {paper} | {} |\n", cells.join(" | ")));
+    };
+    let iso =
+        |c: &str, s: f64, d: usize| models.iter().map(|m| m.isotropic_text(c, s, d)).collect();
+    row(
+        "R = 1 specimens (replicas)",
+        "—".into(),
+        models
+            .iter()
+            .map(|m| match m.isotropic.len() {
+                0 => "— (its own calibration: its report)".into(),
+                n => n.to_string(),
+            })
+            .collect(),
+    );
+    let pm = |v: f64, tol: f64, d: usize| format!("{v:.d$} ± {tol:.d$}");
+    let (e, nu) = (t2.young_modulus * 1e-9, t2.poisson_ratio);
+    let (ucs, st) = (t2.ucs * 1e-6, t2.tensile_strength * 1e-6);
+    // (row, the paper's value, run-file column, scale, decimals)
+    for (name, paper, column, scale, d) in [
+        (
+            "E (GPa)",
+            pm(e, t2.young_modulus_tolerance * 1e-9, 1),
+            "young_gpa",
+            1.0,
+            1,
+        ),
+        (
+            "ν",
+            pm(nu, t2.poisson_ratio_tolerance, 2),
+            "poisson",
+            1.0,
+            3,
+        ),
+        (
+            "UCS (MPa)",
+            pm(ucs, t2.ucs_tolerance * 1e-6, 0),
+            "ucs_mpa",
+            1.0,
+            1,
+        ),
+        (
+            "Brazilian σt (MPa)",
+            pm(st, t2.tensile_strength_tolerance * 1e-6, 2),
+            "tensile_mpa",
+            1.0,
+            2,
+        ),
+        (
+            "UCS/σt",
+            format!("{:.1}", ucs / st),
+            "ucs_over_tensile",
+            1.0,
+            1,
+        ),
+        (
+            "direct tension (MPa)",
+            "—".into(),
+            "direct_tension_mpa",
+            1.0,
+            2,
+        ),
+        (
+            "shear cracks at the UCS stop, R = 1 (%)",
+            "—".into(),
+            "shear_share",
+            100.0,
+            2,
+        ),
+    ] {
+        row(name, paper, iso(column, scale, d));
+    }
+    row(
+        "φ, biaxial envelope of replica 0 (°)",
+        "40–50 (assumed)".into(),
+        models
+            .iter()
+            .map(|m| m.phi.map_or("—".into(), |p| format!("{p:.1}")))
+            .collect(),
+    );
+    row(
+        "45° − φ/2 (°)",
+        "20–25".into(),
+        models
+            .iter()
+            .map(|m| {
+                m.phi
+                    .map_or("—".into(), |p| format!("{:.1}", 45.0 - 0.5 * p))
+            })
+            .collect(),
+    );
+    let mut thetas: Vec<f64> = models
+        .iter()
+        .flat_map(|m| m.sweep.iter().map(|t| t.theta))
+        .collect();
+    thetas.sort_by(f64::total_cmp);
+    thetas.dedup();
+    for (name, field, scale, d) in [
+        (
+            "UCS",
+            (|t: &SweepTest| t.ucs) as fn(&SweepTest) -> f64,
+            1.0,
+            1,
+        ),
+        ("shear cracks (%)", |t: &SweepTest| t.shear, 100.0, 2),
+    ] {
+        for &th in &thetas {
+            let cells = models
+                .iter()
+                .map(|m| {
+                    let at: Vec<&SweepTest> = m.sweep.iter().filter(|t| t.theta == th).collect();
+                    if at.is_empty() {
+                        "—".into()
+                    } else {
+                        format!("{} (n {})", mean_sd_text(&at, field, scale, d), at.len())
+                    }
+                })
+                .collect();
+            row(&format!("R = {r}, θ = {th}°: {name}"), String::new(), cells);
+        }
+    }
+    let minima: Vec<Minimum> = models.iter().map(|m| minimum(&m.sweep)).collect();
+    row(
+        "lowest mean UCS at θ (°)",
+        "20–30 (T1)".into(),
+        minima.iter().map(|m| format!("{}", m.theta)).collect(),
+    );
+    row(
+        "critical angle, mean curve (per replica)",
+        "20–27° (T6)".into(),
+        minima
+            .iter()
+            .map(|m| {
+                format!(
+                    "{} ({})",
+                    angle_text(m.critical),
+                    m.per_replica
+                        .iter()
+                        .map(|(_, c)| angle_text(*c))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            })
+            .collect(),
+    );
+    row(
+        "interior minimum below the lower end",
+        "yes".into(),
+        minima
+            .iter()
+            .map(|m| match m.interior {
+                Some((end, at, se)) => format!(
+                    "by {:.1} MPa against θ = {at}° ({:.1} standard errors)",
+                    end - m.ucs,
+                    (end - m.ucs) / se.max(1e-12)
+                ),
+                None => "no: lowest at an end".into(),
+            })
+            .collect(),
+    );
+    std::fs::create_dir_all(&out)?;
+    std::fs::write(out.join("side_by_side.md"), &md)?;
+    let colours = ["#0072b2", "#d55e00", "#009e73", "#cc79a7"];
+    let series: Vec<Series> = models
+        .iter()
+        .zip(colours.iter().cycle())
+        .map(|(m, c)| Series::of(&m.label, c, &m.sweep))
+        .collect();
+    std::fs::write(
+        out.join("side_by_side.svg"),
+        sweep_figure(&args[1], &series),
+    )?;
     println!("{md}");
     Ok(())
 }
@@ -961,6 +1405,7 @@ fn main() -> anyhow::Result<()> {
         Some("sweep") => sweep(&args[1..]),
         Some("biaxial") => biaxial_tests(&args[1..]),
         Some("sweep-summary") => sweep_summary(&args[1..]),
+        Some("side-by-side") => side_by_side(&args[1..]),
         _ => anyhow::bail!("usage: factorial run … | factorial summarize … (see the file's doc)"),
     }
 }

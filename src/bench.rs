@@ -7,7 +7,6 @@
 //! study's own loading, to its stop: the cost of one UCS instance of that study at its resolution.
 
 use crate::config::{Approach, Study};
-use crate::contact::assignment::NewContacts;
 use crate::contact::assignment::{MaterialTable, Materials, Multipliers};
 use crate::error::{Error, IoContext, Result};
 use crate::geometry::mtm::{Mtm, transform_cells};
@@ -18,7 +17,7 @@ use crate::pipeline::cache::{BENCH_STAGE, Cache};
 use crate::pipeline::key::{FORMAT, KeyRecord};
 use crate::pipeline::{StageKind, executor::environment};
 use crate::protocol::platens::{BOTTOM, StopReason, TOP, add_platens};
-use crate::protocol::uniaxial;
+use crate::protocol::{Rig, uniaxial};
 use crate::solver::{PhaseTimes, Solver};
 use crate::units::THICKNESS;
 use indicatif::ProgressBar;
@@ -218,14 +217,7 @@ fn uncalibrated(study: &Study) -> MaterialTable {
 /// An assembled specimen between platens with the study's uncalibrated materials (not timed).
 pub fn loaded(study: &Study, spec: &AssembledSpecimen) -> Bench {
     let table = uncalibrated(study);
-    let rmin = spec.radii.iter().copied().fold(f64::INFINITY, f64::min);
-    let mut s = Solver::new(
-        spec.balls(study.particles.density),
-        Vec::new(),
-        spec.contacts(&table),
-        NewContacts::from_table(&table),
-        uniaxial::settings(&study.loading, rmin),
-    );
+    let mut s = Rig::of(study, &table, &ProgressBar::hidden()).solver(spec);
     let width = uniaxial::spec_width(spec);
     let length0 = add_platens(&mut s, 0.25 * width);
     Bench {
@@ -452,14 +444,7 @@ pub fn approach(velocity: f64, until_mpa: f64, spec: &AssembledSpecimen) -> Resu
 pub fn ucs(study: &Study, spec: &AssembledSpecimen, bar: &ProgressBar) -> Result<UcsBench> {
     let table = uncalibrated(study);
     let t0 = Instant::now();
-    let (run, summary, s) = uniaxial::run(
-        spec,
-        &table,
-        &study.loading,
-        study.particles.density,
-        0,
-        bar,
-    )?;
+    let (run, summary, s) = uniaxial::run(spec, &Rig::of(study, &table, bar), 0)?;
     let wall = t0.elapsed().as_secs_f64();
     Ok(UcsBench {
         balls: s.balls.len(),

@@ -1389,9 +1389,257 @@ fn validate(r: RawStudy, source: &str) -> Result<Study> {
     })
 }
 
+/// Every key a study file may hold, as dotted paths without array indices
+/// (`minerals.fj_emod_gpa`, `sweep.aspect_ratios`), read from the file schema itself: the raw
+/// types are deserialized from a tracer that records each field they ask for, so a field added to
+/// the schema is listed without anyone listing it (the cache-key contract test edits each one).
+pub fn study_keys() -> Vec<String> {
+    let mut keys = Vec::new();
+    // The tracer hands every field a placeholder; the values are thrown away.
+    let _ = RawStudy::deserialize(KeyTracer {
+        path: String::new(),
+        keys: &mut keys,
+    });
+    keys.sort();
+    keys.dedup();
+    keys
+}
+
+/// A deserializer that records the path of every leaf its caller asks for and answers each with
+/// a placeholder: a struct yields each of its fields, an option its content, a sequence one
+/// element, an enum its first variant.
+struct KeyTracer<'k> {
+    path: String,
+    keys: &'k mut Vec<String>,
+}
+
+impl KeyTracer<'_> {
+    fn leaf(self) {
+        self.keys.push(self.path);
+    }
+}
+
+type TraceError = serde::de::value::Error;
+
+macro_rules! trace_leaf {
+    ($($method:ident => $visit:ident($($value:expr)?)),* $(,)?) => {
+        $(fn $method<V: serde::de::Visitor<'de>>(self, v: V) -> std::result::Result<V::Value, TraceError> {
+            self.leaf();
+            v.$visit($($value)?)
+        })*
+    };
+}
+
+impl<'de> serde::Deserializer<'de> for KeyTracer<'_> {
+    type Error = TraceError;
+
+    trace_leaf! {
+        deserialize_any => visit_unit(),
+        deserialize_bool => visit_bool(false),
+        deserialize_i8 => visit_i64(1),
+        deserialize_i16 => visit_i64(1),
+        deserialize_i32 => visit_i64(1),
+        deserialize_i64 => visit_i64(1),
+        deserialize_u8 => visit_u64(1),
+        deserialize_u16 => visit_u64(1),
+        deserialize_u32 => visit_u64(1),
+        deserialize_u64 => visit_u64(1),
+        deserialize_f32 => visit_f64(1.0),
+        deserialize_f64 => visit_f64(1.0),
+        deserialize_char => visit_char('x'),
+        deserialize_str => visit_str("x"),
+        deserialize_string => visit_str("x"),
+        deserialize_bytes => visit_bytes(b"x"),
+        deserialize_byte_buf => visit_bytes(b"x"),
+        deserialize_unit => visit_unit(),
+        deserialize_identifier => visit_str("x"),
+        deserialize_ignored_any => visit_unit(),
+    }
+
+    fn deserialize_option<V: serde::de::Visitor<'de>>(
+        self,
+        v: V,
+    ) -> std::result::Result<V::Value, TraceError> {
+        v.visit_some(self)
+    }
+
+    fn deserialize_unit_struct<V: serde::de::Visitor<'de>>(
+        self,
+        _: &'static str,
+        v: V,
+    ) -> std::result::Result<V::Value, TraceError> {
+        self.deserialize_unit(v)
+    }
+
+    fn deserialize_newtype_struct<V: serde::de::Visitor<'de>>(
+        self,
+        _: &'static str,
+        v: V,
+    ) -> std::result::Result<V::Value, TraceError> {
+        v.visit_newtype_struct(self)
+    }
+
+    fn deserialize_seq<V: serde::de::Visitor<'de>>(
+        self,
+        v: V,
+    ) -> std::result::Result<V::Value, TraceError> {
+        v.visit_seq(OneElement { tracer: Some(self) })
+    }
+
+    fn deserialize_tuple<V: serde::de::Visitor<'de>>(
+        self,
+        _: usize,
+        v: V,
+    ) -> std::result::Result<V::Value, TraceError> {
+        self.deserialize_seq(v)
+    }
+
+    fn deserialize_tuple_struct<V: serde::de::Visitor<'de>>(
+        self,
+        _: &'static str,
+        _: usize,
+        v: V,
+    ) -> std::result::Result<V::Value, TraceError> {
+        self.deserialize_seq(v)
+    }
+
+    fn deserialize_map<V: serde::de::Visitor<'de>>(
+        self,
+        v: V,
+    ) -> std::result::Result<V::Value, TraceError> {
+        self.leaf();
+        v.visit_map(serde::de::value::MapDeserializer::new(std::iter::empty::<(
+            (),
+            (),
+        )>()))
+    }
+
+    fn deserialize_struct<V: serde::de::Visitor<'de>>(
+        self,
+        _: &'static str,
+        fields: &'static [&'static str],
+        v: V,
+    ) -> std::result::Result<V::Value, TraceError> {
+        v.visit_map(Fields {
+            fields: fields.iter(),
+            tracer: self,
+        })
+    }
+
+    fn deserialize_enum<V: serde::de::Visitor<'de>>(
+        self,
+        _: &'static str,
+        variants: &'static [&'static str],
+        v: V,
+    ) -> std::result::Result<V::Value, TraceError> {
+        self.leaf();
+        let first = variants.first().copied().unwrap_or_default();
+        v.visit_enum(serde::de::IntoDeserializer::<TraceError>::into_deserializer(first))
+    }
+}
+
+/// A struct's fields, each value traced at `path.field`.
+struct Fields<'k> {
+    fields: std::slice::Iter<'static, &'static str>,
+    tracer: KeyTracer<'k>,
+}
+
+impl<'de> serde::de::MapAccess<'de> for Fields<'_> {
+    type Error = TraceError;
+
+    fn next_key_seed<K: serde::de::DeserializeSeed<'de>>(
+        &mut self,
+        seed: K,
+    ) -> std::result::Result<Option<K::Value>, TraceError> {
+        match self.fields.clone().next() {
+            Some(f) => seed
+                .deserialize(serde::de::IntoDeserializer::<TraceError>::into_deserializer(*f))
+                .map(Some),
+            None => Ok(None),
+        }
+    }
+
+    fn next_value_seed<S: serde::de::DeserializeSeed<'de>>(
+        &mut self,
+        seed: S,
+    ) -> std::result::Result<S::Value, TraceError> {
+        let field = self.fields.next().copied().unwrap_or_default();
+        let path = if self.tracer.path.is_empty() {
+            field.to_string()
+        } else {
+            format!("{}.{field}", self.tracer.path)
+        };
+        seed.deserialize(KeyTracer {
+            path,
+            keys: self.tracer.keys,
+        })
+    }
+}
+
+/// A sequence of one element, traced at the sequence's own path.
+struct OneElement<'k> {
+    tracer: Option<KeyTracer<'k>>,
+}
+
+impl<'de> serde::de::SeqAccess<'de> for OneElement<'_> {
+    type Error = TraceError;
+
+    fn next_element_seed<S: serde::de::DeserializeSeed<'de>>(
+        &mut self,
+        seed: S,
+    ) -> std::result::Result<Option<S::Value>, TraceError> {
+        self.tracer.take().map(|t| seed.deserialize(t)).transpose()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The traced keys hold every key the quick study sets, and the defaulted keys it leaves out.
+    #[test]
+    fn study_keys_hold_every_key_of_the_quick_study_and_the_defaulted_ones() {
+        let keys = study_keys();
+        fn walk(v: &toml::Value, path: &str, out: &mut Vec<String>) {
+            match v {
+                toml::Value::Table(t) => t.iter().for_each(|(k, x)| {
+                    walk(
+                        x,
+                        &if path.is_empty() {
+                            k.clone()
+                        } else {
+                            format!("{path}.{k}")
+                        },
+                        out,
+                    )
+                }),
+                toml::Value::Array(a) if a.iter().all(toml::Value::is_table) && !a.is_empty() => {
+                    a.iter().for_each(|x| walk(x, path, out))
+                }
+                _ => out.push(path.to_string()),
+            }
+        }
+        let mut quick = Vec::new();
+        walk(&toml::from_str(QUICK_STUDY).unwrap(), "", &mut quick);
+        quick.sort();
+        quick.dedup();
+        for k in &quick {
+            assert!(keys.contains(k), "{k} is not traced");
+        }
+        for k in [
+            "export.ucs_series_states",
+            "particles.bonding_gap_ratio",
+            "name",
+        ] {
+            assert!(keys.contains(&k.to_string()), "{k} missing from {keys:?}");
+        }
+        assert!(
+            keys.len() > quick.len(),
+            "{} keys, the quick study has {}",
+            keys.len(),
+            quick.len()
+        );
+    }
 
     #[test]
     fn shipped_studies_validate() {

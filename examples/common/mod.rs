@@ -67,16 +67,14 @@ pub fn two_tests(
 ) -> anyhow::Result<(UcsSummary, UcsSummary)> {
     let spec = specimen(file)?;
     let bar = indicatif::ProgressBar::hidden();
-    let run = |l| {
-        uniaxial::run(
-            &spec,
-            &calibrated.table,
-            l,
-            study.particles.density,
-            0,
-            &bar,
-        )
-        .map(|(_, s, _)| s)
+    let run = |loading| {
+        let rig = gbm2d::protocol::Rig {
+            table: &calibrated.table,
+            loading,
+            density: study.particles.density,
+            progress: &bar,
+        };
+        uniaxial::run(&spec, &rig, 0).map(|(_, s, _)| s)
     };
     let (x, y) = rayon::join(|| run(a), || run(b));
     Ok((x?, y?))

@@ -23,7 +23,8 @@
 //! draws fixed, raising φ_S turns bonded joints into slit ones and nothing else, so the calibration
 //! sees a smooth response (common random numbers).
 
-use super::flat_joint::{FlatJointParams, Installation};
+use super::JointParams;
+use super::flat_joint::Installation;
 use super::smooth_joint::SmoothJointParams;
 use super::{FlatJoint, Law, Linear, SmoothJoint};
 use crate::config::{
@@ -132,6 +133,22 @@ pub struct GroupValues {
     pub friction_angle: f64,
     /// Friction coefficient [-].
     pub friction: f64,
+}
+
+impl GroupValues {
+    /// The per-unit-area values of a contact between balls of radii `r1`, `r2` [m]:
+    /// k_n = E*/(R1 + R2), k_s = k_n/κ*.
+    pub fn joint_params(&self, r1: f64, r2: f64) -> JointParams {
+        let kn = self.emod / (r1 + r2);
+        JointParams {
+            kn,
+            ks: kn / self.kratio,
+            tensile: self.tensile,
+            cohesion: self.cohesion,
+            tan_friction_angle: self.friction_angle.tan(),
+            friction: self.friction,
+        }
+    }
 }
 
 /// Every contact group's values: n minerals and n(n+1)/2 mineral pairs (14 groups for n = 4).
@@ -313,15 +330,7 @@ impl MaterialTable {
         r2: f64,
         installation: Installation,
     ) -> FlatJoint {
-        let kn = v.emod / (r1 + r2);
-        let params = FlatJointParams {
-            kn,
-            ks: kn / v.kratio,
-            tensile: v.tensile,
-            cohesion: v.cohesion,
-            tan_friction_angle: v.friction_angle.tan(),
-            friction: v.friction,
-        };
+        let params = v.joint_params(r1, r2);
         let mut joint = FlatJoint::new(params, r1, r2, elements, radius_multiplier, installation);
         joint.point_when_broken = self.point_contacts_when_broken;
         joint
@@ -330,14 +339,8 @@ impl MaterialTable {
     /// A bonded smooth joint between minerals `a` and `b` with joint normal `normal`.
     pub fn smooth_joint(&self, a: usize, b: usize, r1: f64, r2: f64, normal: Point) -> SmoothJoint {
         let v = &self.boundaries[pair_index(a, b, self.minerals.len())];
-        let kn = v.emod / (r1 + r2);
         let params = SmoothJointParams {
-            kn,
-            ks: kn / v.kratio,
-            tensile: v.tensile,
-            cohesion: v.cohesion,
-            tan_friction_angle: v.friction_angle.tan(),
-            friction: v.friction,
+            joint: v.joint_params(r1, r2),
             tan_dilation: self.dilation_angle.tan(),
         };
         SmoothJoint::bonded(params, r1, r2, normal)
@@ -409,7 +412,7 @@ impl NewContacts {
             }
             NewContactModel::FlatJoint => {
                 let kn = e / (r1 + r2);
-                let params = FlatJointParams {
+                let params = JointParams {
                     kn,
                     ks: kn / self.kratio,
                     tensile: 0.0,
@@ -586,13 +589,13 @@ mod tests {
         let Law::SmoothJoint(sj) = own.bond(0, Some((2, n)), r1, r2, 0.0, 0.5) else {
             panic!("a smooth boundary is a smooth joint")
         };
-        assert_eq!(sj.params.ks, sj.params.kn);
+        assert_eq!(sj.params.joint.ks, sj.params.joint.kn);
         assert!(sj.bonded);
         let paper = table_with(FarPairs::Bonded, BoundaryKinematics::Smooth, None);
         let Law::SmoothJoint(sj) = paper.bond(0, Some((2, n)), r1, r2, 0.0, 0.5) else {
             panic!("a smooth boundary is a smooth joint")
         };
-        assert!((sj.params.kn / sj.params.ks - 3.75).abs() < 1e-12);
+        assert!((sj.params.joint.kn / sj.params.joint.ks - 3.75).abs() < 1e-12);
     }
 
     #[test]

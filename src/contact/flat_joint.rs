@@ -39,34 +39,19 @@
 //!
 //! **References.** Potyondy (2012, 2015) flat-joint model; PFC 6/7 `cmflatjoint`; physics.md §2.
 
-use super::{ContactLaw, ElementBreak, Kinematics, Mode, Response, Stiffness, coulomb};
+use super::{
+    ContactLaw, ElementBreak, JointParams, Kinematics, Mode, Response, Stiffness, coulomb,
+};
 use crate::units::THICKNESS;
 
 /// Largest number of elements per interface.
 pub const MAX_ELEMENTS: usize = 4;
 
-/// Strength and stiffness of a flat joint.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct FlatJointParams {
-    /// Normal stiffness per unit area k_n [Pa/m].
-    pub kn: f64,
-    /// Shear stiffness per unit area k_s [Pa/m].
-    pub ks: f64,
-    /// Tensile strength σ_c [Pa].
-    pub tensile: f64,
-    /// Cohesion c [Pa].
-    pub cohesion: f64,
-    /// tan φ of the friction angle [-].
-    pub tan_friction_angle: f64,
-    /// Friction coefficient μ [-].
-    pub friction: f64,
-}
-
 /// Flat joint: geometry, parameters and state.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FlatJoint {
     /// Stiffness and strength.
-    pub params: FlatJointParams,
+    pub params: JointParams,
     /// Interface half-length R [m].
     pub half_length: f64,
     /// Number of elements N [-].
@@ -102,7 +87,7 @@ impl FlatJoint {
     /// A stress-free joint between balls of radii r1, r2 [m] with interface half-length
     /// λ min(r1, r2) (λ = `radius_multiplier` [-]).
     pub fn new(
-        params: FlatJointParams,
+        params: JointParams,
         r1: f64,
         r2: f64,
         elements: u8,
@@ -128,7 +113,7 @@ impl FlatJoint {
     }
 
     /// A fully bonded joint with λ = 1.
-    pub fn bonded(params: FlatJointParams, r1: f64, r2: f64, elements: u8) -> FlatJoint {
+    pub fn bonded(params: JointParams, r1: f64, r2: f64, elements: u8) -> FlatJoint {
         FlatJoint::new(params, r1, r2, elements, 1.0, Installation::Bonded)
     }
 
@@ -199,6 +184,88 @@ impl FlatJoint {
     }
 }
 
+/// What one evaluation loads the interface with: gap g_s [m] and bend θ_b [rad] at the centre,
+/// shear increment [m], element length [m] and element area [m²].
+struct Loads {
+    g: f64,
+    th: f64,
+    ds: f64,
+    ell: f64,
+    area: f64,
+}
+
+impl FlatJoint {
+    /// The shear force sum when every element is bonded and holds under `l`, each element's new
+    /// shear force stored; `None` (nothing stored) when an element is unbonded or would break.
+    #[inline(always)]
+    fn intact_shear(&mut self, l: &Loads, n: usize) -> Option<f64> {
+        let p = self.params;
+        if self.bonded != ((1u16 << n) - 1) as u8 {
+            return None;
+        }
+        let ks_area = p.ks * l.area;
+        let mut trials = [0.0; MAX_ELEMENTS];
+        let mut fs_sum = 0.0;
+        for (e, trial) in trials.iter_mut().enumerate().take(n) {
+            let sigma = p.kn * (l.g - l.th * self.offset(e, l.ell));
+            *trial = self.shear[e] - ks_area * l.ds;
+            if sigma >= p.tensile
+                || trial.abs() >= (p.cohesion - sigma * p.tan_friction_angle) * l.area
+            {
+                return None;
+            }
+            fs_sum += *trial;
+        }
+        // Elements beyond n stay at their initial 0.0, as `trials` holds them.
+        self.shear = trials;
+        Some(fs_sum)
+    }
+
+    /// Element by element under `l`: each bonded element checked for breakage, each element's
+    /// normal force and moment integrated over its loaded part, shear forces updated. Returns
+    /// (F_n, F_s, M, elements broken now, those of them in shear).
+    #[inline(always)]
+    fn element_sums(&mut self, l: &Loads, n: usize) -> (f64, f64, f64, u8, u8) {
+        let p = self.params;
+        let ks_area = p.ks * l.area;
+        let (mut fn_sum, mut fs_sum, mut m_sum) = (0.0, 0.0, 0.0);
+        let (mut broken, mut in_shear) = (0u8, 0u8);
+        for e in 0..n {
+            let a = -self.half_length + e as f64 * l.ell;
+            let b = a + l.ell;
+            let bit = 1u8 << e;
+            let trial = self.shear[e] - ks_area * l.ds;
+            let mut bonded = self.bonded & bit != 0;
+            if bonded {
+                let sigma = p.kn * (l.g - l.th * self.offset(e, l.ell));
+                if sigma >= p.tensile {
+                    bonded = false;
+                    broken |= bit;
+                } else if trial.abs() >= (p.cohesion - sigma * p.tan_friction_angle) * l.area {
+                    bonded = false;
+                    broken |= bit;
+                    in_shear |= bit;
+                }
+                self.bonded &= !(broken & bit);
+            }
+            let (fne, me) = self.element_load(a, b, bonded);
+            let fs = if bonded {
+                trial
+            } else if broken & bit != 0 && in_shear & bit == 0 {
+                // A tension break leaves no shear force.
+                0.0
+            } else {
+                coulomb(trial, p.friction * (-fne).max(0.0))
+            };
+            self.shear[e] = fs;
+            fn_sum += fne;
+            fs_sum += fs;
+            m_sum += me;
+        }
+        (fn_sum, fs_sum, m_sum, broken, in_shear)
+    }
+}
+
 impl ContactLaw for FlatJoint {
     #[inline(always)]
     fn respond(&mut self, k: &Kinematics) -> Response {
@@ -215,74 +282,25 @@ impl ContactLaw for FlatJoint {
         let n = self.elements as usize;
         let ell = self.element_length();
         let area = ell * THICKNESS;
-        let p = self.params;
         let (g, th) = (self.gap, self.bend);
-        let kt = p.kn * THICKNESS;
-        let ks_area = p.ks * area;
-        let full = ((1u16 << n) - 1) as u8;
-        let (mut fs_sum, mut broken, mut in_shear) = (0.0, 0u8, 0u8);
-        // An intact joint whose elements all hold: the element sums have the closed forms
-        // F_n = k_n A g_s and M = −k_n I θ_b (A = 2Rt), so no interval integral is needed.
-        let mut intact = self.bonded == full;
-        if intact {
-            let mut trials = [0.0; MAX_ELEMENTS];
-            for (e, trial) in trials.iter_mut().enumerate().take(n) {
-                let sigma = p.kn * (g - th * self.offset(e, ell));
-                *trial = self.shear[e] - ks_area * ds;
-                if sigma >= p.tensile
-                    || trial.abs() >= (p.cohesion - sigma * p.tan_friction_angle) * area
-                {
-                    intact = false;
-                    break;
-                }
-                fs_sum += *trial;
-            }
-            if intact {
-                // Elements beyond n stay at their initial 0.0, as `trials` holds them.
-                self.shear = trials;
-            }
-        }
-        let (fn_sum, m_sum) = if intact {
-            (
-                kt * 2.0 * self.half_length * g,
-                -p.kn * self.bending_inertia() * th,
-            )
-        } else {
-            fs_sum = 0.0;
-            let (mut fn_sum, mut m_sum) = (0.0, 0.0);
-            for e in 0..n {
-                let a = -self.half_length + e as f64 * ell;
-                let b = a + ell;
-                let bit = 1u8 << e;
-                let trial = self.shear[e] - ks_area * ds;
-                let mut bonded = self.bonded & bit != 0;
-                if bonded {
-                    let sigma = p.kn * (g - th * self.offset(e, ell));
-                    if sigma >= p.tensile {
-                        bonded = false;
-                        broken |= bit;
-                    } else if trial.abs() >= (p.cohesion - sigma * p.tan_friction_angle) * area {
-                        bonded = false;
-                        broken |= bit;
-                        in_shear |= bit;
-                    }
-                    self.bonded &= !(broken & bit);
-                }
-                let (fne, me) = self.element_load(a, b, bonded);
-                let fs = if bonded {
-                    trial
-                } else if broken & bit != 0 && in_shear & bit == 0 {
-                    // A tension break leaves no shear force.
-                    0.0
-                } else {
-                    coulomb(trial, p.friction * (-fne).max(0.0))
-                };
-                self.shear[e] = fs;
-                fn_sum += fne;
-                fs_sum += fs;
-                m_sum += me;
-            }
-            (fn_sum, m_sum)
+        let loads = Loads {
+            g,
+            th,
+            ds,
+            ell,
+            area,
+        };
+        let (fn_sum, fs_sum, m_sum, broken, in_shear) = match self.intact_shear(&loads, n) {
+            // An intact joint whose elements all hold: the element sums have the closed forms
+            // F_n = k_n A g_s and M = −k_n I θ_b (A = 2Rt), so no interval integral is needed.
+            Some(fs_sum) => (
+                self.params.kn * THICKNESS * 2.0 * self.half_length * g,
+                fs_sum,
+                -self.params.kn * self.bending_inertia() * th,
+                0,
+                0,
+            ),
+            None => self.element_sums(&loads, n),
         };
         let m_sum = if point {
             self.bend = bend;
@@ -368,7 +386,7 @@ mod tests {
     /// from pure tension to pure bending; they agree to rounding (a few ulps of the largest term).
     #[test]
     fn an_intact_joint_gives_the_element_sums_of_its_interval_integrals() {
-        let params = FlatJointParams {
+        let params = JointParams {
             kn: 1.5e14,
             ks: 1e14,
             tensile: f64::INFINITY,

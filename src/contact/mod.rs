@@ -26,6 +26,24 @@ pub use kinematics::{
 pub use linear::Linear;
 pub use smooth_joint::SmoothJoint;
 
+/// Stiffness and strength per unit area of a bonded interface: a flat joint's, and a smooth
+/// joint's before its dilation.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct JointParams {
+    /// Normal stiffness per unit area k_n [Pa/m].
+    pub kn: f64,
+    /// Shear stiffness per unit area k_s [Pa/m].
+    pub ks: f64,
+    /// Tensile strength σ_c [Pa].
+    pub tensile: f64,
+    /// Cohesion c [Pa].
+    pub cohesion: f64,
+    /// tan φ of the friction angle [-].
+    pub tan_friction_angle: f64,
+    /// Friction coefficient μ [-].
+    pub friction: f64,
+}
+
 /// Breakage mode of a bond or bond element.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Mode {

@@ -25,25 +25,18 @@
 //!
 //! **References.** Mas Ivars et al. (2011); PFC 7 `cmsmoothjoint`; physics.md §3.
 
-use super::{ContactLaw, ElementBreak, Kinematics, Mode, Response, Stiffness, coulomb, dot};
+use super::{
+    ContactLaw, ElementBreak, JointParams, Kinematics, Mode, Response, Stiffness, coulomb, dot,
+};
 use crate::geometry::Point;
 use crate::units::THICKNESS;
 
 /// Strength and stiffness of a smooth joint.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SmoothJointParams {
-    /// Normal stiffness per unit area k_n [Pa/m].
-    pub kn: f64,
-    /// Shear stiffness per unit area k_s [Pa/m].
-    pub ks: f64,
-    /// Tensile strength σ_c [Pa].
-    pub tensile: f64,
-    /// Cohesion c [Pa].
-    pub cohesion: f64,
-    /// tan φ [-].
-    pub tan_friction_angle: f64,
-    /// Friction coefficient μ [-].
-    pub friction: f64,
+    /// k_n, k_s, tensile strength, cohesion, tan φ and μ, as a flat joint's (flattened in files).
+    #[serde(flatten)]
+    pub joint: JointParams,
     /// tan ψ of the dilation angle [-].
     pub tan_dilation: f64,
 }
@@ -98,17 +91,17 @@ impl SmoothJoint {
     }
 
     fn unbonded_normal(&self) -> f64 {
-        self.params.kn * self.area * (self.opening - self.dilation).min(0.0)
+        self.params.joint.kn * self.area * (self.opening - self.dilation).min(0.0)
     }
 
     /// Coulomb rule with dilation for an unbonded joint; returns (F_n, F_s).
     fn slide(&mut self, trial: f64) -> (f64, f64) {
-        let ks = self.params.ks * self.area;
+        let ks = self.params.joint.ks * self.area;
         let fn_ = self.unbonded_normal();
         if fn_ >= 0.0 {
             return (fn_, 0.0);
         }
-        let limit = -self.params.friction * fn_;
+        let limit = -self.params.joint.friction * fn_;
         if trial.abs() > limit {
             let slip = if ks > 0.0 {
                 (trial.abs() - limit) / ks
@@ -127,18 +120,18 @@ impl ContactLaw for SmoothJoint {
     fn respond(&mut self, k: &Kinematics) -> Response {
         let t = self.tangent();
         self.opening += dot(k.increment, self.normal);
-        let ks = self.params.ks * self.area;
+        let ks = self.params.joint.ks * self.area;
         let trial = self.shear_force - ks * dot(k.increment, t);
         let (mut broken, mut in_shear) = (0u8, 0u8);
         let (fn_, fs) = if self.bonded {
-            let f = self.params.kn * self.area * self.opening;
+            let f = self.params.joint.kn * self.area * self.opening;
             let sigma = f / self.area;
-            if sigma >= self.params.tensile {
+            if sigma >= self.params.joint.tensile {
                 self.bonded = false;
                 broken = 1;
                 (self.unbonded_normal(), 0.0)
             } else if trial.abs() / self.area
-                >= self.params.cohesion - sigma * self.params.tan_friction_angle
+                >= self.params.joint.cohesion - sigma * self.params.joint.tan_friction_angle
             {
                 self.bonded = false;
                 broken = 1;
@@ -167,15 +160,15 @@ impl ContactLaw for SmoothJoint {
 
     fn stiffness(&self) -> Stiffness {
         Stiffness {
-            normal: self.params.kn * self.area,
-            shear: self.params.ks * self.area,
+            normal: self.params.joint.kn * self.area,
+            shear: self.params.joint.ks * self.area,
             rotational: 0.0,
         }
     }
 
     fn strain_energy(&self) -> f64 {
-        let kn = self.params.kn * self.area;
-        let ks = self.params.ks * self.area;
+        let kn = self.params.joint.kn * self.area;
+        let ks = self.params.joint.ks * self.area;
         let mut e = 0.0;
         if kn > 0.0 {
             e += 0.5 * self.normal_force * self.normal_force / kn;

@@ -9,9 +9,8 @@
 //! of the wall's active contact stiffnesses, capped at `MAX_SERVO_SPEED`.
 
 use super::platens::{self, BOTTOM, PlatenRun, Sides, StopReason, TOP};
-use crate::config::Loading;
+use super::rig::Rig;
 use crate::contact::ContactLaw;
-use crate::contact::assignment::MaterialTable;
 use crate::error::Result;
 use crate::model::Wall;
 use crate::packing::AssembledSpecimen;
@@ -105,13 +104,10 @@ impl Sides for Confinement {
 /// Run one biaxial test at confining stress `sigma3` [Pa].
 pub fn run(
     spec: &AssembledSpecimen,
-    table: &MaterialTable,
-    loading: &Loading,
-    density: f64,
+    rig: &Rig,
     sigma3: f64,
-    bar: &indicatif::ProgressBar,
 ) -> Result<(PlatenRun, BiaxialSummary)> {
-    let mut s = super::uniaxial::solver(spec, table, loading, density);
+    let mut s = rig.solver(spec);
     platens::add_platens(&mut s, 0.0);
     let b = &s.balls;
     let n = b.len();
@@ -159,7 +155,7 @@ pub fn run(
     let steps_confining = s.step;
     conf.width0 = Confinement::width(&s);
     let h = Confinement::height(&s);
-    let run = platens::run(&mut s, loading, h, &mut conf, 0, bar)?;
+    let run = platens::run(&mut s, rig.loading, h, &mut conf, 0, rig.progress)?;
     let p = run.samples[run.peak];
     let width = conf.width0 * (1.0 + p.lateral_strain);
     let summary = BiaxialSummary {

@@ -2,9 +2,8 @@
 //! strength is σ_t = 2 P_peak/(π D t), with P the mean platen reaction per metre of thickness t.
 
 use super::platens::{self, PlatenRun, StopReason};
-use super::uniaxial::{solver, spec_width};
-use crate::config::Loading;
-use crate::contact::assignment::MaterialTable;
+use super::rig::Rig;
+use super::uniaxial::spec_width;
 use crate::error::Result;
 use crate::packing::AssembledSpecimen;
 use crate::units::THICKNESS;
@@ -31,17 +30,18 @@ pub fn tensile_strength(load: f64, diameter: f64) -> f64 {
 }
 
 /// Run a Brazilian test on an assembled disc.
-pub fn run(
-    spec: &AssembledSpecimen,
-    table: &MaterialTable,
-    loading: &Loading,
-    density: f64,
-    bar: &indicatif::ProgressBar,
-) -> Result<(PlatenRun, BrazilianSummary)> {
-    let mut s = solver(spec, table, loading, density);
+pub fn run(spec: &AssembledSpecimen, rig: &Rig) -> Result<(PlatenRun, BrazilianSummary)> {
+    let mut s = rig.solver(spec);
     let d = spec_width(spec);
     let length0 = platens::add_platens(&mut s, 0.1 * d);
-    let run = platens::run(&mut s, loading, length0, &mut platens::FreeSides, 0, bar)?;
+    let run = platens::run(
+        &mut s,
+        rig.loading,
+        length0,
+        &mut platens::FreeSides,
+        0,
+        rig.progress,
+    )?;
     let p = run.samples[run.peak];
     let summary = BrazilianSummary {
         peak_load: p.force,

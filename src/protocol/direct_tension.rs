@@ -17,9 +17,9 @@
 use super::platens::{
     PeakWatch, PlatenControl, Window, bond_elements, show_progress, window_steps,
 };
+use super::rig::Rig;
 use super::{Sample, StopReason};
 use crate::config::Loading;
-use crate::contact::assignment::MaterialTable;
 use crate::error::Result;
 use crate::packing::AssembledSpecimen;
 use crate::record::BreakEvent;
@@ -120,28 +120,20 @@ pub fn pull(
 /// Run a direct-tension test on an assembled rectangular specimen.
 pub fn run(
     spec: &AssembledSpecimen,
-    table: &MaterialTable,
-    loading: &Loading,
-    density: f64,
-    bar: &indicatif::ProgressBar,
+    rig: &Rig,
 ) -> Result<(Vec<Sample>, DirectTensionSummary, Vec<BreakEvent>)> {
-    let mut s = super::uniaxial::solver(spec, table, loading, density);
+    let mut s = rig.solver(spec);
     let (bottom, top) = grips(&s, GRIP_FRACTION);
-    pull(
-        &mut s,
-        &bottom,
-        &top,
-        loading,
-        super::uniaxial::spec_width(spec),
-        bar,
-    )
+    let width = super::uniaxial::spec_width(spec);
+    pull(&mut s, &bottom, &top, rig.loading, width, rig.progress)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::contact::JointParams;
     use crate::contact::assignment::NewContacts;
-    use crate::contact::flat_joint::{FlatJoint, FlatJointParams};
+    use crate::contact::flat_joint::FlatJoint;
     use crate::contact::{Law, Mode};
     use crate::model::Balls;
     use crate::solver::{Contact, Settings};
@@ -154,7 +146,7 @@ mod tests {
         let (r, sigma_c) = (1e-3, 10e6);
         let centres: Vec<[f64; 2]> = (0..4).map(|k| [0.0, 2.0 * r * k as f64]).collect();
         let balls = Balls::new(&centres, &[r; 4], 2650.0);
-        let params = FlatJointParams {
+        let params = JointParams {
             kn: 60e9 / (2.0 * r),
             ks: 60e9 / (2.0 * r) / 1.5,
             tensile: sigma_c,
@@ -169,7 +161,7 @@ mod tests {
                     i: k,
                     j: k + 1,
                     law: Law::FlatJoint(FlatJoint::bonded(
-                        FlatJointParams { tensile, ..params },
+                        JointParams { tensile, ..params },
                         r,
                         r,
                         4,

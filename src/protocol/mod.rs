@@ -7,7 +7,9 @@ pub mod direct_tension;
 pub mod history;
 pub mod platens;
 pub mod rate;
+pub mod rig;
 pub mod uniaxial;
 
 pub use history::History;
 pub use platens::{PlatenRun, Sample, StopReason};
+pub use rig::Rig;

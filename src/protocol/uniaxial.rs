@@ -8,12 +8,10 @@
 //!   with ε_a + in shortening and ε_l + in extension.
 
 use super::platens::{self, LateralGauge, PlatenRun, StopReason};
-use crate::config::Loading;
-use crate::contact::assignment::MaterialTable;
-use crate::contact::assignment::NewContacts;
+use super::rig::Rig;
 use crate::error::Result;
 use crate::packing::AssembledSpecimen;
-use crate::solver::{Settings, Solver};
+use crate::solver::Solver;
 use crate::units::THICKNESS;
 use serde::{Deserialize, Serialize};
 
@@ -43,44 +41,6 @@ pub struct UcsSummary {
     pub steps: u64,
     /// Timestep at the end [s].
     pub timestep: f64,
-}
-
-/// Engine settings for a test.
-pub fn settings(loading: &Loading, radius_min: f64) -> Settings {
-    Settings {
-        damping: loading.local_damping,
-        timestep_safety: loading.timestep_safety,
-        skin: 0.2 * radius_min,
-        max_speed: 200.0,
-        fixed_timestep: None,
-    }
-}
-
-/// A solver holding the bonded specimen with the given parameters.
-pub fn solver(
-    spec: &AssembledSpecimen,
-    table: &MaterialTable,
-    loading: &Loading,
-    density: f64,
-) -> Solver {
-    let rmin = spec.radii.iter().copied().fold(f64::INFINITY, f64::min);
-    let mut settings = settings(loading, rmin);
-    // Far pairs are installed unbonded, and an unbonded contact lives only while detection finds
-    // it: the skin must reach the widest installed gap (PFC's detection range covers its
-    // installation gap), or those pairs vanish at the first rebuild.
-    if !table.microstructure.is_off() {
-        let widest = (0..spec.bonds.len())
-            .map(|k| spec.bond_gap(k))
-            .fold(0.0, f64::max);
-        settings.skin = settings.skin.max(1.01 * widest);
-    }
-    Solver::new(
-        spec.balls(density),
-        Vec::new(),
-        spec.contacts(table),
-        NewContacts::from_table(table),
-        settings,
-    )
 }
 
 /// Point where `value(sample)` first reaches `level` on the loading branch, interpolated.
@@ -133,18 +93,22 @@ pub fn summarize(run: &PlatenRun, width: f64) -> UcsSummary {
 /// between its start and its stop ([`PlatenRun::series`]).
 pub fn run(
     spec: &AssembledSpecimen,
-    table: &MaterialTable,
-    loading: &Loading,
-    density: f64,
+    rig: &Rig,
     series_states: usize,
-    bar: &indicatif::ProgressBar,
 ) -> Result<(PlatenRun, UcsSummary, Solver)> {
-    let mut s = solver(spec, table, loading, density);
+    let mut s = rig.solver(spec);
     let rmax = spec.radii.iter().copied().fold(0.0, f64::max);
     let length0 = platens::add_platens(&mut s, 0.25 * spec_width(spec));
     let gauge = LateralGauge::new(&s, 2.0 * rmax);
     let mut gauge = gauge;
-    let run = platens::run(&mut s, loading, length0, &mut gauge, series_states, bar)?;
+    let run = platens::run(
+        &mut s,
+        rig.loading,
+        length0,
+        &mut gauge,
+        series_states,
+        rig.progress,
+    )?;
     let summary = summarize(&run, spec_width(spec));
     Ok((run, summary, s))
 }
@@ -162,7 +126,7 @@ mod far_pair_tests {
     use super::*;
     use crate::config::{FarPairs, Microstructure, Study};
     use crate::contact::ContactLaw;
-    use crate::contact::assignment::{Materials, Multipliers};
+    use crate::contact::assignment::{MaterialTable, Materials, Multipliers};
     use crate::packing::assemble::{AssemblyStats, BondKind, BondSpec, Outline};
 
     /// A far pair installed slit with a gap well beyond the default skin (0.2 R_min) is still a
@@ -193,10 +157,17 @@ mod far_pair_tests {
             far_pairs: FarPairs::Slit,
         };
         let far = MaterialTable::new(&Materials::of(&study), &Multipliers::default());
-        let s = solver(&spec, &far, &loading, 2650.0);
+        let bar = indicatif::ProgressBar::hidden();
+        let rig = |table| Rig {
+            table,
+            loading: &loading,
+            density: 2650.0,
+            progress: &bar,
+        };
+        let s = rig(&far).solver(&spec);
         assert_eq!(s.contacts.len(), 1, "the slit far pair was dropped");
         assert_eq!(s.contacts[0].law.bonded_elements(), 0);
-        let s = solver(&spec, &paper, &loading, 2650.0);
+        let s = rig(&paper).solver(&spec);
         assert_eq!(s.contacts[0].law.bonded_elements(), 4);
         assert_eq!(s.settings.skin, 0.2 * r);
     }

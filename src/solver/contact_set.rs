@@ -200,7 +200,8 @@ pub fn wall_candidates(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::contact::flat_joint::{FlatJoint, FlatJointParams};
+    use crate::contact::JointParams;
+    use crate::contact::flat_joint::FlatJoint;
     use crate::contact::{Law, Linear};
     use crate::rng::{stream, uniform};
     use crate::solver::candidate_pairs;
@@ -217,7 +218,7 @@ mod tests {
         let (_, radii, balls) = random_balls("merge", n);
         let candidates = candidate_pairs(&balls, 2e-4);
         let new = NewContacts::linear(60e9, 1.5, 0.5);
-        let params = FlatJointParams {
+        let params = JointParams {
             kn: 1e14,
             ks: 5e13,
             tensile: 1e7,

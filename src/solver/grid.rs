@@ -49,42 +49,7 @@ pub fn candidate_pairs(balls: &Balls, skin: f64) -> Candidates {
     if n == 0 {
         return Candidates::default();
     }
-    let rmax = balls.radius.iter().copied().fold(0.0, f64::max);
-    let (mut x0, mut y0, mut x1, mut y1) = (
-        f64::INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::NEG_INFINITY,
-    );
-    for i in 0..n {
-        x0 = x0.min(balls.x[i]);
-        y0 = y0.min(balls.y[i]);
-        x1 = x1.max(balls.x[i]);
-        y1 = y1.max(balls.y[i]);
-    }
-    let cell = (2.0 * rmax + skin).max(1e-12);
-    let nx = (((x1 - x0) / cell) as usize + 1).min(1 << 15);
-    let ny = (((y1 - y0) / cell) as usize + 1).min(1 << 15);
-    let cell_of = |i: usize| {
-        let cx = (((balls.x[i] - x0) / cell) as usize).min(nx - 1);
-        let cy = (((balls.y[i] - y0) / cell) as usize).min(ny - 1);
-        (cx, cy)
-    };
-    let mut start = vec![0u32; nx * ny + 1];
-    let cells: Vec<(usize, usize)> = (0..n).map(cell_of).collect();
-    for &(cx, cy) in &cells {
-        start[cy * nx + cx + 1] += 1;
-    }
-    for k in 0..nx * ny {
-        start[k + 1] += start[k];
-    }
-    let mut fill = start.clone();
-    let mut members = vec![0u32; n];
-    for (i, &(cx, cy)) in cells.iter().enumerate() {
-        let slot = &mut fill[cy * nx + cx];
-        members[*slot as usize] = i as u32;
-        *slot += 1;
-    }
+    let grid = CellGrid::of(balls, skin);
     // Each task scans its balls into one list; concatenated in task order, the lists keep i order.
     let parts: Vec<(Vec<u32>, Vec<u32>)> = (0..n.div_ceil(CHUNK))
         .into_par_iter()
@@ -94,27 +59,7 @@ pub fn candidate_pairs(balls: &Balls, skin: f64) -> Candidates {
             let mut js = Vec::with_capacity(4 * balls_of_task.len());
             for i in balls_of_task {
                 let first = js.len();
-                let (cx, cy) = cells[i];
-                let (x, y, r) = (balls.x[i], balls.y[i], balls.radius[i]);
-                let (gx0, gx1) = (cx.saturating_sub(1), (cx + 1).min(nx - 1));
-                for gy in cy.saturating_sub(1)..=(cy + 1).min(ny - 1) {
-                    // A row's three cells are consecutive, so their members are one run. Every
-                    // member is written and kept only if it qualifies: no branch to mispredict.
-                    let run =
-                        &members[start[gy * nx + gx0] as usize..start[gy * nx + gx1 + 1] as usize];
-                    let at = js.len();
-                    js.resize(at + run.len(), 0);
-                    let mut kept = at;
-                    for &j in run {
-                        let k = j as usize;
-                        let dx = balls.x[k] - x;
-                        let dy = balls.y[k] - y;
-                        let reach = r + balls.radius[k] + skin;
-                        js[kept] = j;
-                        kept += ((k > i) & (dx * dx + dy * dy < reach * reach)) as usize;
-                    }
-                    js.truncate(kept);
-                }
+                grid.push_neighbours(balls, i, skin, &mut js);
                 js[first..].sort_unstable();
                 lens.push((js.len() - first) as u32);
             }
@@ -133,6 +78,95 @@ pub fn candidate_pairs(balls: &Balls, skin: f64) -> Candidates {
         out.js.extend_from_slice(js);
     }
     out
+}
+
+/// Balls binned into square cells of side 2 R_max + skin, so that every pair within reach lies in
+/// the same or neighbouring cells: the members of cell (cx, cy) are
+/// `members[start[cy·nx + cx]..start[cy·nx + cx + 1]]`, in ball order.
+struct CellGrid {
+    nx: usize,
+    ny: usize,
+    /// Cell of each ball.
+    cells: Vec<(usize, usize)>,
+    start: Vec<u32>,
+    members: Vec<u32>,
+}
+
+impl CellGrid {
+    fn of(balls: &Balls, skin: f64) -> CellGrid {
+        let n = balls.len();
+        let rmax = balls.radius.iter().copied().fold(0.0, f64::max);
+        let (mut x0, mut y0, mut x1, mut y1) = (
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        );
+        for i in 0..n {
+            x0 = x0.min(balls.x[i]);
+            y0 = y0.min(balls.y[i]);
+            x1 = x1.max(balls.x[i]);
+            y1 = y1.max(balls.y[i]);
+        }
+        let cell = (2.0 * rmax + skin).max(1e-12);
+        let nx = (((x1 - x0) / cell) as usize + 1).min(1 << 15);
+        let ny = (((y1 - y0) / cell) as usize + 1).min(1 << 15);
+        let cell_of = |i: usize| {
+            let cx = (((balls.x[i] - x0) / cell) as usize).min(nx - 1);
+            let cy = (((balls.y[i] - y0) / cell) as usize).min(ny - 1);
+            (cx, cy)
+        };
+        let mut start = vec![0u32; nx * ny + 1];
+        let cells: Vec<(usize, usize)> = (0..n).map(cell_of).collect();
+        for &(cx, cy) in &cells {
+            start[cy * nx + cx + 1] += 1;
+        }
+        for k in 0..nx * ny {
+            start[k + 1] += start[k];
+        }
+        let mut fill = start.clone();
+        let mut members = vec![0u32; n];
+        for (i, &(cx, cy)) in cells.iter().enumerate() {
+            let slot = &mut fill[cy * nx + cx];
+            members[*slot as usize] = i as u32;
+            *slot += 1;
+        }
+        CellGrid {
+            nx,
+            ny,
+            cells,
+            start,
+            members,
+        }
+    }
+
+    /// Appends to `js` every ball j > i within reach of ball i (surface gap below `skin`), in
+    /// cell-row order.
+    #[inline]
+    fn push_neighbours(&self, balls: &Balls, i: usize, skin: f64, js: &mut Vec<u32>) {
+        let (nx, ny) = (self.nx, self.ny);
+        let (cx, cy) = self.cells[i];
+        let (x, y, r) = (balls.x[i], balls.y[i], balls.radius[i]);
+        let (gx0, gx1) = (cx.saturating_sub(1), (cx + 1).min(nx - 1));
+        for gy in cy.saturating_sub(1)..=(cy + 1).min(ny - 1) {
+            // A row's three cells are consecutive, so their members are one run. Every member is
+            // written and kept only if it qualifies: no branch to mispredict.
+            let run = &self.members
+                [self.start[gy * nx + gx0] as usize..self.start[gy * nx + gx1 + 1] as usize];
+            let at = js.len();
+            js.resize(at + run.len(), 0);
+            let mut kept = at;
+            for &j in run {
+                let k = j as usize;
+                let dx = balls.x[k] - x;
+                let dy = balls.y[k] - y;
+                let reach = r + balls.radius[k] + skin;
+                js[kept] = j;
+                kept += ((k > i) & (dx * dx + dy * dy < reach * reach)) as usize;
+            }
+            js.truncate(kept);
+        }
+    }
 }
 
 #[cfg(test)]

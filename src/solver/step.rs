@@ -212,19 +212,23 @@ impl Solver {
                 (bad, d2max)
             })
             .reduce(|| (usize::MAX, 0.0), |a, c| (a.0.min(c.0), a.1.max(c.1)));
-        let b = &self.balls;
         if worst.0 != usize::MAX {
-            let i = worst.0;
-            return Err(Error::Unstable {
-                step: self.step,
-                ball: i,
-                what: format!(
-                    "position ({:.3e}, {:.3e}) m, velocity ({:.3e}, {:.3e}) m/s (limit {:.1e} m/s)",
-                    b.x[i], b.y[i], b.vx[i], b.vy[i], self.settings.max_speed
-                ),
-            });
+            return Err(self.unstable(worst.0));
         }
         Ok(worst.1)
+    }
+
+    /// The error for ball `i`, which left the finite numbers or exceeded the speed limit.
+    fn unstable(&self, i: usize) -> Error {
+        let b = &self.balls;
+        Error::Unstable {
+            step: self.step,
+            ball: i,
+            what: format!(
+                "position ({:.3e}, {:.3e}) m, velocity ({:.3e}, {:.3e}) m/s (limit {:.1e} m/s)",
+                b.x[i], b.y[i], b.vx[i], b.vy[i], self.settings.max_speed
+            ),
+        }
     }
 
     /// Contact detection: new candidate pairs, per-ball lists, wall candidates, timestep.
@@ -287,39 +291,7 @@ impl Solver {
             .map_init(
                 || [Kinematics::default(); BLOCK],
                 |frames, ((contacts, out), broken)| {
-                    // Most linear contacts are detection candidates that do not touch: their
-                    // response is known without the frame (a zero force, whose moments add nothing).
-                    // The others are sorted into one bit mask per law, so the second loop runs
-                    // each law over its own contacts instead of branching on the law per contact.
-                    let mut by_law = [0u64; 3];
-                    // The contact stream and the bodies it gathers miss the cache often enough
-                    // that hints ahead of use pay (README "Performance"). The hint for a contact
-                    // past this block lands in the next one, which this task usually takes next.
-                    let base = contacts.as_ptr();
-                    for k in 0..contacts.len() {
-                        let ahead = base.wrapping_add(k + PREFETCH_CONTACT).cast::<u8>();
-                        for line in (0..size_of::<Contact>()).step_by(64) {
-                            prefetch(ahead.wrapping_add(line));
-                        }
-                        if let Some(a) = contacts.get(k + PREFETCH_BODIES) {
-                            prefetch(bodies.as_ptr().wrapping_add(a.i as usize));
-                            prefetch(bodies.as_ptr().wrapping_add(a.j as usize));
-                        }
-                        let c = &mut contacts[k];
-                        let (b1, b2) = (&bodies[c.i as usize], &bodies[c.j as usize]);
-                        let law = match &mut c.law {
-                            Law::Linear(l) if clearly_apart(b1, b2) => {
-                                l.separate();
-                                out[k] = ContactOut::default();
-                                continue;
-                            }
-                            Law::Linear(_) => 0,
-                            Law::FlatJoint(_) => 1,
-                            Law::SmoothJoint(_) => 2,
-                        };
-                        frames[k] = kinematics(b1, b2, dt);
-                        by_law[law] |= 1 << k;
-                    }
+                    let by_law = frame_block(contacts, out, frames, bodies, dt);
                     let mut hits = 0u64;
                     let mut finish = |k: usize, c: &Contact, r: crate::contact::Response| {
                         let (b1, b2) = (&bodies[c.i as usize], &bodies[c.j as usize]);
@@ -583,4 +555,49 @@ impl Solver {
         }
         (fj, sj)
     }
+}
+
+/// The first pass over one block of the force loop: each contact's frame in `frames`, sorted
+/// into one bit mask per law (linear, flat joint, smooth joint) so that the second pass runs each
+/// law over its own contacts instead of branching on the law per contact. Most linear contacts
+/// are detection candidates that do not touch: their response is known without the frame (a
+/// zero force, whose moments add nothing), so they are answered here and left out of the masks.
+#[inline(always)]
+fn frame_block(
+    contacts: &mut [Contact],
+    out: &mut [ContactOut],
+    frames: &mut [Kinematics; BLOCK],
+    bodies: &[Body],
+    dt: f64,
+) -> [u64; 3] {
+    let mut by_law = [0u64; 3];
+    // The contact stream and the bodies it gathers miss the cache often enough that hints ahead
+    // of use pay (README "Performance"). The hint for a contact past this block lands in the next
+    // one, which this task usually takes next.
+    let base = contacts.as_ptr();
+    for k in 0..contacts.len() {
+        let ahead = base.wrapping_add(k + PREFETCH_CONTACT).cast::<u8>();
+        for line in (0..size_of::<Contact>()).step_by(64) {
+            prefetch(ahead.wrapping_add(line));
+        }
+        if let Some(a) = contacts.get(k + PREFETCH_BODIES) {
+            prefetch(bodies.as_ptr().wrapping_add(a.i as usize));
+            prefetch(bodies.as_ptr().wrapping_add(a.j as usize));
+        }
+        let c = &mut contacts[k];
+        let (b1, b2) = (&bodies[c.i as usize], &bodies[c.j as usize]);
+        let law = match &mut c.law {
+            Law::Linear(l) if clearly_apart(b1, b2) => {
+                l.separate();
+                out[k] = ContactOut::default();
+                continue;
+            }
+            Law::Linear(_) => 0,
+            Law::FlatJoint(_) => 1,
+            Law::SmoothJoint(_) => 2,
+        };
+        frames[k] = kinematics(b1, b2, dt);
+        by_law[law] |= 1 << k;
+    }
+    by_law
 }

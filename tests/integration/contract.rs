@@ -13,6 +13,69 @@ use toml::Value;
 
 const QUICK: &str = include_str!("../../pipeline/quick.toml");
 
+/// One edit for each key of the schema that neither test study sets (so it keeps its default in
+/// both), merged into the test study; keys that are only valid together are set together. A key
+/// added to the schema that is in neither study nor here fails
+/// `every_study_key_is_edited_by_the_contract`, so no field goes silently unchecked.
+const UNSET_KEY_EDITS: &[&str] = &[
+    "default_contact.model = \"flat_joint\"",
+    "grain_boundary.kinematics = \"flat\"",
+    "grain_boundary.kratio = 1.0",
+    "loading.fast_phase = { velocity_factor = 4.0, until_crack_fraction = 0.01 }",
+    "particles.far_pairs = \"slit\"\nparticles.bonding_gap_ratio = 0.05",
+];
+
+/// A leaf's path without array indices (`minerals[2].fj_emod_gpa` → `minerals.fj_emod_gpa`), as
+/// [`gbm2d::config::study_keys`] names keys.
+fn generic(p: &str) -> String {
+    p.split('[')
+        .map(|s| s.split_once(']').map_or(s, |x| x.1))
+        .collect()
+}
+
+/// `doc` with the tables and values of `fragment` merged in.
+fn merged(doc: &Value, fragment: &Value) -> Value {
+    let mut d = doc.clone();
+    let mut fields = Vec::new();
+    leaves(fragment, "", &mut fields);
+    for (path, v) in fields {
+        *at(&mut d, &path) = v;
+    }
+    d
+}
+
+/// Every study key is set by the test study, by the quick study, or by one of
+/// [`UNSET_KEY_EDITS`]: the list of fields the contract edits comes from the schema, not from
+/// what the two studies happen to hold.
+#[test]
+fn every_study_key_is_edited_by_the_contract() {
+    let mut set = Vec::new();
+    for doc in [TINY, QUICK]
+        .into_iter()
+        .chain(UNSET_KEY_EDITS.iter().copied())
+    {
+        leaves(&toml::from_str(doc).unwrap(), "", &mut set);
+    }
+    let set: Vec<String> = set.iter().map(|(p, _)| generic(p)).collect();
+    let unset: Vec<String> = gbm2d::config::study_keys()
+        .into_iter()
+        .filter(|k| !set.contains(k))
+        .collect();
+    assert!(
+        unset.is_empty(),
+        "study keys no contract edit touches (add one to UNSET_KEY_EDITS): {unset:?}"
+    );
+    // Each edit is a valid study that differs from the test study.
+    let tiny: Value = toml::from_str(TINY).unwrap();
+    let base = Study::parse(TINY, "tiny.toml").unwrap();
+    for e in UNSET_KEY_EDITS {
+        let d = merged(&tiny, &toml::from_str(e).unwrap());
+        let s = Study::parse(&toml::to_string(&d).unwrap(), "tiny.toml")
+            .unwrap_or_else(|err| panic!("{e:?} is not a valid edit: {err}"));
+        assert!(s != base, "{e:?} changes nothing");
+    }
+}
+
 /// Every leaf of a TOML document: (path such as `minerals[2].fj_emod_gpa`, value). An empty array
 /// counts as one leaf (it can be given an element); a non-empty array's elements are leaves.
 fn leaves(v: &Value, path: &str, out: &mut Vec<(String, Value)>) {
@@ -39,16 +102,19 @@ fn leaves(v: &Value, path: &str, out: &mut Vec<(String, Value)>) {
 /// The value at `path`, created (as a table entry) when missing.
 fn at<'a>(v: &'a mut Value, path: &str) -> &'a mut Value {
     let mut cur = v;
-    for part in path.split('.') {
+    let parts: Vec<&str> = path.split('.').collect();
+    for (n, part) in parts.iter().enumerate() {
         let (key, index) = match part.split_once('[') {
             Some((k, i)) => (k, Some(i.trim_end_matches(']').parse::<usize>().unwrap())),
-            None => (part, None),
+            None => (*part, None),
         };
-        cur = cur
-            .as_table_mut()
-            .unwrap()
-            .entry(key)
-            .or_insert(Value::Integer(0));
+        // A missing table on the way is created; a missing leaf is a placeholder to overwrite.
+        let missing = if n + 1 < parts.len() {
+            Value::Table(Default::default())
+        } else {
+            Value::Integer(0)
+        };
+        cur = cur.as_table_mut().unwrap().entry(key).or_insert(missing);
         if let Some(i) = index {
             cur = &mut cur.as_array_mut().unwrap()[i];
         }
@@ -68,6 +134,8 @@ fn candidates(v: &Value) -> Vec<Value> {
         Value::Boolean(b) => vec![Value::Boolean(!b)],
         Value::String(s) => vec![Value::String(format!("{s}x"))],
         Value::Array(_) => vec![Value::Array(vec![Value::String("T1".into())])],
+        // A whole table is an edit of its own (see UNSET_KEY_EDITS).
+        Value::Table(_) => Vec::new(),
         other => panic!("no edit for {other:?}"),
     }
 }
@@ -146,11 +214,6 @@ fn every_field_edit_that_changes_an_instances_outputs_changes_its_key() {
     // Fields the quick study sets and the test study leaves at their defaults.
     let mut quick_fields = Vec::new();
     leaves(&quick, "", &mut quick_fields);
-    let generic = |p: &str| {
-        p.split('[')
-            .map(|s| s.split_once(']').map_or(s, |x| x.1))
-            .collect::<String>()
-    };
     let have: Vec<String> = fields.iter().map(|(p, _)| generic(p)).collect();
     let mut extra: Vec<(String, Value)> = Vec::new();
     for (p, v) in quick_fields {
@@ -165,9 +228,17 @@ fn every_field_edit_that_changes_an_instances_outputs_changes_its_key() {
     let mut uncovered = Vec::new();
     let mut stale = Vec::new();
     let mut covered = Vec::new();
-    for (path, value) in &fields {
+    let unset_edits = UNSET_KEY_EDITS.iter().map(|e| {
+        let d = merged(&tiny, &toml::from_str(e).unwrap());
+        let study = Study::parse(&toml::to_string(&d).unwrap(), "tiny.toml").unwrap();
+        (e.replace('\n', "; "), vec![study])
+    });
+    let field_edits = fields.iter().map(|(path, value)| {
         let added = extra.iter().any(|(p, _)| p == path);
-        let Some(after) = edits(&tiny, path, value, added).iter().find_map(cold) else {
+        (path.clone(), edits(&tiny, path, value, added))
+    });
+    for (path, tries) in field_edits.chain(unset_edits) {
+        let Some(after) = tries.iter().find_map(cold) else {
             uncovered.push(path.clone());
             continue;
         };

@@ -571,9 +571,10 @@ fn svg_defects(text: &str, fonts: &usvg::FontdbResolver) -> (Vec<String>, usize)
     (defects, glyphs)
 }
 
-/// Defects of the committed `figures/design` figures, drawn by an older revision than the one
-/// that fixed them (`gbm2d run pipeline/design.toml` regenerates them; this list then empties).
-pub const DESIGN_STALE: &[(&str, &str)] = &[
+/// Defects of the committed `figures/design35` figures, drawn by an older revision than the one
+/// that fixed them (`gbm2d run pipeline/design35.toml` regenerates them; this list then empties,
+/// as `figures/design`'s did when it was regenerated).
+pub const DESIGN35_STALE: &[(&str, &str)] = &[
     (
         "fig08_calibration.svg",
         "a swatch over the text \"α_ten, α_coh ×\"",
@@ -595,9 +596,6 @@ pub const DESIGN_STALE: &[(&str, &str)] = &[
         "a swatch over the text \"R = 2\"",
     ),
 ];
-
-/// The same for `figures/design35` (the same five).
-pub const DESIGN35_STALE: &[(&str, &str)] = DESIGN_STALE;
 
 /// Every SVG in `dir` is free of [`svg_defects`] and has laid-out text.
 pub fn check_svgs_inside_canvas(dir: &Path) {

@@ -9,7 +9,7 @@
 //! limit, every element breaking, both break modes for the flat joint), so a re-blessed trace
 //! cannot silently stop covering them.
 
-use gbm2d::contact::flat_joint::FlatJointParams;
+use gbm2d::contact::JointParams;
 use gbm2d::contact::smooth_joint::SmoothJointParams;
 use gbm2d::contact::{Body, ContactLaw, FlatJoint, Law, Linear, SmoothJoint, single};
 use serde::{Deserialize, Serialize};
@@ -272,9 +272,9 @@ fn rigid_turn_keeps_force(t: &Trace) {
 
 const FRICTION: f64 = 0.5;
 
-fn fj_params() -> FlatJointParams {
+fn fj_params() -> JointParams {
     let kn = 1e13; // [Pa/m]: σ_c / k_n = 1e-6 m
-    FlatJointParams {
+    JointParams {
         kn,
         ks: kn / 1.5,
         tensile: 10e6,
@@ -339,12 +339,14 @@ fn flat_joint_matches_its_golden_trace() {
 fn smooth_joint_matches_its_golden_trace() {
     let kn = 1e13;
     let p = SmoothJointParams {
-        kn,
-        ks: kn / 5.0,
-        tensile: 10e6,
-        cohesion: 12e6,
-        tan_friction_angle: 0.2,
-        friction: FRICTION,
+        joint: JointParams {
+            kn,
+            ks: kn / 5.0,
+            tensile: 10e6,
+            cohesion: 12e6,
+            tan_friction_angle: 0.2,
+            friction: FRICTION,
+        },
         tan_dilation: 0.05,
     };
     let t = trace(

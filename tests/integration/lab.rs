@@ -43,15 +43,13 @@ fn ucs(
     table: &MaterialTable,
     loading: &gbm2d::config::Loading,
 ) -> (PlatenRun, UcsSummary, gbm2d::solver::Solver) {
-    gbm2d::protocol::uniaxial::run(
-        spec,
+    let rig = gbm2d::protocol::Rig {
         table,
         loading,
-        2650.0,
-        0,
-        &indicatif::ProgressBar::hidden(),
-    )
-    .unwrap()
+        density: 2650.0,
+        progress: &indicatif::ProgressBar::hidden(),
+    };
+    gbm2d::protocol::uniaxial::run(spec, &rig, 0).unwrap()
 }
 
 #[test]

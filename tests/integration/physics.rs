@@ -1,8 +1,9 @@
 //! Physics checks of the contact laws and the engine (issue 4). Tolerances come from the equations:
 //! forces are linear in the displacements, so exact comparisons hold to rounding (1e-9 relative).
 
+use gbm2d::contact::JointParams;
 use gbm2d::contact::assignment::NewContacts;
-use gbm2d::contact::flat_joint::{FlatJointParams, Installation};
+use gbm2d::contact::flat_joint::Installation;
 use gbm2d::contact::smooth_joint::SmoothJointParams;
 use gbm2d::contact::{Body, ContactLaw, FlatJoint, Law, Linear, SmoothJoint, kinematics, single};
 use gbm2d::model::Balls;
@@ -19,9 +20,9 @@ fn body(x: f64, y: f64) -> Body {
     }
 }
 
-fn fj_params() -> FlatJointParams {
+fn fj_params() -> JointParams {
     let kn = 60e9 / (2.0 * R);
-    FlatJointParams {
+    JointParams {
         kn,
         ks: kn / 1.5,
         tensile: 20e6,
@@ -255,7 +256,10 @@ fn the_timestep_counts_a_tilted_smooth_joint_normal_spring_against_rotation() {
     // Joint normal 80° off the line of centres: its normal spring acts almost tangentially.
     let beta = 80f64.to_radians();
     let joint = sj([beta.cos(), beta.sin()]);
-    let (kn, ks) = (joint.params.kn * joint.area, joint.params.ks * joint.area);
+    let (kn, ks) = (
+        joint.params.joint.kn * joint.area,
+        joint.params.joint.ks * joint.area,
+    );
     let balls = Balls::new(&[[0.0, 0.0], [2.0 * R, 0.0]], &[R, R], 2650.0);
     let (m, inertia) = (balls.mass[0], balls.inertia[0]);
     let contacts = vec![Contact {
@@ -293,12 +297,14 @@ fn the_timestep_counts_a_tilted_smooth_joint_normal_spring_against_rotation() {
 fn sj(normal: [f64; 2]) -> SmoothJoint {
     let kn = 40e9 / (2.0 * R);
     let p = SmoothJointParams {
-        kn,
-        ks: kn / 3.75,
-        tensile: 5e6,
-        cohesion: 50e6,
-        tan_friction_angle: 0.2,
-        friction: 0.5,
+        joint: JointParams {
+            kn,
+            ks: kn / 3.75,
+            tensile: 5e6,
+            cohesion: 50e6,
+            tan_friction_angle: 0.2,
+            friction: 0.5,
+        },
         tan_dilation: 0.0,
     };
     SmoothJoint::bonded(p, R, R, normal)
@@ -347,7 +353,7 @@ fn smooth_joint_tension_break_at_strength() {
         let before = j.normal_force / j.area;
         let r = j.respond(&kinematics(&b1, &b2, 1e-9));
         if r.broken != 0 {
-            assert!(before < 5e6 && before + j.params.kn * 1e-9 >= 5e6 * (1.0 - 1e-9));
+            assert!(before < 5e6 && before + j.params.joint.kn * 1e-9 >= 5e6 * (1.0 - 1e-9));
             assert_eq!(r.broken_in_shear, 0);
             return;
         }

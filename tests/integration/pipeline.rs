@@ -540,12 +540,12 @@ fn status_after_a_run_is_all_hits_and_force_recomputes_one_stage() {
     crate::formats::check_exports(d.path(), "R2.00-th030");
     crate::formats::check_svgs_inside_canvas(&d.path().join("figures/tiny"));
     // And the committed figures of the quick study (CI checks they are current) and of the
-    // design and variant studies (consistent with their reports, checked in formats; the design
-    // studies' were made before the swatch check existed, their known defects are listed until
-    // they are regenerated).
+    // design and variant studies (consistent with their reports, checked in formats; design35's
+    // were made before the swatch check existed, its known defects are listed until it is
+    // regenerated).
     for (study, known) in [
         ("quick", &[][..]),
-        ("design", crate::formats::DESIGN_STALE),
+        ("design", &[][..]),
         ("design35", crate::formats::DESIGN35_STALE),
         ("variant25", &[][..]),
     ] {

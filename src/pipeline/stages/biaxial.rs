@@ -43,14 +43,8 @@ impl Stage for Biaxial {
         let (spec, cal) = ctx.tested_specimen()?;
         let bar = ctx.progress.add(indicatif::ProgressBar::new_spinner());
         bar.set_prefix(ctx.instance.id.clone());
-        let (run, summary) = biaxial::run(
-            &spec,
-            &cal.table,
-            &p.test.loading,
-            p.test.density_kg_m3,
-            p.confining_stress_pa,
-            &bar,
-        )?;
+        let (run, summary) =
+            biaxial::run(&spec, &p.test.rig(&cal.table, &bar), p.confining_stress_pa)?;
         bar.finish_and_clear();
         let width = crate::protocol::uniaxial::spec_width(&spec);
         let (csv, pq) = History::of(

@@ -14,7 +14,7 @@ use crate::pipeline::stage::{Context, Stage};
 use crate::pipeline::{Instance, SpecimenKind};
 use crate::protocol::brazilian::{self, BrazilianSummary};
 use crate::protocol::uniaxial::{self, UcsSummary};
-use crate::protocol::{History, PlatenRun};
+use crate::protocol::{History, PlatenRun, Rig};
 use crate::solver::meter;
 use serde::{Deserialize, Serialize};
 
@@ -128,17 +128,15 @@ fn evaluate(
     // The two tests are independent and each is deterministic whatever the thread
     // count, so running them side by side changes no result.
     let account = meter::current();
+    let rig = |progress| Rig {
+        table: &table,
+        loading: &p.loading,
+        density: p.density_kg_m3,
+        progress,
+    };
     let (ucs, braz) = rayon::join(
-        || {
-            meter::charged(account, || {
-                uniaxial::run(ucs_spec, &table, &p.loading, p.density_kg_m3, 0, &bars[0])
-            })
-        },
-        || {
-            meter::charged(account, || {
-                brazilian::run(braz_spec, &table, &p.loading, p.density_kg_m3, &bars[1])
-            })
-        },
+        || meter::charged(account, || uniaxial::run(ucs_spec, &rig(&bars[0]), 0)),
+        || meter::charged(account, || brazilian::run(braz_spec, &rig(&bars[1]))),
     );
     bars.iter().for_each(|b| b.finish_and_clear());
     let ((ucs_run, ucs, _), (braz_run, braz)) = (ucs?, braz?);

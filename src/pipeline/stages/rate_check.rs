@@ -47,7 +47,8 @@ impl Stage for RateCheck {
             let spec = ctx.load(input, &SPECIMEN)?;
             let run = |loading, label| -> Result<uniaxial::UcsSummary> {
                 let b = bar(format!("rate check r{replica} {label}"));
-                let (_, s, _) = uniaxial::run(&spec, &cal.table, loading, p.density_kg_m3, 0, &b)?;
+                let rig = p.rig(&cal.table, &b).with_loading(loading);
+                let (_, s, _) = uniaxial::run(&spec, &rig, 0)?;
                 b.finish_and_clear();
                 Ok(s)
             };

@@ -46,6 +46,20 @@ impl Params {
             series_states: 0,
         }
     }
+
+    /// The rig of a test with these conditions and the calibrated `table`.
+    pub fn rig<'a>(
+        &'a self,
+        table: &'a crate::contact::assignment::MaterialTable,
+        progress: &'a indicatif::ProgressBar,
+    ) -> crate::protocol::Rig<'a> {
+        crate::protocol::Rig {
+            table,
+            loading: &self.loading,
+            density: self.density_kg_m3,
+            progress,
+        }
+    }
 }
 
 impl Stage for Ucs {
@@ -65,14 +79,8 @@ impl Stage for Ucs {
         let (spec, cal) = ctx.tested_specimen()?;
         let bar = ctx.progress.add(indicatif::ProgressBar::new_spinner());
         bar.set_prefix(ctx.instance.id.clone());
-        let (run, summary, _) = uniaxial::run(
-            &spec,
-            &cal.table,
-            &p.loading,
-            p.density_kg_m3,
-            p.series_states as usize,
-            &bar,
-        )?;
+        let (run, summary, _) =
+            uniaxial::run(&spec, &p.rig(&cal.table, &bar), p.series_states as usize)?;
         bar.finish_and_clear();
         let width = uniaxial::spec_width(&spec);
         let meta = ctx.case_meta();
