@@ -6,7 +6,7 @@
 //! With `--ucs` ([`ucs`]) it times instead one whole UCS test of the study's specimen at the
 //! study's own loading, to its stop: the cost of one UCS instance of that study at its resolution.
 
-use crate::config::{Approach, Study};
+use crate::config::Study;
 use crate::contact::assignment::{MaterialTable, Materials, Multipliers};
 use crate::error::{Error, IoContext, Result};
 use crate::geometry::mtm::{Mtm, transform_cells};
@@ -17,6 +17,7 @@ use crate::pipeline::cache::{BENCH_STAGE, Cache};
 use crate::pipeline::key::{FORMAT, KeyRecord};
 use crate::pipeline::{StageKind, executor::environment};
 use crate::protocol::platens::{BOTTOM, StopReason, TOP, add_platens};
+use crate::protocol::rig::Approach;
 use crate::protocol::{Rig, uniaxial};
 use crate::solver::{PhaseTimes, Solver};
 use crate::units::THICKNESS;
@@ -440,11 +441,21 @@ pub fn approach(velocity: f64, until_mpa: f64, spec: &AssembledSpecimen) -> Resu
 }
 
 /// Run the study's UCS test on `spec` with the study's uncalibrated materials, loaded as its
-/// `[loading]` says (platen velocity, ramp, damping, stop rule), and time it.
-pub fn ucs(study: &Study, spec: &AssembledSpecimen, bar: &ProgressBar) -> Result<UcsBench> {
+/// `[loading]` says (platen velocity, ramp, damping, stop rule) after an optional faster
+/// `approach`, and time it.
+pub fn ucs(
+    study: &Study,
+    spec: &AssembledSpecimen,
+    approach: Option<Approach>,
+    bar: &ProgressBar,
+) -> Result<UcsBench> {
     let table = uncalibrated(study);
     let t0 = Instant::now();
-    let (run, summary, s) = uniaxial::run(spec, &Rig::of(study, &table, bar), 0)?;
+    let rig = Rig {
+        approach,
+        ..Rig::of(study, &table, bar)
+    };
+    let (run, summary, s) = uniaxial::run(spec, &rig, 0)?;
     let wall = t0.elapsed().as_secs_f64();
     Ok(UcsBench {
         balls: s.balls.len(),
@@ -464,7 +475,7 @@ pub fn ucs(study: &Study, spec: &AssembledSpecimen, bar: &ProgressBar) -> Result
         young_modulus_gpa: summary.young_modulus * 1e-9,
         stop: summary.stop,
         breaks: run.cracks.len(),
-        approach: study.loading.approach.map(|a| {
+        approach: approach.map(|a| {
             let end = run.samples.iter().find(|x| x.force >= a.until_force);
             ApproachReport {
                 velocity_m_s: a.velocity,

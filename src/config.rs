@@ -667,7 +667,6 @@ impl RawLoading {
             stop_fraction: c.open_unit("loading.stop_fraction", l.stop_fraction)?,
             max_axial_strain: c.open_unit("loading.max_axial_strain", l.max_axial_strain)?,
             fast_phase: l.fast_phase.as_ref().map(|f| f.validate(c)).transpose()?,
-            approach: None,
         };
         if loading.platen_velocity > VELOCITY_RANGE.1 {
             return Err(c.fail(
@@ -1071,10 +1070,6 @@ pub struct Loading {
     /// out of serialisations, so the cache keys of studies without it do not change.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fast_phase: Option<FastPhase>,
-    /// A faster first phase of the loading: set only by `gbm2d bench --ucs --approach-*`
-    /// experiments, never by a study file; absent, it is left out of serialisations (cache keys).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub approach: Option<Approach>,
 }
 
 /// Loading controlled by the specimen's activity (issue 32): the platens move at
@@ -1089,16 +1084,6 @@ pub struct FastPhase {
     pub velocity_factor: f64,
     /// Cracks over the initial bond elements that end the fast phase, in [0, 1] [-].
     pub until_crack_fraction: f64,
-}
-
-/// The platens' first phase: they move at `velocity` until the window-mean platen force first
-/// reaches `until_force`, then slow down to the loading's platen velocity over its ramp steps.
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
-pub struct Approach {
-    /// Speed of each platen during the first phase [m/s].
-    pub velocity: f64,
-    /// Mean platen reaction that ends the first phase [N/m].
-    pub until_force: f64,
 }
 
 /// Calibration targets: Table 2 (experiment) with its ±.

@@ -73,6 +73,7 @@ pub fn two_tests(
             loading,
             density: study.particles.density,
             progress: &bar,
+            approach: None,
         };
         uniaxial::run(&spec, &rig, 0).map(|(_, s, _)| s)
     };

@@ -107,18 +107,19 @@ fn calibration_specimen(g: &Globals, path: &Path) -> Result<(Study, AssembledSpe
 fn whole_ucs_test(
     g: &Globals,
     a: &BenchArgs,
-    mut study: Study,
+    study: Study,
     spec: &AssembledSpecimen,
 ) -> Result<Outcome> {
-    if let (Some(v), Some(mpa)) = (a.approach_velocity, a.approach_until_mpa) {
-        study.loading.approach = Some(bench::approach(v, mpa, spec)?);
-    }
+    let approach = match (a.approach_velocity, a.approach_until_mpa) {
+        (Some(v), Some(mpa)) => Some(bench::approach(v, mpa, spec)?),
+        _ => None,
+    };
     let bar = if g.quiet {
         indicatif::ProgressBar::hidden()
     } else {
         indicatif::ProgressBar::new_spinner()
     };
-    let r = bench::ucs(&study, spec, &bar)?;
+    let r = bench::ucs(&study, spec, approach, &bar)?;
     bar.finish_and_clear();
     let mut out = Outcome::default();
     out.line(if a.json {

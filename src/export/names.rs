@@ -1,5 +1,29 @@
-//! Names of the files exported per UCS case into `figures/<study>/` (`label`: the case label,
-//! e.g. `R2.00-th000`), defined once: the figures stage writes them, the report links them.
+//! Names of the data files exported into `figures/<study>/`, defined once: the figures stage
+//! writes them, the report links them. Per UCS case they take the case label (`label`, e.g.
+//! `R2.00-th000`); the figures and tables are named by their stems in `plot::figures`.
+
+/// The sweep table (one row per UCS test), as CSV.
+pub const SWEEP_CSV: &str = "table_sweep.csv";
+/// The same, as Parquet.
+pub const SWEEP_PARQUET: &str = "table_sweep.parquet";
+/// The chosen calibration evaluation's load histories: UCS and Brazilian, CSV and Parquet.
+pub const CALIBRATION_HISTORIES: [&str; 4] = [
+    "history_calibration_ucs.csv",
+    "history_calibration_ucs.parquet",
+    "history_calibration_brazilian.csv",
+    "history_calibration_brazilian.parquet",
+];
+/// The integer codes of the VTK files' categorical arrays, with the mineral names.
+pub const VTK_CODES: &str = "vtk_codes.json";
+/// A UCS test's ParaView time series (balls and joints, cracks, platens), as named in
+/// [`ucs_file`].
+pub const SERIES_PVDS: [&str; 3] = ["series.pvd", "cracks_series.pvd", "platens_series.pvd"];
+
+/// A biaxial test's load history at the confining stress labelled `sigma3` (e.g. `s5.0MPa`),
+/// `ext` `csv` or `parquet`.
+pub fn biaxial_history(sigma3: &str, ext: &str) -> String {
+    format!("history_biaxial_{sigma3}.{ext}")
+}
 
 /// The assembled specimen's VTK file.
 pub fn specimen_vtp(label: &str) -> String {

@@ -155,7 +155,7 @@ pub fn run(
     let steps_confining = s.step;
     conf.width0 = Confinement::width(&s);
     let h = Confinement::height(&s);
-    let run = platens::run(&mut s, rig.loading, h, &mut conf, 0, rig.progress)?;
+    let run = platens::run(&mut s, rig, h, &mut conf, 0)?;
     let p = run.samples[run.peak];
     let width = conf.width0 * (1.0 + p.lateral_strain);
     let summary = BiaxialSummary {

@@ -34,14 +34,7 @@ pub fn run(spec: &AssembledSpecimen, rig: &Rig) -> Result<(PlatenRun, BrazilianS
     let mut s = rig.solver(spec);
     let d = spec_width(spec);
     let length0 = platens::add_platens(&mut s, 0.1 * d);
-    let run = platens::run(
-        &mut s,
-        rig.loading,
-        length0,
-        &mut platens::FreeSides,
-        0,
-        rig.progress,
-    )?;
+    let run = platens::run(&mut s, rig, length0, &mut platens::FreeSides, 0)?;
     let p = run.samples[run.peak];
     let summary = BrazilianSummary {
         peak_load: p.force,

@@ -81,7 +81,7 @@ pub fn pull(
     let mut watch = PeakWatch::new(loading);
     let mut window = Window::default();
     let mut k: u64 = 0;
-    let mut control = PlatenControl::new(loading, bond_elements(s), s.breaks.len());
+    let mut control = PlatenControl::new(loading, None, bond_elements(s), s.breaks.len());
     let stop = loop {
         let v = control.speed(k);
         for (set, vy) in [(bottom, -v), (top, v)] {

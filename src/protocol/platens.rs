@@ -4,6 +4,7 @@
 //! axial-strain limit. The damage condition keeps elastic ringing at small loads (a slow platen
 //! has pushed little by the end of its ramp) from passing for post-peak softening.
 
+use super::rig::{Approach, Rig};
 use crate::config::Loading;
 use crate::contact::{Body, ContactLaw, LawKind, cross, kinematics};
 use crate::error::Result;
@@ -440,7 +441,7 @@ enum Until {
 }
 
 /// The platens' speed schedule of one test: the ramp, an optional faster first phase (the study's
-/// [`FastPhase`](crate::config::FastPhase) or a bench [`Approach`](crate::config::Approach),
+/// [`FastPhase`](crate::config::FastPhase) or a bench [`Approach`],
 /// which wins) and the step that ended it.
 #[derive(Debug, Clone, PartialEq)]
 pub(super) struct PlatenControl {
@@ -451,10 +452,16 @@ pub(super) struct PlatenControl {
 }
 
 impl PlatenControl {
-    /// The schedule of `loading` for a test starting now with `bond_elements` intact bond
-    /// elements and `cracks` cracks already in the catalog.
-    pub fn new(loading: &Loading, bond_elements: u64, cracks: usize) -> PlatenControl {
-        let fast = match (loading.approach, loading.fast_phase) {
+    /// The schedule of `loading` (or of a bench `approach`, which wins over its fast phase) for a
+    /// test starting now with `bond_elements` intact bond elements and `cracks` cracks already in
+    /// the catalog.
+    pub fn new(
+        loading: &Loading,
+        approach: Option<Approach>,
+        bond_elements: u64,
+        cracks: usize,
+    ) -> PlatenControl {
+        let fast = match (approach, loading.fast_phase) {
             (Some(a), _) => Some((a.velocity, Until::Force(a.until_force))),
             (None, Some(f)) => {
                 // At least one crack: a fraction 0 ends the phase at the first one.
@@ -516,19 +523,19 @@ pub(super) fn show_progress(bar: &indicatif::ProgressBar, watch: &PeakWatch, sam
 /// `series_states`: how many states in between to keep at least ([`PlatenRun::series`]).
 pub fn run(
     s: &mut Solver,
-    loading: &Loading,
+    rig: &Rig,
     length0: f64,
     sides: &mut dyn Sides,
     series_states: usize,
-    bar: &indicatif::ProgressBar,
 ) -> Result<PlatenRun> {
+    let (loading, bar) = (rig.loading, rig.progress);
     let every = window_steps(loading);
     let mut watch = PeakWatch::new(loading);
     let mut window = Window::default();
     let mut series = Series::new(series_states);
     let mut at_peak = snapshot(s);
     let mut k: u64 = 0;
-    let mut control = PlatenControl::new(loading, bond_elements(s), s.breaks.len());
+    let mut control = PlatenControl::new(loading, rig.approach, bond_elements(s), s.breaks.len());
     let stop = loop {
         let v = control.speed(k);
         s.walls[BOTTOM].velocity = [0.0, v];
@@ -737,7 +744,7 @@ mod tests {
                 until_crack_fraction: fraction,
             });
             let cracks = history(40, before);
-            let mut c = PlatenControl::new(&loading, bonds, before);
+            let mut c = PlatenControl::new(&loading, None, bonds, before);
             let mut speeds = Vec::new();
             for k in 0..200 * every {
                 speeds.push(c.speed(k));

@@ -19,6 +19,19 @@ pub struct Rig<'a> {
     pub density: f64,
     /// Advanced once per sample; hidden when nobody watches.
     pub progress: &'a indicatif::ProgressBar,
+    /// A bench experiment's faster first phase of the platens (`gbm2d bench --ucs
+    /// --approach-*`); never set by a study, so it is in no cache key.
+    pub approach: Option<Approach>,
+}
+
+/// The platens' first phase: they move at `velocity` until the window-mean platen force first
+/// reaches `until_force`, then slow down to the loading's platen velocity over its ramp steps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Approach {
+    /// Speed of each platen during the first phase [m/s].
+    pub velocity: f64,
+    /// Mean platen reaction that ends the first phase [N/m].
+    pub until_force: f64,
 }
 
 impl<'a> Rig<'a> {
@@ -33,6 +46,7 @@ impl<'a> Rig<'a> {
             loading: &study.loading,
             density: study.particles.density,
             progress,
+            approach: None,
         }
     }
 

@@ -101,14 +101,7 @@ pub fn run(
     let length0 = platens::add_platens(&mut s, 0.25 * spec_width(spec));
     let gauge = LateralGauge::new(&s, 2.0 * rmax);
     let mut gauge = gauge;
-    let run = platens::run(
-        &mut s,
-        rig.loading,
-        length0,
-        &mut gauge,
-        series_states,
-        rig.progress,
-    )?;
+    let run = platens::run(&mut s, rig, length0, &mut gauge, series_states)?;
     let summary = summarize(&run, spec_width(spec));
     Ok((run, summary, s))
 }
@@ -163,6 +156,7 @@ mod far_pair_tests {
             loading: &loading,
             density: 2650.0,
             progress: &bar,
+            approach: None,
         };
         let s = rig(&far).solver(&spec);
         assert_eq!(s.contacts.len(), 1, "the slit far pair was dropped");

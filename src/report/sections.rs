@@ -283,10 +283,7 @@ fn case_row(
         vec![("VTK", names::specimen_vtp(c))],
         state(states[0]),
         state(states[1]),
-        three(
-            c,
-            ["series.pvd", "cracks_series.pvd", "platens_series.pvd"].map(String::from),
-        ),
+        three(c, names::SERIES_PVDS.map(String::from)),
         vec![
             ("DXF", names::grains_dxf(c)),
             ("text", names::grains_txt(c)),

@@ -48,6 +48,7 @@ fn ucs(
         loading,
         density: 2650.0,
         progress: &indicatif::ProgressBar::hidden(),
+        approach: None,
     };
     gbm2d::protocol::uniaxial::run(spec, &rig, 0).unwrap()
 }

@@ -584,7 +584,12 @@ fn the_fast_phase_is_bit_identical_for_1_and_2_threads() {
         in_pool(threads, &study, |mut s| {
             let length0 = s.walls[TOP].a[1] - s.walls[BOTTOM].a[1];
             let bar = indicatif::ProgressBar::hidden();
-            let r = run(&mut s, &study.loading, length0, &mut FreeSides, 0, &bar).unwrap();
+            let table = gbm2d::contact::assignment::MaterialTable::new(
+                &gbm2d::contact::assignment::Materials::of(&study),
+                &gbm2d::contact::assignment::Multipliers::default(),
+            );
+            let rig = gbm2d::protocol::Rig::of(&study, &table, &bar);
+            let r = run(&mut s, &rig, length0, &mut FreeSides, 0).unwrap();
             let bits: Vec<u64> = r
                 .samples
                 .iter()

@@ -133,6 +133,7 @@ fn evaluate(
         loading: &p.loading,
         density: p.density_kg_m3,
         progress,
+        approach: None,
     };
     let (ucs, braz) = rayon::join(
         || meter::charged(account, || uniaxial::run(ucs_spec, &rig(&bars[0]), 0)),

@@ -131,14 +131,8 @@ fn series_exports(ctx: &Context, u: &Input, label: &str, out: &mut Outputs) -> R
             pvd.push((f.time_s, name));
         }
     }
-    for (what, pvd) in ["series", "cracks_series", "platens_series"]
-        .into_iter()
-        .zip(&pvds)
-    {
-        out.insert(
-            names::ucs_file(label, &format!("{what}.pvd")),
-            vtk::pvd(pvd).into_bytes(),
-        );
+    for (file, pvd) in names::SERIES_PVDS.into_iter().zip(&pvds) {
+        out.insert(names::ucs_file(label, file), vtk::pvd(pvd).into_bytes());
     }
     Ok(())
 }
@@ -193,30 +187,22 @@ impl Stage for Figures {
         out.extend(draw(&inp)?);
         let fit = ctx.input(StageKind::Fit)?;
         for (file, name) in [
-            (files::SWEEP_CSV, "table_sweep.csv"),
-            (files::SWEEP_PARQUET, "table_sweep.parquet"),
+            (files::SWEEP_CSV, names::SWEEP_CSV),
+            (files::SWEEP_PARQUET, names::SWEEP_PARQUET),
         ] {
             out.insert(name.into(), ctx.read(fit, file)?);
         }
         let cal = ctx.input(StageKind::Calibrate)?;
-        for (file, name) in [
-            (
-                files::CALIBRATION_UCS_HISTORY_CSV,
-                "history_calibration_ucs.csv",
-            ),
-            (
-                files::CALIBRATION_UCS_HISTORY_PARQUET,
-                "history_calibration_ucs.parquet",
-            ),
-            (
-                files::CALIBRATION_BRAZILIAN_HISTORY_CSV,
-                "history_calibration_brazilian.csv",
-            ),
-            (
-                files::CALIBRATION_BRAZILIAN_HISTORY_PARQUET,
-                "history_calibration_brazilian.parquet",
-            ),
-        ] {
+        let calibration_files = [
+            files::CALIBRATION_UCS_HISTORY_CSV,
+            files::CALIBRATION_UCS_HISTORY_PARQUET,
+            files::CALIBRATION_BRAZILIAN_HISTORY_CSV,
+            files::CALIBRATION_BRAZILIAN_HISTORY_PARQUET,
+        ];
+        for (file, name) in calibration_files
+            .into_iter()
+            .zip(names::CALIBRATION_HISTORIES)
+        {
             out.insert(name.into(), ctx.read(cal, file)?);
         }
         for b in ctx.inputs_of(StageKind::Biaxial) {
@@ -229,7 +215,7 @@ impl Stage for Figures {
                 (files::HISTORY_PARQUET, "parquet"),
             ] {
                 out.insert(
-                    format!("history_biaxial_{}.{ext}", confining_label(s3)),
+                    names::biaxial_history(&confining_label(s3), ext),
                     ctx.read(b, file)?,
                 );
             }
@@ -240,7 +226,7 @@ impl Stage for Figures {
             .map(|m| (m.name.clone(), m.short.clone()))
             .collect();
         out.insert(
-            "vtk_codes.json".into(),
+            names::VTK_CODES.into(),
             crate::export::vtk::codes_json(&minerals).into_bytes(),
         );
         Ok(out)

@@ -58,6 +58,7 @@ impl Params {
             loading: &self.loading,
             density: self.density_kg_m3,
             progress,
+            approach: None,
         }
     }
 }
