@@ -7,7 +7,7 @@ use crate::bench::{self, Loading};
 use crate::config::Study;
 use crate::error::{Error, IoContext, Result};
 use crate::packing::AssembledSpecimen;
-use crate::pipeline::{self, Cache};
+use crate::pipeline::{self, Cache, SpecimenKind};
 use std::path::Path;
 
 /// Run the benchmark the arguments ask for.
@@ -91,7 +91,8 @@ pub fn bench(g: &Globals, a: BenchArgs) -> Result<Outcome> {
 /// The assembled specimen of the study's calibration case, computed through the cache if missing.
 fn calibration_specimen(g: &Globals, path: &Path) -> Result<(Study, AssembledSpecimen)> {
     let study = Study::load(path)?;
-    let id = "assemble/ucs-R1.00-th000/r0";
+    let plan = pipeline::Plan::new(&study);
+    let id = &plan.instances[plan.calibration_specimen(SpecimenKind::Ucs)?].id;
     let dir = pipeline::run_with_upstream(&study, &g.upstream_options(), id)?;
     let file = dir.join(pipeline::artifact::SPECIMEN.file);
     let spec = serde_json::from_slice(&std::fs::read(&file).at(&file)?).map_err(|e| {

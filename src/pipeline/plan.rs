@@ -119,6 +119,23 @@ impl Plan {
             })
     }
 
+    /// Index of the assembled specimen that the calibration tests of `kind` (replica 0's isotropic
+    /// UCS specimen or Brazilian disc), found among the calibrate instance's inputs.
+    pub fn calibration_specimen(&self, kind: SpecimenKind) -> crate::Result<usize> {
+        let cal = self.single(StageKind::Calibrate)?;
+        self.instances[cal]
+            .deps
+            .iter()
+            .copied()
+            .find(|&d| {
+                let i = &self.instances[d];
+                i.stage == StageKind::Assemble && i.specimen == Some(kind)
+            })
+            .ok_or_else(|| crate::Error::Usage {
+                what: format!("the calibration has no {kind:?} specimen"),
+            })
+    }
+
     /// Index of an instance by id.
     pub fn find(&self, id: &str) -> Option<usize> {
         self.instances.iter().position(|i| i.id == id)
@@ -286,6 +303,19 @@ impl Builder<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The calibration's specimens are replica 0's isotropic UCS specimen and Brazilian disc.
+    #[test]
+    fn the_calibration_specimens_are_replica_0s_isotropic_ones() {
+        let plan = Plan::new(&Study::quick());
+        for (kind, id) in [
+            (SpecimenKind::Ucs, "assemble/ucs-R1.00-th000/r0"),
+            (SpecimenKind::Brazilian, "assemble/brazilian-R1.00-th000/r0"),
+        ] {
+            let i = plan.calibration_specimen(kind).unwrap();
+            assert_eq!(plan.instances[i].id, id);
+        }
+    }
 
     /// The rate check reads the calibrated run and the isotropic UCS specimens of replicas
     /// 0 … MAX_PAIRS − 1, also past the study's own replicas; those extra replicas get no
