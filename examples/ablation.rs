@@ -25,7 +25,7 @@ use gbm2d::config::Study;
 use gbm2d::contact::assignment::MaterialTable;
 use gbm2d::contact::{LawKind, Mode};
 use gbm2d::packing::AssembledSpecimen;
-use gbm2d::pipeline::{Options, run_with_upstream};
+use gbm2d::pipeline::{Options, Runner};
 use gbm2d::protocol::{Rig, biaxial, brazilian, uniaxial};
 
 /// One ingredient changed from the calibrated state.
@@ -316,7 +316,7 @@ fn main() -> anyhow::Result<()> {
             .collect(),
         Err(_) => Vec::new(),
     };
-    let cal_dir = run_with_upstream(&study, &opts, "calibrate")?;
+    let cal_dir = Runner::new(&study, &opts).run_with_upstream("calibrate")?;
     let calibrated: Calibrated =
         serde_json::from_slice(&std::fs::read(cal_dir.join("calibrated.json"))?)?;
     let mut csv = String::from(

@@ -50,7 +50,7 @@ use gbm2d::config::{BoundaryKinematics, FarPairs, Microstructure, NewContactMode
 use gbm2d::contact::LawKind;
 use gbm2d::contact::assignment::{MaterialTable, Materials, Multipliers};
 use gbm2d::contact::{ContactLaw, Mode};
-use gbm2d::pipeline::{Options, run_with_upstream};
+use gbm2d::pipeline::{Options, Runner};
 use gbm2d::protocol::{Rig, biaxial, brazilian, direct_tension, uniaxial};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -237,7 +237,7 @@ fn setup(cache_dir: &Path, base: &Study) -> anyhow::Result<(Options, Calibrated)
         Ok(path) => Study::load(Path::new(&path))?,
         Err(_) => base.clone(),
     };
-    let cal_dir = run_with_upstream(&start, &opts, "calibrate")?;
+    let cal_dir = Runner::new(&start, &opts).run_with_upstream("calibrate")?;
     let calibrated = serde_json::from_slice(&std::fs::read(
         cal_dir.join(gbm2d::pipeline::artifact::CALIBRATED.file),
     )?)?;

@@ -14,7 +14,6 @@ mod common;
 
 use anyhow::Context as _;
 use gbm2d::config::{FastPhase, Study};
-use gbm2d::pipeline::Cache;
 use gbm2d::protocol::rate::{QUASI_STATIC, STANDARD_ERROR_LIMIT, paired_change};
 use gbm2d::protocol::uniaxial::UcsSummary;
 
@@ -25,14 +24,13 @@ fn main() -> anyhow::Result<()> {
     let usage = "usage: fast_phase CACHE_DIR STUDY_FILE FACTOR FRACTION [N]";
     let args: Vec<String> = std::env::args().skip(1).collect();
     anyhow::ensure!((4..=5).contains(&args.len()), "{usage}");
-    let cache = Cache::new(&args[0]);
     let study = Study::load(std::path::Path::new(&args[1]))?;
     let fast = FastPhase {
         velocity_factor: args[2].parse().context(usage)?,
         until_crack_fraction: args[3].parse().context(usage)?,
     };
     let n: usize = args.get(4).map_or(Ok(6), |a| a.parse()).context(usage)?;
-    let inputs = common::RateInputs::of(&study, &cache)?;
+    let inputs = common::RateInputs::of(&study, std::path::Path::new(&args[0]))?;
     let calibrated = &inputs.calibrated;
     let mut with_fast = study.loading;
     with_fast.fast_phase = Some(fast);

@@ -13,21 +13,19 @@ mod common;
 
 use anyhow::Context as _;
 use gbm2d::config::Study;
-use gbm2d::pipeline::Cache;
 use gbm2d::protocol::rate::{RateCheckResult, RatePair, needs_another};
 
 fn main() -> anyhow::Result<()> {
     let usage = "usage: rate_ladder CACHE_DIR STUDY_FILE DAMPING VELOCITY_M_S ...";
     let args: Vec<String> = std::env::args().skip(1).collect();
     anyhow::ensure!(args.len() >= 4, "{usage}");
-    let cache = Cache::new(&args[0]);
     let study = Study::load(std::path::Path::new(&args[1]))?;
     let damping: f64 = args[2].parse().context(usage)?;
     let velocities: Vec<f64> = args[3..]
         .iter()
         .map(|v| v.parse().context(usage))
         .collect::<anyhow::Result<_>>()?;
-    let inputs = common::RateInputs::of(&study, &cache)?;
+    let inputs = common::RateInputs::of(&study, std::path::Path::new(&args[0]))?;
     let calibrated = &inputs.calibrated;
     println!(
         "damping,velocity_m_s,replica,ucs_mpa,ucs_half_mpa,change_percent,steps,steps_half,wall_s"

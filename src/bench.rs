@@ -1,6 +1,8 @@
-//! `gbm2d bench`: a bonded GBM specimen of about N balls (FJM inside grains, SJM on boundaries, as
-//! the study assembles it) — or, with `--study`, the assembled specimen of a study's calibration
-//! case — loaded in uniaxial compression through the peak; times S steps after a warm-up. The platen velocity is set so that the peak falls inside the timed window, which makes
+//! `gbm2d bench`: a bonded GBM specimen of about N balls — the calibration case's assembled UCS
+//! specimen of the quick study resized to hold them ([`sized`]), or with `--study` that of a
+//! study — loaded in uniaxial compression through the peak; times S steps after a warm-up. The
+//! specimen is an ordinary plan instance: the stages build and cache it as they build any
+//! study's. The platen velocity is set so that the peak falls inside the timed window, which makes
 //! the loading 10–30 times faster than the quick study's (the specimen is still several wave
 //! transits from start to peak): the window covers bond breakage at and after the peak.
 //! With `--ucs` ([`ucs`]) it times instead one whole UCS test of the study's specimen at the
@@ -9,13 +11,9 @@
 use crate::config::Study;
 use crate::contact::assignment::{MaterialTable, Materials, Multipliers};
 use crate::error::{Error, IoContext, Result};
-use crate::geometry::mtm::{Mtm, transform_cells};
-use crate::geometry::{seeds, voronoi};
-use crate::packing::assemble::{AssembledSpecimen, Outline, assemble};
-use crate::packing::pack::SizeLaw;
-use crate::pipeline::cache::{BENCH_STAGE, Cache};
-use crate::pipeline::key::{FORMAT, KeyRecord};
-use crate::pipeline::{StageKind, executor::environment};
+use crate::packing::AssembledSpecimen;
+use crate::pipeline::artifact::SPECIMEN;
+use crate::pipeline::{Options, Runner, SpecimenKind};
 use crate::protocol::platens::{BOTTOM, StopReason, TOP, add_platens};
 use crate::protocol::rig::Approach;
 use crate::protocol::{Rig, uniaxial};
@@ -84,130 +82,39 @@ pub struct Loading {
     pub final_axial_strain: f64,
 }
 
-/// Build the specimen (not timed).
-pub fn specimen(study: &Study, balls: usize) -> Result<Bench> {
-    Ok(loaded(study, &assembled(study, balls)?))
-}
-
-/// The assembled synthetic specimen of about `balls` balls: packed, tessellated (R = 1) and
-/// bonded from the study's `bench` streams.
-fn assembled(study: &Study, balls: usize) -> Result<AssembledSpecimen> {
+/// The bench's study of about `balls` balls: `study` under its own name with its UCS specimen a
+/// 1:2 rectangle holding that many. Its specimen is an ordinary instance of that study's plan
+/// (the calibration case's assembly, R = 1), keyed and cached as every study's are.
+pub fn sized(study: &Study, balls: usize) -> Study {
     let p = &study.particles;
-    // A 1:2 specimen holding about `balls` balls.
     let area = balls as f64 * p.mean_ball_area() / (1.0 - p.porosity);
-    let w = (area / 2.0).sqrt();
-    let h = 2.0 * w;
-    let mut rng = crate::rng::stream(study.seed, "bench", "pack", 0);
-    let packing = crate::packing::pack::pack(w, h, &p.into(), &mut rng)?;
-    let (hx, hy) = (0.5 * w + 5e-3, 0.5 * h + 5e-3);
-    let mut rng = crate::rng::stream(study.seed, "bench", "tessellate", 0);
-    let shares = study.area_fractions();
-    let sd = seeds::generate(&study.seed_diameters(), &shares, hx, hy, &mut rng)?;
-    let cells = voronoi::cells(&sd.iter().map(|s| s.centre).collect::<Vec<_>>(), hx, hy)?;
-    let grains = transform_cells(
-        &cells,
-        &sd.iter().map(|s| s.mineral).collect::<Vec<_>>(),
-        &Mtm::new(1.0, 0.0),
-    );
-    let mut rng = crate::rng::stream(study.seed, "bench", "assemble", 0);
-    assemble(
-        &grains,
-        &packing,
-        Outline::Rectangle(w, h),
-        p.installation_gap_ratio,
-        &mut rng,
-    )
+    let width = (area / 2.0).sqrt();
+    let mut s = study.clone();
+    s.name = format!("{}-bench-{balls}", study.name);
+    s.specimen.ucs_width = width;
+    s.specimen.ucs_height = 2.0 * width;
+    s
 }
 
-/// Bumped whenever [`assembled`] would give another specimen for the same inputs beyond what the
-/// stage versions in its key record already say.
-const SPECIMEN_VERSION: u32 = 1;
-
-/// What [`assembled`] reads of the study: the params of its key record.
-#[derive(Debug, serde::Serialize)]
-struct SpecimenParams {
-    /// Requested number of balls [-].
-    balls: usize,
-    /// Study seed [-].
-    seed: u64,
-    /// Radii [m], porosity [-] and density [kg/m³] of the packing.
-    size_law: SizeLaw,
-    /// Installation gap as a fraction of min(R1, R2) [-].
-    installation_gap_ratio: f64,
-    /// Mineral area fractions [-].
-    area_fractions: Vec<f64>,
-    /// Mineral seed diameters, (min, max) [m].
-    seed_diameters_m: Vec<(f64, f64)>,
-    /// `VERSION` of each stage whose code [`assembled`] shares: what moves their outputs moves
-    /// this specimen too.
-    stage_versions: BTreeMap<String, u32>,
+/// The assembled UCS specimen of `study`'s calibration case, computed through the cache with
+/// everything upstream of it if missing (packing 40k balls takes minutes, the benchmark a
+/// fraction of that).
+pub fn calibration_specimen(study: &Study, opts: &Options) -> Result<AssembledSpecimen> {
+    let runner = Runner::new(study, opts);
+    let plan = runner.plan();
+    let dir = runner
+        .run_with_upstream(&plan.instances[plan.calibration_specimen(SpecimenKind::Ucs)?].id)?;
+    let file = dir.join(SPECIMEN.file);
+    serde_json::from_slice(&std::fs::read(&file).at(&file)?).map_err(|e| Error::CorruptEntry {
+        path: file.clone(),
+        why: format!("not an assembled specimen: {e}"),
+    })
 }
 
-fn specimen_record(study: &Study, balls: usize) -> KeyRecord {
-    let p = &study.particles;
-    let params = SpecimenParams {
-        balls,
-        seed: study.seed,
-        size_law: p.into(),
-        installation_gap_ratio: p.installation_gap_ratio,
-        area_fractions: study.area_fractions(),
-        seed_diameters_m: study.seed_diameters(),
-        stage_versions: [
-            StageKind::Pack,
-            StageKind::Tessellate,
-            StageKind::Transform,
-            StageKind::Assemble,
-        ]
-        .into_iter()
-        .map(|s| (s.name().to_string(), s.version()))
-        .collect(),
-    };
-    KeyRecord {
-        format: FORMAT,
-        stage: BENCH_STAGE.to_string(),
-        stage_version: SPECIMEN_VERSION,
-        instance: format!("synthetic-{balls}"),
-        params: serde_json::to_value(&params).expect("bench params serialize"),
-        upstream: BTreeMap::new(),
-        environment: environment(),
-    }
-}
-
-/// The synthetic specimen through `cache` (packing 40k balls takes minutes, the benchmark a
-/// fraction of that): a verified hit is read back bit for bit, a miss is built and published. A
-/// damaged entry is discarded (with a warning, as a study run gives one) and rebuilt.
-pub fn specimen_cached(study: &Study, balls: usize, cache: &Cache) -> Result<Bench> {
-    let file = crate::pipeline::artifact::SPECIMEN.file;
-    let record = specimen_record(study, balls);
-    let key = record.key();
-    let _lock = cache.lock(&key, |path| {
-        eprintln!(
-            "bench: waiting for another gbm2d process building the same specimen (holds {})",
-            path.display()
-        )
-    })?;
-    let mut damaged = None;
-    let spec = match cache.lookup_or_discard(BENCH_STAGE, &key, &mut damaged)? {
-        Some(entry) => {
-            let path = entry.dir.join(file);
-            let bytes = std::fs::read(&path).at(&path)?;
-            serde_json::from_slice(&bytes).map_err(|e| Error::CorruptEntry {
-                path: entry.dir.clone(),
-                why: format!("{file} is not an assembled specimen: {e}"),
-            })?
-        }
-        None => {
-            let t0 = Instant::now();
-            let spec = assembled(study, balls)?;
-            let outputs = BTreeMap::from([crate::pipeline::artifact::SPECIMEN.output(&spec)?]);
-            cache.publish(&record, &outputs, t0.elapsed().as_secs_f64())?;
-            spec
-        }
-    };
-    if let Some(d) = damaged {
-        crate::pipeline::cache::warn_discarded(&d);
-    }
-    Ok(loaded(study, &spec))
+/// The bench specimen of about `balls` balls of `study` between platens (not timed).
+pub fn specimen(study: &Study, balls: usize, opts: &Options) -> Result<Bench> {
+    let study = sized(study, balls);
+    Ok(loaded(&study, &calibration_specimen(&study, opts)?))
 }
 
 /// The study's materials at its starting parameters (every calibration multiplier 1).

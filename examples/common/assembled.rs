@@ -4,7 +4,7 @@
 use gbm2d::config::Study;
 use gbm2d::packing::AssembledSpecimen;
 use gbm2d::pipeline::artifact::SPECIMEN;
-use gbm2d::pipeline::{Options, run_with_upstream};
+use gbm2d::pipeline::{Options, Runner};
 
 /// The specimen of `kind` (`ucs` or `brazilian`) at aspect ratio `ar`, orientation `theta` [deg]
 /// and replica `r`.
@@ -16,7 +16,7 @@ pub fn specimen_at(
     r: u32,
 ) -> anyhow::Result<AssembledSpecimen> {
     let id = format!("assemble/{kind}-R{ar:.2}-th{theta:03.0}/r{r}");
-    let dir = run_with_upstream(study, opts, &id)?;
+    let dir = Runner::new(study, opts).run_with_upstream(&id)?;
     Ok(serde_json::from_slice(&std::fs::read(
         dir.join(SPECIMEN.file),
     )?)?)

@@ -6,7 +6,7 @@ use gbm2d::calibration::Calibrated;
 use gbm2d::config::Study;
 use gbm2d::packing::AssembledSpecimen;
 use gbm2d::pipeline::artifact::{CALIBRATED, SPECIMEN};
-use gbm2d::pipeline::{Cache, StageKind, resolve};
+use gbm2d::pipeline::{Options, Runner, StageKind};
 use gbm2d::protocol::uniaxial::{self, UcsSummary};
 use std::path::PathBuf;
 
@@ -19,9 +19,11 @@ pub struct RateInputs {
 }
 
 impl RateInputs {
-    /// Read them from `cache`; a missing entry asks for `gbm2d run` first.
-    pub fn of(study: &Study, cache: &Cache) -> anyhow::Result<RateInputs> {
-        let (plan, _, dirs) = resolve(study, cache)?;
+    /// Read them from the cache at `cache_dir`; a missing entry asks for `gbm2d run` first.
+    pub fn of(study: &Study, cache_dir: &std::path::Path) -> anyhow::Result<RateInputs> {
+        let opts = Options::over(cache_dir);
+        let runner = Runner::new(study, &opts);
+        let (plan, dirs) = (runner.plan(), runner.resolve()?.dirs);
         let dir = |i: usize| {
             dirs[i].clone().with_context(|| {
                 format!(

@@ -5,10 +5,8 @@ use super::cli::BenchArgs;
 use super::{Globals, Outcome};
 use crate::bench::{self, Loading};
 use crate::config::Study;
-use crate::error::{Error, IoContext, Result};
+use crate::error::{Error, Result};
 use crate::packing::AssembledSpecimen;
-use crate::pipeline::{self, Cache, SpecimenKind};
-use std::path::Path;
 
 /// Run the benchmark the arguments ask for.
 pub fn bench(g: &Globals, a: BenchArgs) -> Result<Outcome> {
@@ -16,22 +14,18 @@ pub fn bench(g: &Globals, a: BenchArgs) -> Result<Outcome> {
     if a.approach_velocity.is_some() && !a.ucs {
         return Err(usage("bench: --approach-velocity needs --ucs"));
     }
-    let studied = a
-        .study
-        .as_deref()
-        .map(|path| calibration_specimen(g, path))
-        .transpose()?;
+    let studied = a.study.as_deref().map(Study::load).transpose()?;
     if a.ucs {
-        let (study, spec) = studied.ok_or_else(|| usage("bench: --ucs needs --study FILE"))?;
+        let study = studied.ok_or_else(|| usage("bench: --ucs needs --study FILE"))?;
+        let spec = bench::calibration_specimen(&study, &g.upstream_options())?;
         return whole_ucs_test(g, &a, study, &spec);
     }
-    let mut b = match studied {
-        None => {
-            let balls = usize::try_from(a.balls).expect("--balls is at most 1e6");
-            bench::specimen_cached(&Study::quick(), balls, &Cache::new(&g.cache_dir))?
-        }
-        Some((study, spec)) => bench::loaded(&study, &spec),
-    };
+    let study = studied.unwrap_or_else(|| {
+        let balls = usize::try_from(a.balls).expect("--balls is at most 1e6");
+        bench::sized(&Study::quick(), balls)
+    });
+    let spec = bench::calibration_specimen(&study, &g.upstream_options())?;
+    let mut b = bench::loaded(&study, &spec);
     let loading = Loading {
         warmup: a.warmup,
         steps: a.steps,
@@ -86,22 +80,6 @@ pub fn bench(g: &Globals, a: BenchArgs) -> Result<Outcome> {
         ));
     }
     Ok(out)
-}
-
-/// The assembled specimen of the study's calibration case, computed through the cache if missing.
-fn calibration_specimen(g: &Globals, path: &Path) -> Result<(Study, AssembledSpecimen)> {
-    let study = Study::load(path)?;
-    let plan = pipeline::Plan::new(&study);
-    let id = &plan.instances[plan.calibration_specimen(SpecimenKind::Ucs)?].id;
-    let dir = pipeline::run_with_upstream(&study, &g.upstream_options(), id)?;
-    let file = dir.join(pipeline::artifact::SPECIMEN.file);
-    let spec = serde_json::from_slice(&std::fs::read(&file).at(&file)?).map_err(|e| {
-        Error::CorruptEntry {
-            path: file.clone(),
-            why: format!("not an assembled specimen: {e}"),
-        }
-    })?;
-    Ok((study, spec))
 }
 
 /// One whole UCS test of `spec` at the study's loading, optionally with a fast first phase.

@@ -115,8 +115,9 @@ pub enum Command {
 /// `gbm2d bench` arguments.
 #[derive(Debug, clap::Args)]
 pub struct BenchArgs {
-    /// Approximate number of balls of the synthetic specimen (kept in the cache under
-    /// `bench/`: packing 40k balls takes minutes, so later runs skip it).
+    /// Approximate number of balls of the synthetic specimen: the quick study's calibration
+    /// specimen resized to hold them, built and cached by the stages under the study name
+    /// `quick-bench-N` (packing 40k balls takes minutes, so later runs skip it).
     #[arg(long, default_value_t = 10_000, value_parser = clap::value_parser!(u64).range(100..=1_000_000))]
     pub balls: u64,
     /// Timed steps.

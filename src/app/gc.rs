@@ -3,7 +3,7 @@
 use super::{Globals, Outcome};
 use crate::config::Study;
 use crate::error::Result;
-use crate::pipeline::{self, Cache, Status};
+use crate::pipeline::{self, Cache, Runner, Status};
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
@@ -23,7 +23,7 @@ pub fn gc(g: &Globals, keep: &[PathBuf], keep_quick: bool, out_dir: &Path) -> Re
         }
         let mut set = BTreeSet::new();
         for s in &studies {
-            for (_, st) in pipeline::status(s, &cache)? {
+            for (_, st) in Runner::new(s, &g.upstream_options()).resolve()?.statuses {
                 if let Status::Hit { key } = st {
                     set.insert(key);
                 }

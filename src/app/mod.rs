@@ -64,11 +64,8 @@ impl Globals {
     /// Options for computing single instances into the cache (nothing is exported).
     fn upstream_options(&self) -> Options {
         Options {
-            cache_dir: self.cache_dir.clone(),
-            out_root: PathBuf::from("."),
-            force: Vec::new(),
             quiet: self.quiet,
-            cost_limit_core_hours: None,
+            ..Options::over(&self.cache_dir)
         }
     }
 }

@@ -3,14 +3,14 @@
 use super::{Globals, Outcome, load};
 use crate::error::{IoContext, Result};
 use crate::pipeline::artifact::files;
-use crate::pipeline::{self, Cache, StageKind};
+use crate::pipeline::{Runner, StageKind};
 use std::path::Path;
 
 /// Write `paper/<study>/report.{md,html}` under `out_dir`, or with `check` fail if they differ.
 pub fn report(g: &Globals, study: Option<&Path>, check: bool, out_dir: &Path) -> Result<Outcome> {
     let study = load(study)?;
     let outputs =
-        pipeline::compute_in_memory(&study, &Cache::new(&g.cache_dir), StageKind::Report)?;
+        Runner::new(&study, &g.upstream_options()).compute_in_memory(StageKind::Report)?;
     let dir = out_dir.join("paper").join(&study.name);
     let mut out = Outcome::default();
     let mut stale = Vec::new();

@@ -3,7 +3,7 @@
 use super::{Globals, Outcome, load};
 use crate::config::Study;
 use crate::error::Result;
-use crate::pipeline::{self, Options, StageKind, Status};
+use crate::pipeline::{self, Options, Runner, StageKind, Status};
 use std::path::{Path, PathBuf};
 
 /// Compute what the cache lacks and export `figures/` and `paper/` under `out_dir`.
@@ -25,7 +25,7 @@ pub fn run(
         quiet: g.quiet,
         cost_limit_core_hours: g.cost_limit(),
     };
-    let report = pipeline::run(&study, &opts)?;
+    let report = Runner::new(&study, &opts).run()?;
     for c in &report.corrupt {
         pipeline::cache::warn_discarded(c);
     }
@@ -59,7 +59,7 @@ pub fn run(
 /// Compute one planned instance (what a Slurm array task runs).
 pub fn run_one(g: &Globals, study: &Path, instance: &str) -> Result<Outcome> {
     let study = Study::load(study)?;
-    let s = pipeline::run_instance(&study, &g.upstream_options(), instance)?;
+    let s = Runner::new(&study, &g.upstream_options()).run_instance(instance)?;
     let mut out = Outcome::default();
     out.line(format!("{instance}: {s}"));
     Ok(out)

@@ -2,7 +2,7 @@
 
 use super::{Globals, Outcome, load};
 use crate::error::{IoContext, Result};
-use crate::pipeline::{self, Cache, Plan, slurm::SbatchOptions};
+use crate::pipeline::{self, Plan, Runner, slurm::SbatchOptions};
 use std::path::Path;
 
 /// Write the scripts (refused like `run` when the study costs more than the limit); with
@@ -23,8 +23,9 @@ pub fn sbatch(
     if let Some(limit) = g.cost_limit()
         && pipeline::cost::may_exceed(&study, limit)
     {
-        let (plan, statuses, _) = pipeline::resolve(&study, &Cache::new(&g.cache_dir))?;
-        pipeline::cost::guard(&study, &plan, &statuses, limit)?;
+        let opts = g.upstream_options();
+        let runner = Runner::new(&study, &opts);
+        pipeline::cost::guard(&study, runner.plan(), &runner.resolve()?.statuses, limit)?;
     }
     // Found now, not by the gather job after the whole study has computed.
     pipeline::check_output_folders(&study, &opts.out_dir)?;

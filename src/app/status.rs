@@ -2,19 +2,20 @@
 
 use super::{Globals, Outcome, load};
 use crate::error::Result;
-use crate::pipeline::{self, Cache};
+use crate::pipeline::{self, Runner};
 use std::path::Path;
 
 /// The status table (or JSON); with `cost`, the predicted cost of every missing instance.
 pub fn status(g: &Globals, study: Option<&Path>, json: bool, cost: bool) -> Result<Outcome> {
     let study = load(study)?;
-    let cache = Cache::new(&g.cache_dir);
+    let opts = g.upstream_options();
+    let runner = Runner::new(&study, &opts);
+    let st = runner.resolve()?.statuses;
     let mut out = Outcome::default();
     if cost {
         let threads = rayon::current_num_threads();
-        let rates = pipeline::cost::Rates::load(cache.root());
-        let (plan, statuses, _) = pipeline::resolve(&study, &cache)?;
-        let estimates = pipeline::cost::missing(&study, &plan, &statuses, &rates, threads);
+        let rates = pipeline::cost::Rates::load(&g.cache_dir);
+        let estimates = pipeline::cost::missing(&study, runner.plan(), &st, &rates, threads);
         out.line(if json {
             serde_json::to_string_pretty(&estimates).expect("estimates serialize")
         } else {
@@ -24,7 +25,6 @@ pub fn status(g: &Globals, study: Option<&Path>, json: bool, cost: bool) -> Resu
         });
         return Ok(out);
     }
-    let st = pipeline::status(&study, &cache)?;
     if json {
         let v: Vec<_> = st
             .iter()

@@ -3,15 +3,16 @@
 use super::{Globals, Outcome, load};
 use crate::analysis::trends::{Evidence, Verdict, evaluate};
 use crate::error::Result;
-use crate::pipeline::{self, Cache, StageKind, artifact};
+use crate::pipeline::{Runner, StageKind, artifact};
 use std::path::Path;
 
 /// One block per trend T1–T14 from the cached fit and calibration.
 pub fn verify(g: &Globals, study: Option<&Path>) -> Result<Outcome> {
     let study = load(study)?;
-    let cache = Cache::new(&g.cache_dir);
-    let fit = pipeline::cached(&study, &cache, StageKind::Fit, &artifact::FIT)?;
-    let cal = pipeline::cached(&study, &cache, StageKind::Calibrate, &artifact::CALIBRATED)?;
+    let opts = g.upstream_options();
+    let runner = Runner::new(&study, &opts);
+    let fit = runner.load(StageKind::Fit, &artifact::FIT)?;
+    let cal = runner.load(StageKind::Calibrate, &artifact::CALIBRATED)?;
     let mut out = Outcome::default();
     let mut failed = Vec::new();
     for r in &evaluate(&fit, &Evidence::of(&cal)) {

@@ -10,10 +10,6 @@ use std::path::{Path, PathBuf};
 /// Name of the manifest inside an entry.
 pub const MANIFEST: &str = "manifest.json";
 
-/// The store's folder of `gbm2d bench`'s synthetic specimens (not a study stage: no study uses
-/// them, so `gc` with a keep set removes them).
-pub const BENCH_STAGE: &str = "bench";
-
 /// Tell the user (stderr) that a damaged entry, described by `what`, was discarded and recomputed.
 pub fn warn_discarded(what: &str) {
     eprintln!("warning: discarded damaged cache entry and recomputed it: {what}");
@@ -286,8 +282,7 @@ impl Cache {
         if let Some(keep) = keep
             && self.root.exists()
         {
-            let stages = super::StageKind::ALL.iter().map(|s| s.name());
-            for stage in stages.chain([BENCH_STAGE]) {
+            for stage in super::StageKind::ALL.iter().map(|s| s.name()) {
                 let sdir = self.root.join(stage);
                 if !sdir.exists() {
                     continue;

@@ -180,7 +180,7 @@ pub fn may_exceed(study: &Study, limit_core_hours: f64) -> bool {
 /// multiplies the work most (against the quick study's). The modelled work and a fixed rate, not
 /// this host's record, so the same study is accepted or refused on every machine.
 ///
-/// `statuses` are the plan's, in plan order, as [`super::resolve`] gives them.
+/// `statuses` are the plan's, in plan order, as [`super::Runner::resolve`] gives them.
 pub fn guard(
     study: &Study,
     plan: &super::Plan,
@@ -426,7 +426,7 @@ pub struct Estimate {
 }
 
 /// The predicted cost of every instance of the plan that is not cached (`statuses` in plan order,
-/// as [`super::resolve`] gives them), on `threads` threads of the host whose `rates` these are.
+/// as [`super::Runner::resolve`] gives them), on `threads` threads of the host whose `rates` these are.
 pub fn missing(
     study: &Study,
     plan: &super::Plan,
@@ -568,7 +568,11 @@ mod tests {
     #[test]
     fn the_cost_guard_passes_the_shipped_studies_and_names_the_driving_field() {
         let dir = tempfile::tempdir().unwrap();
-        let cache = crate::pipeline::Cache::new(dir.path());
+        let opts = crate::pipeline::Options::over(dir.path());
+        let resolved = |s: &Study| {
+            let runner = crate::pipeline::Runner::new(s, &opts);
+            (runner.plan().clone(), runner.resolve().unwrap().statuses)
+        };
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("pipeline");
         for name in ["quick", "design", "design35", "paper"] {
             let s = Study::load(&root.join(format!("{name}.toml"))).unwrap();
@@ -577,7 +581,7 @@ mod tests {
                 "{name}: {}",
                 core_hours(&s)
             );
-            let (plan, statuses, _) = crate::pipeline::resolve(&s, &cache).unwrap();
+            let (plan, statuses) = resolved(&s);
             guard(&s, &plan, &statuses, COST_LIMIT_CORE_HOURS).unwrap();
         }
         assert!(!may_exceed(&Study::quick(), COST_LIMIT_CORE_HOURS));
@@ -585,7 +589,7 @@ mod tests {
         slow.loading.platen_velocity = 3e-6;
         assert!(may_exceed(&slow, COST_LIMIT_CORE_HOURS));
         let refused = |s: &Study| {
-            let (plan, statuses, _) = crate::pipeline::resolve(s, &cache).unwrap();
+            let (plan, statuses) = resolved(s);
             guard(s, &plan, &statuses, COST_LIMIT_CORE_HOURS)
                 .unwrap_err()
                 .to_string()

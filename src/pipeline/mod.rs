@@ -42,10 +42,10 @@
 //! `<cache>/rates/<host>.json` adds up what the runs on that host computed and what it cost
 //! (CPU time, metered engine work per stage), so that `gbm2d status --cost` and `gbm2d sbatch`
 //! can predict what the missing instances will take ([`cost`]); it is never read by a stage.
-//! `<cache>/bench/` holds `gbm2d bench`'s synthetic specimens as entries of the same form, keyed
-//! by a record of what building one reads (ball count, seed, size law, mineral shares and seed
-//! sizes, installation gap) and the `VERSION`s of the pack, tessellate, transform and assemble
-//! stages whose code it runs; no study reads them, so `gbm2d gc --keep` removes them.
+//! `gbm2d bench`'s specimens are no special case: a bench of N balls is the calibration case of a
+//! study of its own (`quick-bench-N`, [`crate::bench::sized`]), whose pack, tessellate, transform
+//! and assemble instances are cached like any study's; no kept study reads them, so
+//! `gbm2d gc --keep` removes them.
 
 pub mod artifact;
 pub mod cache;
@@ -61,10 +61,7 @@ pub mod stage;
 pub mod stages;
 
 pub use cache::Cache;
-pub use executor::{
-    Options, RunReport, cached, check_output_folders, compute_in_memory, resolve, run,
-    run_instance, run_with_upstream, status,
-};
+pub use executor::{Options, Resolved, RunReport, Runner, check_output_folders};
 pub use instance::{Case, SpecimenKind};
 pub use plan::Plan;
 pub use stage::{Instance, StageKind, Status};

@@ -4,9 +4,8 @@
 //! into the shared cache with the atomic publish of `cache.rs`, so a resubmission after a partial
 //! failure runs only what is still missing, and a task whose entry already exists does nothing.
 
-use super::Cache;
 use super::cost::{self, Rates};
-use super::executor::{levels, resolve};
+use super::executor::{Options, Runner, levels};
 use super::plan::Plan;
 use super::stage::{StageKind, Status};
 use crate::config::Study;
@@ -69,8 +68,9 @@ pub fn write(
     opts: &SbatchOptions,
     root: &Path,
 ) -> Result<Scripts> {
-    let cache = Cache::new(&opts.cache_dir);
-    let (plan, statuses, _) = resolve(study, &cache)?;
+    let over = Options::over(&opts.cache_dir);
+    let runner = Runner::new(study, &over);
+    let (plan, statuses) = (runner.plan(), runner.resolve()?.statuses);
     let dir = absolute(&root.join("pipeline").join("slurm").join(&study.name))?;
     std::fs::create_dir_all(dir.join("logs")).at(&dir)?;
     let study_file = dir.join("study.toml");
@@ -81,11 +81,11 @@ pub fn write(
     let cache_dir = absolute(&opts.cache_dir)?;
     let out_dir = absolute(&opts.out_dir)?;
     let header = |name: &str, extra: &str| header(&study.name, opts, name, extra);
-    let rates = Rates::load(cache.root());
+    let rates = Rates::load(&opts.cache_dir);
     let efficiency = rates.efficiency();
     let mut waves = Vec::new();
     let mut time_limits = Vec::new();
-    for (k, level) in levels(&plan).iter().enumerate() {
+    for (k, level) in levels(plan).iter().enumerate() {
         let tasks: Vec<usize> = level
             .iter()
             .copied()

@@ -186,7 +186,7 @@ fn edits(doc: &Value, path: &str, value: &Value, added: bool) -> Vec<Study> {
 /// be valid and still unbuildable, e.g. a packing that cannot reach its porosity).
 fn cold(study: &Study) -> Option<BTreeMap<String, (String, String)>> {
     let s = scratch();
-    let report = gbm2d::pipeline::run(study, &s.opts).ok()?;
+    let report = gbm2d::pipeline::Runner::new(study, &s.opts).run().ok()?;
     let plan = Plan::new(study);
     Some(
         report

@@ -74,10 +74,11 @@ fn packing_reaches_porosity_and_equilibrium_and_is_deterministic() {
 #[test]
 fn mineral_fractions_inside_every_specimen_of_the_quick_study_are_within_3_percent() {
     use gbm2d::geometry::mtm::TransformStats;
-    use gbm2d::pipeline::{resolve, run_instance};
+    use gbm2d::pipeline::Runner;
     let study = Study::quick();
-    let crate::common::Scratch { opts, cache, .. } = &crate::common::scratch();
-    let (plan, _, _) = resolve(&study, cache).unwrap();
+    let crate::common::Scratch { opts, .. } = &crate::common::scratch();
+    let runner = Runner::new(&study, opts);
+    let plan = runner.plan();
     let ids = |stage: &str| -> Vec<String> {
         plan.instances
             .iter()
@@ -86,9 +87,9 @@ fn mineral_fractions_inside_every_specimen_of_the_quick_study_are_within_3_perce
             .collect()
     };
     for id in ids("tessellate").iter().chain(&ids("transform")) {
-        run_instance(&study, opts, id).unwrap();
+        runner.run_instance(id).unwrap();
     }
-    let (plan, _, dirs) = resolve(&study, cache).unwrap();
+    let dirs = runner.resolve().unwrap().dirs;
     let targets: Vec<f64> = study.minerals.iter().map(|m| m.area_fraction).collect();
     let mut cases = 0;
     for (inst, dir) in plan.instances.iter().zip(&dirs) {

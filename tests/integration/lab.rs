@@ -124,11 +124,13 @@ fn the_test_stops_at_the_first_damaged_sample_below_70_percent_of_the_peak() {
 fn the_quick_study_calibration_meets_modulus_and_tensile_strength_and_names_what_it_misses() {
     use gbm2d::calibration::Calibrated;
     use gbm2d::calibration::{deviations, inside_tolerance};
-    use gbm2d::pipeline::run_with_upstream;
+    use gbm2d::pipeline::Runner;
     // The calibrate instance of the embedded quick study and everything it depends on (~2 min).
     let study = Study::quick();
     let crate::common::Scratch { opts, .. } = &crate::common::scratch();
-    let dir = run_with_upstream(&study, opts, "calibrate").unwrap();
+    let dir = Runner::new(&study, opts)
+        .run_with_upstream("calibrate")
+        .unwrap();
     let c: Calibrated = serde_json::from_slice(
         &std::fs::read(dir.join(gbm2d::pipeline::artifact::CALIBRATED.file)).unwrap(),
     )

@@ -525,24 +525,31 @@ fn forces_are_equal_and_opposite_and_rigid_motion_leaves_them_unchanged() {
     }
 }
 
-/// `f` on a fresh specimen of 3000 balls of `study`, in a pool of `threads` threads.
+/// `f` on a fresh solver over the bench specimen of 3000 balls of `study` (built into `scratch`
+/// by the first call, read back by later ones), in a pool of `threads` threads.
 fn in_pool<T: Send>(
     threads: usize,
     study: &gbm2d::config::Study,
+    scratch: &crate::common::Scratch,
     f: impl FnOnce(gbm2d::solver::Solver) -> T + Send,
 ) -> T {
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .unwrap()
-        .install(|| f(gbm2d::bench::specimen(study, 3000).unwrap().solver))
+        .install(|| {
+            f(gbm2d::bench::specimen(study, 3000, &scratch.opts)
+                .unwrap()
+                .solver)
+        })
 }
 
 #[test]
 fn a_breaking_specimen_is_bit_identical_for_1_2_and_4_threads() {
     let study = gbm2d::config::Study::quick();
+    let scratch = crate::common::scratch();
     let run = |threads: usize| {
-        in_pool(threads, &study, |mut s| {
+        in_pool(threads, &study, &scratch, |mut s| {
             // Fast platens so bonds break within the test.
             s.walls[0].velocity = [0.0, 0.5];
             s.walls[1].velocity = [0.0, -0.5];
@@ -580,8 +587,9 @@ fn the_fast_phase_is_bit_identical_for_1_and_2_threads() {
         velocity_factor: 4.0,
         until_crack_fraction: 0.0,
     });
+    let scratch = crate::common::scratch();
     let test = |threads: usize| {
-        in_pool(threads, &study, |mut s| {
+        in_pool(threads, &study, &scratch, |mut s| {
             let length0 = s.walls[TOP].a[1] - s.walls[BOTTOM].a[1];
             let bar = indicatif::ProgressBar::hidden();
             let table = gbm2d::contact::assignment::MaterialTable::new(

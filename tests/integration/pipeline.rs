@@ -738,12 +738,12 @@ fn bench_study_loads_the_calibration_specimen_the_pipeline_assembles() {
     );
 }
 
-/// `bench --balls N` keeps its synthetic specimen in the cache (packing is most of a 40k-ball
-/// bench's wall time): a second run reads it back and loads it to the same bits, a damaged entry
-/// is discarded with a warning and rebuilt to the same bits, and `gc --keep` removes it, as no
-/// study uses it.
+/// `bench --balls N` builds its specimen as the calibration case of the study `quick-bench-N`
+/// through the ordinary stages (packing is most of a 40k-ball bench's wall time): a second run
+/// reads it back and loads it to the same bits, a damaged entry is discarded with a warning and
+/// rebuilt to the same bits, and `gc --keep` removes it, as no kept study uses it.
 #[test]
-fn bench_reuses_its_cached_synthetic_specimen_bit_for_bit() {
+fn bench_reuses_its_cached_specimen_bit_for_bit() {
     let d = project();
     let args = [
         "--quiet", "bench", "--balls", "300", "--steps", "300", "--warmup", "100", "--json",
@@ -763,12 +763,17 @@ fn bench_reuses_its_cached_synthetic_specimen_bit_for_bit() {
         .collect()
     };
     let first = numbers(&ok(d.path(), &args));
-    let store = d.path().join("pipeline/.cache/bench");
+    let store = d.path().join("pipeline/.cache/assemble");
     let specimens: Vec<_> = tree(&store)
         .into_iter()
         .filter(|(p, _)| p.ends_with(gbm2d::pipeline::artifact::SPECIMEN.file))
         .collect();
     assert_eq!(specimens.len(), 1, "one cached specimen");
+    let balls = serde_json::from_slice::<serde_json::Value>(&specimens[0].1).unwrap()["centres"]
+        .as_array()
+        .unwrap()
+        .len();
+    assert_eq!(first[0], balls, "the bench loads the cached specimen");
     let file = &store.join(&specimens[0].0);
     assert_eq!(
         numbers(&ok(d.path(), &args)),
