@@ -16,8 +16,26 @@ use rand_chacha::ChaCha8Rng;
 const STAGES: [f64; 4] = [0.6, 0.8, 0.93, 1.0];
 /// Equilibrium criterion of the final stage (PFC `model solve ratio-average 1e-4`).
 pub const RATIO_TARGET: f64 = 1e-4;
-/// Cycle limit per stage.
-const MAX_STEPS_PER_STAGE: u64 = 40_000;
+/// A packing is accepted when its final ratio is at most this [-].
+const RATIO_ACCEPTED: f64 = 10.0 * RATIO_TARGET;
+
+/// How long the expansion stages may cycle.
+#[derive(Debug, Clone, Copy)]
+struct Limits {
+    /// Cycle limit of each stage.
+    per_stage: u64,
+    /// Cycles the final stage may add past `per_stage` while its ratio is above
+    /// [`RATIO_ACCEPTED`]: a large packing relaxes over more cycles than a small one, as a wave
+    /// crosses more balls (one R_min 0.15 mm UCS vessel of 33.6k balls stood at 1.35e-3 after
+    /// the stage limit). A packing accepted within `per_stage` never enters the extension, so its
+    /// bytes do not depend on it.
+    extra_final: u64,
+}
+
+const LIMITS: Limits = Limits {
+    per_stage: 40_000,
+    extra_final: 160_000,
+};
 /// Packing stiffness: soft enough for large steps, stiff enough that final overlaps are tiny [Pa].
 const PACKING_EMOD: f64 = 1.0e9;
 
@@ -102,8 +120,8 @@ fn seed(width: f64, height: f64, p: &SizeLaw, rng: &mut ChaCha8Rng) -> (Vec<f64>
 }
 
 /// Grow the discs through [`STAGES`] to their radii `radii`, each stage cycled to its unbalanced
-/// ratio; returns the cycles run and the last ratio.
-fn grow(s: &mut Solver, radii: &[f64], density: f64) -> Result<(u64, f64)> {
+/// ratio within `limits`; returns the cycles run and the last ratio.
+fn grow(s: &mut Solver, radii: &[f64], density: f64, limits: Limits) -> Result<(u64, f64)> {
     let mut cycles = 0;
     let mut ratio = f64::INFINITY;
     for (k, &f) in STAGES.iter().enumerate() {
@@ -118,17 +136,19 @@ fn grow(s: &mut Solver, radii: &[f64], density: f64) -> Result<(u64, f64)> {
         }
         s.rebuild();
         s.compute_forces(0.0);
-        let goal = if k + 1 == STAGES.len() {
-            RATIO_TARGET
-        } else {
-            1e-2
-        };
+        let last = k + 1 == STAGES.len();
+        let goal = if last { RATIO_TARGET } else { 1e-2 };
         let mut steps = 0;
         loop {
             s.run(50)?;
             steps += 50;
             ratio = s.unbalanced_ratio();
-            if ratio <= goal || steps >= MAX_STEPS_PER_STAGE {
+            let limit = if last && ratio > RATIO_ACCEPTED {
+                limits.per_stage + limits.extra_final
+            } else {
+                limits.per_stage
+            };
+            if ratio <= goal || steps >= limit {
                 break;
             }
         }
@@ -139,6 +159,17 @@ fn grow(s: &mut Solver, radii: &[f64], density: f64) -> Result<(u64, f64)> {
 
 /// Pack a `width` × `height` vessel [m].
 pub fn pack(width: f64, height: f64, p: &SizeLaw, rng: &mut ChaCha8Rng) -> Result<Packing> {
+    pack_within(width, height, p, rng, LIMITS)
+}
+
+/// [`pack`] with the stages' cycle `limits`.
+fn pack_within(
+    width: f64,
+    height: f64,
+    p: &SizeLaw,
+    rng: &mut ChaCha8Rng,
+    limits: Limits,
+) -> Result<Packing> {
     let (rmin, rmax) = (p.radius_min_m, p.radius_max_m);
     let (radii, centres) = seed(width, height, p, rng);
     let (hx, hy) = (0.5 * width, 0.5 * height);
@@ -165,8 +196,8 @@ pub fn pack(width: f64, height: f64, p: &SizeLaw, rng: &mut ChaCha8Rng) -> Resul
         new,
         settings,
     );
-    let (cycles, ratio) = grow(&mut s, &radii, p.density_kg_m3)?;
-    if ratio > 10.0 * RATIO_TARGET {
+    let (cycles, ratio) = grow(&mut s, &radii, p.density_kg_m3, limits)?;
+    if ratio > RATIO_ACCEPTED {
         return Err(Error::Geometry {
             stage: "pack",
             what: format!(
@@ -232,5 +263,38 @@ fn measure(centres: &[Point], radii: &[f64], w: f64, h: f64, ratio: f64, cycles:
         mean_coordination: touching.iter().sum::<usize>() as f64 / n.max(1) as f64,
         max_overlap_ratio: max_overlap,
         floaters: touching.iter().filter(|&&t| t < 2).count(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A packing whose final stage has not settled at the stage limit keeps cycling, and only
+    /// until it is accepted: with no extension the same vessel is refused.
+    #[test]
+    fn an_unsettled_final_stage_cycles_past_the_stage_limit_until_accepted() {
+        let law = SizeLaw {
+            radius_min_m: 5e-4,
+            radius_max_m: 8.3e-4,
+            porosity: 0.14,
+            density_kg_m3: 2650.0,
+        };
+        let at = |limits: Limits| {
+            let mut rng = crate::rng::stream(1, "test", "pack", 0);
+            pack_within(0.02, 0.04, &law, &mut rng, limits)
+        };
+        let short = Limits {
+            per_stage: 100,
+            extra_final: 0,
+        };
+        assert!(at(short).is_err(), "100 cycles a stage settled the vessel");
+        let p = at(Limits {
+            extra_final: 200_000,
+            ..short
+        })
+        .unwrap();
+        assert!(p.stats.unbalanced_ratio <= RATIO_ACCEPTED, "{:?}", p.stats);
+        assert!(p.stats.cycles > 4 * 100, "{:?}", p.stats);
     }
 }
