@@ -6,7 +6,9 @@
 //! standard error; and the steps saved. Needs the study's calibrate entry and its rate-check
 //! specimens in the cache, so run `gbm2d run` first:
 //!
-//! `cargo run --release --example fast_phase -- CACHE_DIR STUDY_FILE FACTOR FRACTION [N]`
+//! `cargo run --release --example fast_phase -- CACHE_DIR STUDY_FILE FACTOR FRACTION [N | A..B]`
+//!
+//! (the first N specimens, 6 by default, or those from index A to B − 1, to add pairs to a run).
 //!
 //! Prints one CSV line per specimen, then one line per quantity.
 
@@ -21,7 +23,7 @@ use gbm2d::protocol::uniaxial::UcsSummary;
 type Measure = fn(&UcsSummary) -> f64;
 
 fn main() -> anyhow::Result<()> {
-    let usage = "usage: fast_phase CACHE_DIR STUDY_FILE FACTOR FRACTION [N]";
+    let usage = "usage: fast_phase CACHE_DIR STUDY_FILE FACTOR FRACTION [N | A..B]";
     let args: Vec<String> = std::env::args().skip(1).collect();
     anyhow::ensure!((4..=5).contains(&args.len()), "{usage}");
     let study = Study::load(std::path::Path::new(&args[1]))?;
@@ -29,7 +31,11 @@ fn main() -> anyhow::Result<()> {
         velocity_factor: args[2].parse().context(usage)?,
         until_crack_fraction: args[3].parse().context(usage)?,
     };
-    let n: usize = args.get(4).map_or(Ok(6), |a| a.parse()).context(usage)?;
+    let (from, to): (usize, usize) = match args.get(4).map(|a| a.split_once("..")) {
+        None => (0, 6),
+        Some(None) => (0, args[4].parse().context(usage)?),
+        Some(Some((a, b))) => (a.parse().context(usage)?, b.parse().context(usage)?),
+    };
     let inputs = common::RateInputs::of(&study, std::path::Path::new(&args[0]))?;
     let calibrated = &inputs.calibrated;
     let mut with_fast = study.loading;
@@ -38,7 +44,7 @@ fn main() -> anyhow::Result<()> {
         "replica,ucs_mpa,ucs_fast_mpa,e_gpa,e_fast_gpa,nu,nu_fast,cracks_at_stop,cracks_at_stop_fast,steps,steps_fast,wall_s"
     );
     let mut pairs: Vec<(UcsSummary, UcsSummary)> = Vec::new();
-    for (replica, file) in inputs.specimens.iter().take(n) {
+    for (replica, file) in inputs.specimens.iter().take(to).skip(from) {
         let t = std::time::Instant::now();
         let (c, f) = common::two_tests(&study, calibrated, file, &study.loading, &with_fast)?;
         println!(
