@@ -10,7 +10,7 @@
 
 use crate::config::Study;
 use crate::contact::assignment::{MaterialTable, Materials, Multipliers};
-use crate::error::{Error, IoContext, Result};
+use crate::error::{Error, Result};
 use crate::packing::AssembledSpecimen;
 use crate::pipeline::artifact::SPECIMEN;
 use crate::pipeline::{Options, Runner, SpecimenKind};
@@ -104,11 +104,7 @@ pub fn calibration_specimen(study: &Study, opts: &Options) -> Result<AssembledSp
     let plan = runner.plan();
     let dir = runner
         .run_with_upstream(&plan.instances[plan.calibration_specimen(SpecimenKind::Ucs)?].id)?;
-    let file = dir.join(SPECIMEN.file);
-    serde_json::from_slice(&std::fs::read(&file).at(&file)?).map_err(|e| Error::CorruptEntry {
-        path: file.clone(),
-        why: format!("not an assembled specimen: {e}"),
-    })
+    SPECIMEN.read_from(&dir)
 }
 
 /// The bench specimen of about `balls` balls of `study` between platens (not timed).

@@ -37,6 +37,18 @@ impl<T> Artifact<T> {
     }
 }
 
+impl<T: serde::de::DeserializeOwned> Artifact<T> {
+    /// This artifact of the cache entry in `entry` (a damaged entry if it does not parse).
+    pub fn read_from(&self, entry: &std::path::Path) -> Result<T> {
+        use crate::error::IoContext;
+        let path = entry.join(self.file);
+        serde_json::from_slice(&std::fs::read(&path).at(&path)?).map_err(|e| Error::CorruptEntry {
+            path,
+            why: e.to_string(),
+        })
+    }
+}
+
 impl<T: serde::Serialize> Artifact<T> {
     /// The output entry (name, bytes) of `value`; refused if it holds a non-finite number.
     pub fn output(&self, value: &T) -> Result<(String, Vec<u8>)> {

@@ -319,11 +319,7 @@ impl<'a> Runner<'a> {
                 self.plan.instances[i].id
             ),
         })?;
-        let path = dir.join(artifact.file);
-        serde_json::from_slice(&std::fs::read(&path).at(&path)?).map_err(|e| Error::CorruptEntry {
-            path,
-            why: e.to_string(),
-        })
+        artifact.read_from(dir)
     }
 
     /// Compute the single instance of `stage` from cached upstream entries, in memory (nothing
