@@ -19,7 +19,9 @@
 //! **Prediction** for a missing instance of an engine stage s:
 //! core-seconds = modelled × (measured_s / modelled_s) / (ball-steps per CPU second of the host);
 //! wall time on J threads = core-seconds / (J × the recorded parallel efficiency). Other stages
-//! take their mean recorded wall time. A stage never recorded on this host borrows the ratio 1
+//! take their mean recorded wall time times that efficiency (the CPU share per thread: beside
+//! other work a wall time overstates the CPU behind it), and the host's engine CPU seconds are the
+//! process's less those. A stage never recorded on this host borrows the ratio 1
 //! and says so; with no record at all there is no prediction.
 
 use super::instance::SpecimenKind;
@@ -296,15 +298,22 @@ impl Rates {
         self.stages.values().map(|w| w.measured).sum()
     }
 
-    /// CPU seconds of engine work: the process CPU time less the wall time of the other stages.
-    fn engine_cpu_seconds(&self) -> f64 {
-        let other: f64 = self
+    /// CPU seconds of the stages without engine work, from their wall times at the runs' CPU
+    /// share per thread ([`Rates::efficiency`]): a run beside other work stretches a stage's wall
+    /// time beyond its CPU time, and taken as CPU time the walls could exceed the whole run's.
+    fn other_cpu_seconds(&self) -> f64 {
+        let wall: f64 = self
             .stages
             .values()
             .filter(|w| w.measured == 0)
             .map(|w| w.wall_seconds)
             .sum();
-        (self.cpu_seconds - other).max(0.0)
+        wall * self.efficiency()
+    }
+
+    /// CPU seconds of engine work: the process CPU time less the other stages'.
+    fn engine_cpu_seconds(&self) -> f64 {
+        (self.cpu_seconds - self.other_cpu_seconds()).max(0.0)
     }
 
     /// Recorded CPU time over wall time × threads, in (0, 1].
@@ -323,7 +332,7 @@ impl Rates {
             None => {
                 let w = recorded.filter(|w| w.instances > 0)?;
                 Some(Prediction {
-                    core_seconds: w.wall_seconds / w.instances as f64,
+                    core_seconds: w.wall_seconds * self.efficiency() / w.instances as f64,
                     borrowed: false,
                 })
             }
@@ -606,13 +615,12 @@ mod tests {
         assert!(err.contains("particles.radius_min_mm:"), "{err}");
     }
 
-    #[test]
-    fn an_engine_stage_is_predicted_from_the_hosts_rate_and_its_own_ratio() {
+    fn recorded(cpu_seconds: f64, thread_seconds: f64, figures_wall: f64) -> Rates {
         let mut r = Rates {
             host: "h".into(),
             runs: 1,
-            cpu_seconds: 110.0,
-            thread_seconds: 200.0,
+            cpu_seconds,
+            thread_seconds,
             ..Rates::default()
         };
         r.stages.insert(
@@ -630,17 +638,36 @@ mod tests {
                 instances: 1,
                 modelled: 0.0,
                 measured: 0,
-                wall_seconds: 10.0,
+                wall_seconds: figures_wall,
             },
         );
-        // 2e9 ball-steps in 100 engine CPU seconds; ratio 0.5: 4e9 modelled → 100 s.
+        r
+    }
+
+    #[test]
+    fn an_engine_stage_is_predicted_from_the_hosts_rate_and_its_own_ratio() {
+        // CPU share 0.5 per thread: the figures' 10 s of wall are 5 CPU seconds, so 2e9
+        // ball-steps took 100 engine CPU seconds; ratio 0.5: 4e9 modelled → 100 s.
+        let r = recorded(105.0, 210.0, 10.0);
         let p = r.predict(StageKind::Ucs, Some(4e9)).unwrap();
         assert!((p.core_seconds - 100.0).abs() < 1e-9 && !p.borrowed);
         let b = r.predict(StageKind::Biaxial, Some(4e9)).unwrap();
         assert!((b.core_seconds - 200.0).abs() < 1e-9 && b.borrowed);
         let f = r.predict(StageKind::Figures, None).unwrap();
-        assert_eq!(f.core_seconds, 10.0);
+        assert_eq!(f.core_seconds, 5.0);
         assert!(r.predict(StageKind::Report, None).is_none());
-        assert!((p.wall_seconds(2, r.efficiency()) - 100.0 / (2.0 * 0.55)).abs() < 1e-9);
+        assert!((p.wall_seconds(2, r.efficiency()) - 100.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_run_beside_other_work_still_predicts_its_engine_stages() {
+        // 20 CPU seconds in 100 s of wall on 2 threads, 150 s of it in the figures stage: taken
+        // as CPU time, that wall would leave the engine no time at all.
+        let r = recorded(20.0, 200.0, 150.0);
+        let p = r.predict(StageKind::Ucs, Some(4e9)).expect("a prediction");
+        // The figures' CPU at the share 0.1: 15 s, so the engine's 2e9 ball-steps took 5 s.
+        assert!((p.core_seconds - 5.0).abs() < 1e-9, "{p:?}");
+        let f = r.predict(StageKind::Figures, None).unwrap();
+        assert!((p.core_seconds + f.core_seconds - r.cpu_seconds).abs() < 1e-9);
     }
 }

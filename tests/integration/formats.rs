@@ -1,6 +1,7 @@
 //! The exported files read back the way other tools read them: VTK XML PolyData by a reader
 //! written against the format (quick-xml events and zlib, no gbm2d code), grain polygons as text and DXF
-//! group-code pairs, histories as CSV and Parquet (polars, with the units metadata).
+//! group-code pairs, histories as CSV and Parquet (polars, with the units in the file's and the
+//! fields' metadata).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
@@ -286,14 +287,18 @@ pub fn check_exports(root: &Path, label: &str) {
     }
     assert_eq!(df.column("cracks").unwrap().dtype(), &DataType::UInt64);
     check_series(&fig, label, &stop, 3);
+    let sweep = parquet_units(&std::fs::read(fig.join("table_sweep.parquet")).unwrap());
+    assert_eq!(sweep["ucs_mpa"], "MPa");
     check_table_copy(&fig, "table3_micro_parameters", "E* (GPa)", "GPa");
     check_table_copy(&fig, "table_geometry", "measured_orientation_deg", "deg");
 }
 
-/// The `units` key–value metadata of a Parquet file: column → unit.
+/// The units of a Parquet file's columns: its `units` key–value metadata (column → unit), which
+/// every column's Arrow field metadata (`unit`, what pyarrow and pandas show) must repeat.
 fn parquet_units(pq: &[u8]) -> BTreeMap<String, String> {
     use polars::prelude::*;
-    let units = ParquetReader::new(std::io::Cursor::new(pq.to_vec()))
+    let mut reader = ParquetReader::new(std::io::Cursor::new(pq.to_vec()));
+    let units = reader
         .get_metadata()
         .unwrap()
         .key_value_metadata()
@@ -303,7 +308,18 @@ fn parquet_units(pq: &[u8]) -> BTreeMap<String, String> {
         .find(|kv| kv.key == "units")
         .and_then(|kv| kv.value)
         .unwrap();
-    serde_json::from_str(&units).unwrap()
+    let units: BTreeMap<String, String> = serde_json::from_str(&units).unwrap();
+    let schema = reader.schema().unwrap();
+    assert_eq!(schema.len(), units.len());
+    for (name, field) in schema.iter() {
+        let unit = field.metadata.as_ref().and_then(|m| m.get("unit"));
+        assert_eq!(
+            unit.map(|u| u.as_str()),
+            units.get(name.as_str()).map(String::as_str),
+            "the field metadata of {name}"
+        );
+    }
+    units
 }
 
 /// The Parquet copy of a text table: the CSV's columns and rows, `column` numeric with `unit`.

@@ -105,7 +105,7 @@ fn ucs_exports(ctx: &Context, u: &Input, label: &str, out: &mut Outputs) -> Resu
         (files::HISTORY_CSV, names::history_csv(label)),
         (files::HISTORY_PARQUET, names::history_parquet(label)),
     ] {
-        out.insert(name, ctx.read(u, file)?);
+        out.insert(name, exported_table(ctx, u, file)?);
     }
     // Its time series, when the study asked for one: every state and a .pvd.
     if u.dir.join(SERIES.file).is_file() {
@@ -115,6 +115,17 @@ fn ucs_exports(ctx: &Context, u: &Input, label: &str, out: &mut Outputs) -> Resu
         history: History::curve_from_csv(&ctx.read(u, files::HISTORY_CSV)?, files::HISTORY_CSV)?,
         cracks: ctx.load(u, &CRACKS)?,
     })
+}
+
+/// A cached table as exported: a Parquet file gains its columns' units in its Arrow field
+/// metadata ([`crate::export::table::exported`]); a CSV file is copied.
+fn exported_table(ctx: &Context, u: &Input, file: &str) -> Result<Vec<u8>> {
+    let bytes = ctx.read(u, file)?;
+    if file.ends_with(".parquet") {
+        crate::export::table::exported(&bytes, &u.dir.join(file).display().to_string())
+    } else {
+        Ok(bytes)
+    }
 }
 
 /// A UCS test's time series: every state it wrote (the peak and the stop are exported already)
@@ -160,7 +171,7 @@ fn grain_files(p: &Params, grains: &[Grain], ball_grains: &[u32]) -> (Vec<u8>, V
 
 impl Stage for Figures {
     const NAME: &'static str = "figures";
-    const VERSION: u32 = 28;
+    const VERSION: u32 = 29;
 
     type Params = Params;
 
@@ -190,7 +201,7 @@ impl Stage for Figures {
             (files::SWEEP_CSV, names::SWEEP_CSV),
             (files::SWEEP_PARQUET, names::SWEEP_PARQUET),
         ] {
-            out.insert(name.into(), ctx.read(fit, file)?);
+            out.insert(name.into(), exported_table(ctx, fit, file)?);
         }
         let cal = ctx.input(StageKind::Calibrate)?;
         let calibration_files = [
@@ -203,7 +214,7 @@ impl Stage for Figures {
             .into_iter()
             .zip(names::CALIBRATION_HISTORIES)
         {
-            out.insert(name.into(), ctx.read(cal, file)?);
+            out.insert(name.into(), exported_table(ctx, cal, file)?);
         }
         for b in ctx.inputs_of(StageKind::Biaxial) {
             let s3 = b
@@ -216,7 +227,7 @@ impl Stage for Figures {
             ] {
                 out.insert(
                     names::biaxial_history(&confining_label(s3), ext),
-                    ctx.read(b, file)?,
+                    exported_table(ctx, b, file)?,
                 );
             }
         }
