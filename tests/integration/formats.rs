@@ -587,44 +587,11 @@ fn svg_defects(text: &str, fonts: &usvg::FontdbResolver) -> (Vec<String>, usize)
     (defects, glyphs)
 }
 
-/// Defects of the committed `figures/design35` figures, drawn by an older revision than the one
-/// that fixed them (`gbm2d run pipeline/design35.toml` regenerates them; this list then empties,
-/// as `figures/design`'s did when it was regenerated).
-pub const DESIGN35_STALE: &[(&str, &str)] = &[
-    (
-        "fig08_calibration.svg",
-        "a swatch over the text \"α_ten, α_coh ×\"",
-    ),
-    (
-        "fig14_ucs_0_to_30_deg.svg",
-        "a swatch over the text \"R = 1.25\"",
-    ),
-    (
-        "fig14_ucs_0_to_30_deg.svg",
-        "a swatch over the text \"R = 1.5\"",
-    ),
-    (
-        "fig14_ucs_0_to_30_deg.svg",
-        "a swatch over the text \"R = 1.75\"",
-    ),
-    (
-        "fig14_ucs_0_to_30_deg.svg",
-        "a swatch over the text \"R = 2\"",
-    ),
-];
-
 /// Every SVG in `dir` is free of [`svg_defects`] and has laid-out text.
 pub fn check_svgs_inside_canvas(dir: &Path) {
-    check_svgs(dir, &[]);
-}
-
-/// Every SVG in `dir` has laid-out text and no [`svg_defects`] but the `known` ones (file name,
-/// defect), each of which must still be there: a figure committed before a check existed is
-/// listed until it is regenerated, and the list cannot outlive the defect.
-pub fn check_svgs(dir: &Path, known: &[(&str, &str)]) {
     let fonts = svg_fonts();
     let mut figures = 0;
-    let (mut unknown, mut seen) = (Vec::new(), BTreeSet::new());
+    let mut found = Vec::new();
     let mut names: Vec<_> = std::fs::read_dir(dir)
         .unwrap()
         .map(|e| e.unwrap().path())
@@ -640,26 +607,13 @@ pub fn check_svgs(dir: &Path, known: &[(&str, &str)]) {
             path.display()
         );
         let file = path.file_name().unwrap().to_str().unwrap().to_string();
-        for d in defects {
-            match known.iter().find(|k| k.0 == file && k.1 == d) {
-                Some(k) => {
-                    seen.insert(*k);
-                }
-                None => unknown.push(format!("{file}: {d}")),
-            }
-        }
+        found.extend(defects.into_iter().map(|d| format!("{file}: {d}")));
     }
     assert!(
-        unknown.is_empty(),
-        "{}: {} defect(s): {unknown:#?}",
+        found.is_empty(),
+        "{}: {} defect(s): {found:#?}",
         dir.display(),
-        unknown.len()
-    );
-    let gone: Vec<_> = known.iter().filter(|k| !seen.contains(*k)).collect();
-    assert!(
-        gone.is_empty(),
-        "{}: listed defects no longer there (take them off the list): {gone:?}",
-        dir.display()
+        found.len()
     );
     assert!(figures >= 20, "{figures} figures in {}", dir.display());
 }

@@ -540,20 +540,12 @@ fn status_after_a_run_is_all_hits_and_force_recomputes_one_stage() {
     crate::formats::check_exports(d.path(), "R2.00-th030");
     crate::formats::check_svgs_inside_canvas(&d.path().join("figures/tiny"));
     // And the committed figures of the quick study (CI checks they are current) and of the
-    // design and variant studies (consistent with their reports, checked in formats; design35's
-    // were made before the swatch check existed, its known defects are listed until it is
-    // regenerated).
-    for (study, known) in [
-        ("quick", &[][..]),
-        ("design", &[][..]),
-        ("design35", crate::formats::DESIGN35_STALE),
-        ("variant25", &[][..]),
-    ] {
-        crate::formats::check_svgs(
+    // design and variant studies (consistent with their reports, checked in formats).
+    for study in ["quick", "design", "design35", "variant25"] {
+        crate::formats::check_svgs_inside_canvas(
             &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
                 .join("figures")
                 .join(study),
-            known,
         );
     }
     let forced = ok(d.path(), &["run", "tiny.toml", "--force", "pack"]);
