@@ -171,7 +171,7 @@ fn grain_files(p: &Params, grains: &[Grain], ball_grains: &[u32]) -> (Vec<u8>, V
 
 impl Stage for Figures {
     const NAME: &'static str = "figures";
-    const VERSION: u32 = 29;
+    const VERSION: u32 = 30;
 
     type Params = Params;
 

@@ -5,9 +5,10 @@ use super::{Files, Inputs};
 use crate::error::Result;
 use crate::geometry::Point;
 use crate::geometry::polygon::{disc, rectangle};
-use crate::plot::curves::{Chart, Series, figure, ordered, palette};
+use crate::plot::curves::{Chart, Series, figure, ordered};
 use crate::plot::maps::{self, Legend, Panel};
 use crate::units::to_mpa;
+use plotters::style::{BLACK, RGBColor};
 
 /// Fig 9: the UCS specimen and the Brazilian disc between their platens.
 pub fn fig09_specimens_and_loading(inp: &Inputs, out: &mut Files) -> Result<()> {
@@ -85,22 +86,30 @@ pub fn fig11_stress_strain(inp: &Inputs, out: &mut Files) -> Result<()> {
     let mut axial = Vec::new();
     let mut lateral = Vec::new();
     let iso = &inp.calibration_history;
-    let mut push = |label: String, hist: &[(f64, f64, f64)], k: usize| {
-        axial.push(Series::line(
-            label.clone(),
-            hist.iter().map(|p| (100.0 * p.0, to_mpa(p.2))).collect(),
-            palette(k),
-        ));
-        lateral.push(Series::line(
-            label,
-            hist.iter().map(|p| (100.0 * p.1, to_mpa(p.2))).collect(),
-            palette(k),
-        ));
+    // The calibration is the reference, dashed black; the orientations take one colour each
+    // (the sequential scale beyond the palette's eight), so none repeats.
+    let mut push = |label: String, hist: &[(f64, f64, f64)], colour: Option<RGBColor>| {
+        let curve = |strain: &dyn Fn(&(f64, f64, f64)) -> f64| -> Vec<(f64, f64)> {
+            hist.iter()
+                .map(|p| (100.0 * strain(p), to_mpa(p.2)))
+                .collect()
+        };
+        let series = |label: String, points| match colour {
+            Some(c) => Series::line(label, points, c),
+            None => Series::dashed(label, points, BLACK),
+        };
+        axial.push(series(label.clone(), curve(&|p| p.0)));
+        lateral.push(series(label, curve(&|p| p.1)));
     };
-    push("R = 1 (calibration)".into(), iso, 6);
-    for (k, &theta) in study.sweep.orientations_deg.iter().enumerate() {
+    push("R = 1 (calibration)".into(), iso, None);
+    let thetas = &study.sweep.orientations_deg;
+    for (k, &theta) in thetas.iter().enumerate() {
         if let Some(u) = inp.ucs(rmax, theta) {
-            push(format!("θ = {theta}°"), &u.history, k);
+            push(
+                format!("θ = {theta}°"),
+                &u.history,
+                Some(ordered(k, thetas.len())),
+            );
         }
     }
     let charts = vec![
